@@ -1,0 +1,86 @@
+r"""Small, fast linear algebra for the control basis: pseudoinverses and nullspace projectors.
+
+The paper's update (Sec. II) is :math:`\Delta\tau = J^{\#}\phi` and its composition (Eq. 2) needs
+the projector :math:`N = I - J^{\#}J`. Two numerical choices are made here and documented once:
+
+* **Thresholded pseudoinverse** (:func:`pseudoinverse`): singular values below
+  ``rcond * max(sigma)`` (and below the absolute floor ``atol``) are treated as zero. This keeps
+  :math:`N` an exact orthogonal projector, so a lower-priority controller cannot change a
+  higher-priority objective to first order, even for rank-deficient Jacobians.
+* **Damped update** (``damping`` :math:`\lambda`): the *update* may use the damped least-squares
+  inverse :math:`J^T(JJ^T + \lambda^2 I)^{-1}`, which bounds :math:`\|\Delta\tau\|` for
+  ill-conditioned :math:`J`. The projector is never damped, because a damped "projector" leaks
+  :math:`\lambda^2 (JJ^T+\lambda^2)^{-1} J` into the superior task.
+
+Single-row Jacobians (one scalar potential, the common case in the paper) take a closed form
+:math:`J^{\#} = J^T / (J J^T)` that avoids an SVD.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+DEFAULT_RCOND = 1e-9
+"""Relative singular-value threshold of :func:`pseudoinverse`."""
+
+DEFAULT_ATOL = 1e-10
+"""Absolute singular-value floor of :func:`pseudoinverse`: smaller rows count as rank zero."""
+
+
+def pseudoinverse(
+    jacobian: FloatArray,
+    *,
+    rcond: float = DEFAULT_RCOND,
+    atol: float = DEFAULT_ATOL,
+    damping: float = 0.0,
+) -> FloatArray:
+    r"""Return the (thresholded, optionally damped) Moore-Penrose pseudoinverse of ``jacobian``.
+
+    With ``damping`` :math:`\lambda > 0`, retained singular values :math:`s` are inverted as
+    :math:`s / (s^2 + \lambda^2)` instead of :math:`1/s`.
+    """
+    m, n = jacobian.shape
+    if m == 1:
+        row = jacobian[0]
+        norm2 = float(row @ row)
+        if norm2 <= atol * atol:
+            return np.zeros((n, 1))
+        single: FloatArray = (row / (norm2 + damping * damping)).reshape(n, 1)
+        return single
+    u, s, vt = np.linalg.svd(jacobian, full_matrices=False)
+    if s.size == 0:
+        return np.zeros((n, m))
+    keep = s > max(rcond * s[0], atol)
+    inv = np.zeros_like(s)
+    inv[keep] = s[keep] / (s[keep] ** 2 + damping * damping)
+    result: FloatArray = (vt.T * inv) @ u.T
+    return result
+
+
+def project_out(
+    projector: FloatArray,
+    jacobian: FloatArray,
+    *,
+    atol: float = DEFAULT_ATOL,
+    rcond: float = DEFAULT_RCOND,
+) -> FloatArray:
+    r"""Shrink the nullspace projector ``projector`` by the row space of ``jacobian``.
+
+    Returns :math:`N' = N - (JN)^{\#}(JN)`, the orthogonal projector onto the part of
+    :math:`\mathrm{range}(N)` that ``jacobian`` does not see. Cascading it builds the projector
+    onto the common nullspace of every superior controller (Sec. II, :math:`c_n \triangleleft
+    \cdots \triangleleft c_1`).
+    """
+    jn = jacobian @ projector
+    if jn.shape[0] == 1:
+        row = jn[0]
+        norm2 = float(row @ row)
+        if norm2 <= atol * atol:
+            return projector
+        result: FloatArray = projector - np.outer(row, row) / norm2
+        return result
+    reduced: FloatArray = projector - pseudoinverse(jn, rcond=rcond, atol=atol) @ jn
+    return reduced

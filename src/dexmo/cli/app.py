@@ -1,0 +1,44 @@
+"""Root of the ``dexmo`` command: ``--version`` and the registration of sub-commands."""
+
+from __future__ import annotations
+
+import typer
+
+from dexmo import __version__
+
+app = typer.Typer(
+    name="dexmo",
+    help="Dexterous mobility with the uBot-5: control basis, postures, knuckle-walking RL.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"dexmo {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def root(
+    version: bool = typer.Option(
+        False, "--version", callback=_version, is_eager=True, help="Print the version and exit."
+    ),
+) -> None:
+    """Dexterous mobility with the uBot-5 (Kuindersma et al., ICAR 2009)."""
+
+
+def _register() -> None:
+    from dexmo.cli import demo_cmd, reproduce_cmd
+
+    demo_cmd.register(app)
+    reproduce_cmd.register(app)
+
+
+_register()
+
+
+def main() -> None:
+    app()

@@ -1,0 +1,119 @@
+"""The one parameter set of the simulated uBot-5.
+
+Every physical number of the robot lives here, with its source or the reason for the estimate
+(also tabulated in ``src/dexmo/ubot/README.md``). The MuJoCo model (``assets/ubot5.xml``, written
+from these values by :mod:`dexmo.ubot.mjcf`) and the quasi-static knuckle-walking plant both read
+this set, so changing a value here changes both. Lengths in metres, masses in kilograms, torques in
+newton-metres, angles in radians.
+
+Published facts used: uBot-5 is an 11-DOF, two-wheeled, dynamically balancing mobile manipulator
+with a rotating trunk and two 4-DOF arms (Sec. I); its body is much heavier than its arms
+(Sec. III-B); an inertial reel removing 5 kg made knuckle walking feasible on the hardware
+(Fig. 9). Everything else is an estimate, chosen so that the postures of Fig. 2 and 5 are
+reachable: the quadruped at body tilt pi/6 with a vertical forelimb must reach the floor.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+
+@dataclass(frozen=True)
+class ArmJointLimits:
+    """Joint ranges of one arm (rad), in the joint conventions of :mod:`dexmo.ubot.sagittal`."""
+
+    shoulder_pitch: tuple[float, float] = (-0.2, math.pi + 0.2)
+    shoulder_roll: tuple[float, float] = (-0.6, 0.6)
+    upper_arm_rotation: tuple[float, float] = (-1.6, 1.6)
+    elbow: tuple[float, float] = (-0.3, 2.4)
+
+
+@dataclass(frozen=True)
+class TorqueLimits:
+    """Actuator torque limits (N m). Estimates for small DC gear motors; the torque analysis of
+    the knuckle-walking gait compares its static torques against these."""
+
+    wheel: float = 10.0
+    trunk_rotation: float = 10.0
+    shoulder_pitch: float = 16.0
+    shoulder_roll: float = 10.0
+    upper_arm_rotation: float = 5.0
+    elbow: float = 8.0
+    """The paper calls the elbow 'relatively weak' (Sec. III-A): lowest of the large arm joints."""
+
+
+@dataclass(frozen=True)
+class UBotParameters:
+    """Geometry, masses, limits and contact properties of the uBot-5 (see module docstring)."""
+
+    # --- sagittal geometry of Fig. 3 -------------------------------------------------------
+    wheel_radius: float = 0.10
+    """Estimate: wheels drawn at roughly a sixth of the upright height in Fig. 1."""
+    l1: float = 0.36
+    """Wheel axle to shoulder joint A along the body axis (Fig. 3). Estimate."""
+    l2: float = 0.24
+    """Shoulder to elbow (upper arm, Fig. 3). Estimate: arm reaches the floor at tilt pi/6."""
+    l3: float = 0.26
+    """Elbow to knuckle centre (forelimb, Fig. 3). Estimate, as l2."""
+    knuckle_radius: float = 0.025
+    """Ball-shaped endpoint that makes ground contact."""
+
+    # --- ground-plane geometry of Fig. 4 ----------------------------------------------------
+    track_width: float = 0.30
+    """Distance between the two wheel-ground contacts. Estimate."""
+    shoulder_offset: float = 0.19
+    """Lateral distance of each shoulder from the body mid-plane (arms clear the wheels)."""
+
+    # --- body ---------------------------------------------------------------------------------
+    trunk_height: float = 0.48
+    """Trunk length along the body axis, measured from the axle (top 0.12 m above shoulder)."""
+    trunk_depth: float = 0.14
+    """Trunk front-to-back thickness; in prone the trunk rests on the floor on this face."""
+    trunk_width: float = 0.22
+    head_radius: float = 0.07
+    upright_height_target: float = 0.70
+    """Published envelope: 60-75 cm tall upright (issue 4); the model is checked against it."""
+
+    # --- masses (sum about 19 kg) ---------------------------------------------------------
+    trunk_mass: float = 12.4
+    """Batteries, computer and drive electronics sit in the trunk: body >> arms (Sec. III-B)."""
+    trunk_com_height: float = 0.20
+    """Trunk COM along the body axis above the axle. Low, battery-heavy base. Estimate."""
+    head_mass: float = 1.0
+    wheel_mass: float = 1.0
+    shoulder_mass: float = 0.4
+    upper_arm_mass: float = 0.8
+    forearm_mass: float = 0.6
+    reel_offload: float = 5.0
+    """Fig. 9: the inertial reel reduced the effective mass by 5 kg."""
+
+    # --- actuation, contact ---------------------------------------------------------------
+    torques: TorqueLimits = field(default_factory=TorqueLimits)
+    limits: ArmJointLimits = field(default_factory=ArmJointLimits)
+    wheel_friction: float = 1.0
+    """Rubber on a hard floor."""
+    knuckle_friction: float = 0.9
+    body_friction: float = 0.6
+
+    @property
+    def total_mass(self) -> float:
+        arm = self.shoulder_mass + self.upper_arm_mass + self.forearm_mass
+        return self.trunk_mass + self.head_mass + 2.0 * self.wheel_mass + 2.0 * arm
+
+    @property
+    def arm_mass(self) -> float:
+        return self.shoulder_mass + self.upper_arm_mass + self.forearm_mass
+
+    @property
+    def knuckle_drop(self) -> float:
+        """Height of the axle above the knuckle centre when both touch the floor:
+        ``wheel_radius - knuckle_radius``."""
+        return self.wheel_radius - self.knuckle_radius
+
+    def with_changes(self, **changes: object) -> UBotParameters:
+        """A copy with some values changed, e.g. ``params.with_changes(l2=0.25)``."""
+        return replace(self, **changes)  # type: ignore[arg-type]
+
+
+DEFAULT_PARAMETERS = UBotParameters()

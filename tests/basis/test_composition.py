@@ -1,0 +1,163 @@
+import numpy as np
+import pytest
+from hypothesis import assume, given
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
+from dexmo.basis import (
+    CompositionError,
+    Controller,
+    ControlResource,
+    PriorityStack,
+    QuadraticPotential,
+    SensorResource,
+    prioritized_update,
+    subject_to,
+)
+from tests.basis.helpers import control, linear_controller
+
+elements = st.floats(-2, 2, allow_nan=False)
+
+
+def random_stack(data, depth: int, n: int):
+    q = control(n)
+    controllers = []
+    for k in range(depth):
+        m = data.draw(st.integers(1, 2), label=f"rows{k}")
+        a = data.draw(arrays(float, (m, n), elements=elements), label=f"A{k}")
+        b = data.draw(arrays(float, m, elements=elements), label=f"b{k}")
+        ref = data.draw(arrays(float, m, elements=elements), label=f"ref{k}")
+        controllers.append(linear_controller(f"c{k + 1}", a, b, ref, q, gain=1.0))
+    return controllers
+
+
+@given(st.integers(2, 6), st.data())
+def test_inferior_never_changes_the_superior_to_first_order(n, data):
+    sup, inf = random_stack(data, 2, n)
+    tau = data.draw(arrays(float, n, elements=elements))
+    stack = inf << sup
+    plan = stack.plan(tau)
+    alone = sup.evaluate(tau)
+    tol = 1e-9 * max(1.0, float(np.abs(plan.delta_tau).max()))  # round-off of a huge update
+    # the superior's potential changes exactly as if it ran alone ...
+    np.testing.assert_allclose(
+        alone.jacobian @ plan.delta_tau,
+        alone.jacobian @ alone.delta_tau,
+        atol=tol * max(1.0, float(np.abs(alone.jacobian).max())),
+    )
+    # ... and so does its residual, even when that residual has several rows
+    np.testing.assert_allclose(
+        alone.task_jacobian @ plan.delta_tau, alone.task_jacobian @ alone.delta_tau, atol=tol * 10
+    )
+
+
+@given(st.integers(1, 5), st.integers(5, 11), st.data())
+def test_cascades_of_any_depth_keep_every_higher_level_intact(depth, n, data):
+    controllers = random_stack(data, depth, n)
+    tau = data.draw(arrays(float, n, elements=elements))
+    stack = PriorityStack(controllers)
+    plan = stack.plan(tau)
+    for k in range(depth):
+        # the update restricted to levels 1..k+1 ...
+        partial = PriorityStack(controllers[: k + 1]).plan(tau).delta_tau
+        task = controllers[k].evaluate(tau).task_jacobian
+        # exact up to round-off relative to the size of the update
+        tol = 1e-9 * max(1.0, float(np.abs(plan.delta_tau).max()))
+        # ... is seen by level k+1 exactly as the full update is: lower levels are invisible
+        np.testing.assert_allclose(task @ plan.delta_tau, task @ partial, atol=tol)
+        for j in range(k):
+            above = controllers[j].evaluate(tau).task_jacobian
+            np.testing.assert_allclose(above @ plan.levels[k].contribution, 0.0, atol=tol)
+
+
+def test_the_operator_spelling_builds_the_paper_cascade():
+    q = control(4)
+    c1, c2, c3 = (
+        linear_controller(f"c{i}", np.eye(4)[i - 1 : i], np.zeros(1), np.ones(1), q)
+        for i in (1, 2, 3)
+    )
+    left = (c3 << c2) << c1
+    right = c3 << (c2 << c1)
+    assert [c.name for c in left.levels] == ["c1", "c2", "c3"]
+    assert [c.name for c in right.levels] == ["c1", "c2", "c3"]
+    assert str(left) == "c3 ◁ c2 ◁ c1"
+    assert str(subject_to(c2, c1)) == "c2 ◁ c1"
+
+
+def test_converged_superior_does_not_open_its_nullspace():
+    """At the superior's minimum J_sup = 2 e dE = 0, but the inferior must still not move it."""
+    q = control(2)
+    sup = linear_controller("sup", np.array([[1.0, 1.0]]), np.zeros(1), np.array([0.0]), q)
+    inf = linear_controller("inf", np.array([[1.0, 0.0]]), np.zeros(1), np.array([1.0]), q)
+    tau = np.array([0.3, -0.3])  # sup exactly at its minimum
+    plan = (inf << sup).plan(tau)
+    assert plan.levels[0].output.phi == 0.0
+    assert np.linalg.norm(plan.delta_tau) > 0.1  # the inferior still acts ...
+    assert abs(plan.delta_tau[0] + plan.delta_tau[1]) < 1e-12  # ... along sup's nullspace only
+
+
+def test_near_minimum_superior_stays_put_over_many_steps():
+    q = control(2)
+    sup = linear_controller("sup", np.array([[1.0, 1.0]]), np.zeros(1), np.array([0.0]), q)
+    inf = linear_controller("inf", np.array([[1.0, 0.0]]), np.zeros(1), np.array([5.0]), q)
+    tau = np.array([1e-9, 0.0])
+    stack = inf << sup
+    for _ in range(50):
+        tau = tau + stack.update(tau)
+    assert abs(tau[0] + tau[1]) < 1e-8
+    assert tau[0] == pytest.approx(5.0, abs=1e-4)
+
+
+def test_rank_deficient_superior_keeps_exact_priority():
+    q = control(3)
+    a = np.array([[1.0, 2.0, 0.0], [2.0, 4.0, 0.0]])  # rank 1
+    sup = linear_controller("sup", a, np.zeros(2), np.array([1.0, 2.0]), q)
+    inf = linear_controller("inf", np.eye(3), np.zeros(3), np.array([3.0, -1.0, 2.0]), q)
+    tau = np.zeros(3)
+    plan = (inf << sup).plan(tau)
+    np.testing.assert_allclose(a @ plan.levels[1].contribution, 0.0, atol=1e-12)
+    assert round(float(np.trace(plan.levels[1].projector))) == 2
+
+
+def test_ill_conditioned_update_is_bounded_by_damping():
+    q = control(2)
+    a = np.array([[1e-7, 0.0]])
+    undamped = linear_controller("u", a, np.zeros(1), np.array([1.0]), q)
+    sensor = SensorResource("s", 1, lambda t: a @ t, {"q": lambda t: a})
+    damped = Controller("d", QuadraticPotential(), sensor, q, [1.0], damping=1e-3)
+    assert np.linalg.norm(undamped.evaluate(np.zeros(2)).delta_tau) > 1e6
+    assert np.linalg.norm(damped.evaluate(np.zeros(2)).delta_tau) < 1.0
+
+
+def test_controllers_on_different_resources_compose_on_the_union():
+    arm = ControlResource("arm", ("a1", "a2"))
+    wheel = ControlResource("wheel", ("a2", "w"))
+    s1 = SensorResource("x", 1, lambda t: [t[0] + t[1]], {"arm": lambda t: [[1.0, 1.0]]})
+    s2 = SensorResource("y", 1, lambda t: [t[1] + t[2]], {"wheel": lambda t: [[1.0, 1.0]]})
+    sup = Controller("sup", QuadraticPotential(), s1, arm, [1.0])
+    inf = Controller("inf", QuadraticPotential(), s2, wheel, [2.0])
+    stack = inf << sup
+    assert stack.dofs == ("a1", "a2", "w")
+    plan = stack.plan(np.zeros(3))
+    np.testing.assert_allclose(
+        np.array([1.0, 1.0, 0.0]) @ plan.levels[1].contribution, 0.0, atol=1e-12
+    )
+    assert "sup" in plan.describe() and "inf" in plan.describe()
+
+
+def test_the_same_controller_twice_is_an_error():
+    c = linear_controller("twice", np.eye(2), np.zeros(2), np.zeros(2), control(2))
+    with pytest.raises(CompositionError, match="'twice'"):
+        c << c
+
+
+@given(st.integers(2, 4), st.data())
+def test_core_matches_a_plain_numpy_eq2(n, data):
+    j1 = data.draw(arrays(float, (1, n), elements=elements))
+    j2 = data.draw(arrays(float, (1, n), elements=elements))
+    assume(np.linalg.norm(j1) > 1e-3 and np.linalg.norm(j2) > 1e-3)
+    d1 = data.draw(arrays(float, n, elements=elements))
+    d2 = data.draw(arrays(float, n, elements=elements))
+    total, _ = prioritized_update([d1, d2], [j1, j2])
+    p1 = np.linalg.pinv(j1)
+    np.testing.assert_allclose(total, d1 + (np.eye(n) - p1 @ j1) @ d2, atol=1e-9)
