@@ -6,6 +6,9 @@ import math
 from pathlib import Path
 from typing import Any
 
+from dexmo.knuckle.reachability import KnuckleMDP
+from dexmo.knuckle.transitions import TransitionRules
+from dexmo.learn.runner import run_experiments
 from dexmo.posture.pushup import QUADRUPED_TILT, run_kinematic_pushup
 from dexmo.ubot.sagittal import arm_angles_for
 
@@ -28,6 +31,40 @@ def kinematic_pushup() -> dict[str, Any]:
     return result
 
 
+def knuckle_states() -> dict[str, Any]:
+    """Sec. IV-B: allowable actions and reachable states, with the paper's numbers beside them."""
+    mdp = KnuckleMDP()
+    variant = KnuckleMDP(rules=TransitionRules(stabilizers_reset_motion=False))
+    return {
+        **mdp.summary(),
+        "paper_allowable_actions": 25,
+        "paper_reachable_states": 144,
+        "forward_cycle": mdp.has_cycle_with(4),
+        "clockwise_cycle": mdp.has_cycle_with(6),
+        "reachable_states_without_motion_reset": len(variant.states),
+    }
+
+
+def knuckle_learning(runs: int, seed: int) -> dict[str, Any]:
+    """Sec. IV-C on the quasi-static plant, each task with and without concurrent actions."""
+    out: dict[str, Any] = {}
+    for task in ("forward", "rotate"):
+        for concurrency in (True, False):
+            key = f"{task}_{'concurrent' if concurrency else 'single'}"
+            out[key] = run_experiments(task, runs, seed, concurrency=concurrency).to_dict()
+    return out
+
+
 def run_reproduction(out: Path, *, quick: bool = False, seed: int = 0) -> dict[str, Any]:
     """Run every section; ``out`` receives figures and other artefacts."""
-    return {"seed": seed, "quick": quick, "pushup_kinematic": kinematic_pushup()}
+    from dexmo.report.figures import write_figures
+
+    runs = 3 if quick else 10
+    return {
+        "seed": seed,
+        "quick": quick,
+        "pushup_kinematic": kinematic_pushup(),
+        "knuckle_states": knuckle_states(),
+        "knuckle_learning": knuckle_learning(runs, seed),
+        "figures": write_figures(out, seed),
+    }

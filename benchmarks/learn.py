@@ -1,0 +1,54 @@
+"""Wall time of the 10-experiment forward reproduction on the quasi-static plant, and Q-updates
+per second (issue 3 target: the 10 experiments under 2 s).
+
+Two timings side by side: a cold plant (empty transition memo, as a fresh process sees it) and
+a warm one (memo filled by the first pass), plus the learner alone on a replayed table.
+Run: ``python benchmarks/learn.py``.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from dexmo.knuckle.quasistatic import QuasiStaticPlant
+from dexmo.knuckle.reachability import KnuckleMDP
+from dexmo.learn.experiment import learn
+from dexmo.learn.qlearning import QLearner
+
+
+def ten_experiments(plant: QuasiStaticPlant, mdp: KnuckleMDP) -> tuple[float, int]:
+    start = time.perf_counter()
+    steps = sum(learn(plant, "forward", seed=k, mdp=mdp).convergence_steps for k in range(10))
+    return time.perf_counter() - start, steps
+
+
+def q_updates_per_second(n: int = 200_000) -> float:
+    mdp = KnuckleMDP()
+    learner = QLearner(len(mdp.actions), seed=0)
+    rng = np.random.default_rng(0)
+    states = mdp.states
+    valid = [mdp.valid_action_indices(s) for s in states]
+    picks = rng.integers(len(states), size=(n, 2))
+    start = time.perf_counter()
+    for i, j in picks:
+        s, t = states[i], states[j]
+        k = learner.select(s, valid[i])
+        learner.update(s, k, -0.05, t, valid[j])
+        learner.refresh_greedy(s, valid[i])
+    return n / (time.perf_counter() - start)
+
+
+def main() -> None:
+    mdp = KnuckleMDP()
+    plant = QuasiStaticPlant()
+    cold, steps = ten_experiments(plant, mdp)
+    warm, _ = ten_experiments(plant, mdp)
+    print(f"10 forward experiments, cold plant : {cold:6.2f} s  ({steps} learning steps)")
+    print(f"10 forward experiments, warm plant : {warm:6.2f} s  (target < 2 s)")
+    print(f"Q-learning step (select+update+greedy) : {q_updates_per_second():,.0f} per s")
+
+
+if __name__ == "__main__":
+    main()

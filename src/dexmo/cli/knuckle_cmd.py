@@ -1,0 +1,91 @@
+"""``dexmo states``, ``dexmo learn`` and ``dexmo figures``: the knuckle-walking MDP (Sec. IV)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import typer
+from rich.progress import Progress
+
+from dexmo.knuckle.reachability import KnuckleMDP
+from dexmo.knuckle.transitions import TransitionRules
+from dexmo.learn.runner import run_experiments
+from dexmo.learn.tasks import TASKS
+
+
+def states(
+    as_json: bool = typer.Option(False, "--json", help="Print JSON."),
+    no_concurrency: bool = typer.Option(False, "--no-concurrency", help="Single controllers only."),
+) -> None:
+    """Allowable actions, reachable states and valid transitions (Sec. IV-B)."""
+    mdp = KnuckleMDP(concurrency=not no_concurrency)
+    paper_variant = KnuckleMDP(
+        rules=TransitionRules(stabilizers_reset_motion=False), concurrency=not no_concurrency
+    )
+    data = {
+        **mdp.summary(),
+        "paper": {"allowable_actions": 25, "reachable_states": 144},
+        "forward_cycle": mdp.has_cycle_with(4),
+        "clockwise_cycle": mdp.has_cycle_with(6),
+        "without_motion_reset": {
+            **paper_variant.summary(),
+            "forward_cycle": paper_variant.has_cycle_with(4),
+        },
+        "actions": [a.label for a in mdp.actions],
+    }
+    if as_json:
+        typer.echo(json.dumps(data))
+        return
+    for key in ("allowable_actions", "reachable_states", "transitions"):
+        typer.echo(f"{key:<18} {data[key]}")
+    typer.echo(f"actions: {' '.join(data['actions'])}")  # type: ignore[arg-type]
+
+
+def learn_cmd(
+    task: str = typer.Option("forward", help=f"One of: {', '.join(TASKS)}."),
+    runs: int = typer.Option(10, min=1, help="Independent experiments."),
+    seed: int = typer.Option(0, help="Seed of the first experiment (then seed+1, ...)."),
+    no_concurrency: bool = typer.Option(False, "--no-concurrency", help="Single controllers only."),
+    as_json: bool = typer.Option(False, "--json", help="Print JSON."),
+) -> None:
+    """On-line Q-learning on the quasi-static plant (Sec. IV-C)."""
+    if task not in TASKS:
+        typer.echo(f"error: unknown task {task!r}; choose one of {', '.join(TASKS)}", err=True)
+        raise typer.Exit(2)
+    with Progress(transient=True, disable=as_json) as progress:
+        progress.add_task(f"learning {task}", total=None)
+        summary = run_experiments(task, runs, seed, concurrency=not no_concurrency)
+    data = summary.to_dict()
+    if as_json:
+        typer.echo(json.dumps(data))
+        return
+    typer.echo(
+        f"{task}: {data['mean']:.1f} ± {data['std']:.1f} steps (paper: {data['paper_mean']})"
+    )
+    for s, n, t, r in zip(
+        data["seeds"],
+        data["convergence_steps"],
+        data["greedy_translation_m"],
+        data["greedy_rotation_rad"],
+        strict=True,
+    ):
+        typer.echo(f"  seed {s}: {n:5d} steps, greedy policy: {t:+.3f} m, {r:+.3f} rad")
+
+
+def figures(
+    out: Path = typer.Option(Path("figures"), help="Output directory."),
+    seed: int = typer.Option(0, help="Seed."),
+) -> None:
+    """Write the Fig. 6, 7 and 8 reproductions."""
+    from dexmo.report.figures import write_figures
+
+    result = write_figures(out, seed)
+    for name, path in result["files"].items():
+        typer.echo(f"{name}: {path}")
+
+
+def register(app: typer.Typer) -> None:
+    app.command("states")(states)
+    app.command("learn")(learn_cmd)
+    app.command("figures")(figures)

@@ -1,0 +1,110 @@
+"""Ground-plane geometry of Fig. 4, derived from the one uBot-5 parameter set.
+
+Base frame (the paper's Fig. 4 axes): origin at the axle midpoint, ``x`` to the robot's right,
+``y`` forward. Headings are counter-clockwise from the world ``X`` axis.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
+from dexmo.ubot.sagittal import arm_angles_for, closed_chain, open_chain
+
+QUADRUPED_TILT = math.pi / 6
+"""Body tilt of the knuckle-walking quadruped (Sec. III-C)."""
+
+REACH_MARGIN = 1.0
+"""Fraction of the geometric maximum reach the plant allows an endpoint (keeps arms off their
+singular, fully stretched configuration)."""
+
+
+@dataclass(frozen=True)
+class StanceGeometry:
+    """Where things are in the base frame during knuckle walking (metres)."""
+
+    track_width: float
+    com_forward: float
+    """COM projection ahead of the axle, fixed in the base frame (Sec. III-B's assumption)."""
+    shoulder_forward: float
+    shoulder_offset: float
+    endpoint_forward: float
+    """Nominal l4 of the quadruped at body tilt pi/6 with a vertical forelimb."""
+    reach_max: float
+    reach_min: float
+
+    @classmethod
+    def from_parameters(
+        cls, params: UBotParameters = DEFAULT_PARAMETERS, tilt: float = QUADRUPED_TILT
+    ) -> StanceGeometry:
+        t2, t3 = arm_angles_for(tilt, math.pi / 2, params)
+        pose = closed_chain(t2, t3, params)
+        (ax, _), (ex, _), (px, _) = open_chain(pose.theta1, t2, t3, params)
+        arm = params.shoulder_mass * ax + params.upper_arm_mass * (ax + ex) / 2
+        arm += params.forearm_mass * (ex + px) / 2
+        trunk = params.trunk_mass * params.trunk_com_height * math.sin(tilt)
+        head = params.head_mass * (params.trunk_height + params.head_radius) * math.sin(tilt)
+        com = (trunk + head + 2.0 * arm) / params.total_mass
+        shoulder_height = params.l1 * math.cos(tilt) + params.knuckle_drop
+        reach = math.sqrt((params.l2 + params.l3) ** 2 - shoulder_height**2)
+        return cls(
+            track_width=params.track_width,
+            com_forward=com,
+            shoulder_forward=ax,
+            shoulder_offset=params.shoulder_offset,
+            endpoint_forward=pose.l4,
+            reach_max=REACH_MARGIN * reach,
+            reach_min=0.05,
+        )
+
+    @property
+    def com(self) -> np.ndarray:
+        return np.array([0.0, self.com_forward])
+
+    def wheel(self, side: int) -> np.ndarray:
+        """Wheel contact; ``side`` -1 left, +1 right."""
+        return np.array([side * self.track_width / 2.0, 0.0])
+
+    def shoulder(self, side: int) -> np.ndarray:
+        return np.array([side * self.shoulder_offset, self.shoulder_forward])
+
+    def nominal_endpoint(self, side: int) -> np.ndarray:
+        return np.array([side * self.shoulder_offset, self.endpoint_forward])
+
+
+def convex_hull(points: list[np.ndarray]) -> list[np.ndarray]:
+    """Counter-clockwise convex hull of a few 2-D points (monotone chain)."""
+    pts = sorted({(float(p[0]), float(p[1])) for p in points})
+    if len(pts) < 3:
+        return [np.array(p) for p in pts]
+
+    def cross(o: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    lower: list[tuple[float, float]] = []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    upper: list[tuple[float, float]] = []
+    for p in reversed(pts):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return [np.array(p) for p in lower[:-1] + upper[:-1]]
+
+
+def stability_margin(point: np.ndarray, support: list[np.ndarray]) -> float:
+    """Signed distance from ``point`` to the edge of the support polygon (positive inside)."""
+    hull = convex_hull(support)
+    if len(hull) < 3:
+        return -math.inf
+    margin = math.inf
+    for a, b in zip(hull, hull[1:] + hull[:1], strict=True):
+        edge = b - a
+        normal = np.array([-edge[1], edge[0]]) / math.hypot(edge[0], edge[1])
+        margin = min(margin, float(normal @ (point - a)))
+    return margin

@@ -1,0 +1,469 @@
+r"""A fast quasi-static plant of the ground-plane geometry of Fig. 4 (Sec. III-B, IV-B).
+
+The body is a rigid base (axle midpoint, heading) whose COM projection is fixed in the base frame
+(the paper's assumption in Sec. III-B); wheels are base-fixed contacts; an endpoint is either on
+the floor at a world-fixed point (the arm compensates every base motion, as the paper requires
+to avoid wheel-arm contention) or raised. Each Table I controller runs closed loop until its
+predicate converges:
+
+* **stabilizers 1-3** are :mod:`dexmo.basis` controllers with
+  :math:`\phi_T = |\sigma_{com} - \sigma_{zmp}|^2` over :math:`\tau = (y_z, \alpha)` and the
+  paper's Jacobian :math:`J_3` (ZMP taken world-fixed for the sensitivity, polar
+  :math:`(l, \alpha)` about the axle for the rotation); :math:`\Delta y_z` rolls the base
+  backwards, :math:`\Delta\alpha` turns it clockwise. Converged at :attr:`stabilizer_tolerance`.
+* **motions 4-7** roll or turn at a fixed reference velocity until the COM strays
+  :attr:`allowable_distance` (3 cm) from the ZMP of the active stance, or an arm would leave its
+  reach; that stopping condition is their convergence.
+* **raise** lifts the endpoint to :attr:`raised_height` with a quadratic-potential controller on
+  its height, only if the remaining support polygon contains the COM.
+* **place** moves the raised endpoint along its shoulder line to where the resulting tripod's ZMP
+  has the COM's forward coordinate (the lateral part is left to the tripod stabilizer, whose
+  rotation :math:`\alpha` can supply it), then sets it down.
+
+**ZMP.** The paper computes :math:`\sum p_i f_{iz} / \sum f_{iz}` from measured contact forces.
+A quasi-static model has no measured forces: the plant takes the contacts of a support set to
+share the load equally, so a set's ZMP is the centroid of its contacts. The MuJoCo model uses
+measured forces. This is the plant's one modelling substitution; change :func:`support_zmp` to
+use another load model.
+
+Dynamics are invariant to rigid motions of the world, so each transition is computed in the
+frame of the base at the start of the action, from a canonical (snapped to
+:data:`SNAP` metres) relative configuration, and memoised: the same configuration and action
+always give bit-identical results, whichever process computes them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from dexmo.basis import (
+    Controller,
+    ControlResource,
+    ConvergencePredicate,
+    QuadraticPotential,
+    SensorResource,
+)
+from dexmo.knuckle.actions import Action, State
+from dexmo.knuckle.exceptions import PlantFault
+from dexmo.knuckle.geometry import StanceGeometry, stability_margin
+from dexmo.knuckle.plant import StepResult
+from dexmo.knuckle.tables import (
+    CLOCKWISE,
+    CONTROLLERS,
+    COUNTERCLOCKWISE,
+    FORWARD,
+    LEFT_TRIPOD,
+    MOTION,
+    N_CONTROLLERS,
+    PLACE_LEFT,
+    PLACE_RIGHT,
+    QUADRUPED,
+    RAISE_LEFT,
+    RAISE_RIGHT,
+    REVERSE,
+    RIGHT_TRIPOD,
+    STABILITY,
+)
+from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
+
+SNAP = 1e-4
+"""Grid (m, rad) to which configurations are snapped after a transition: 0.1 mm, a tenth of
+the stabilizer tolerance, so equivalent configurations coincide and transitions are memoised."""
+
+LEFT, RIGHT = -1, +1
+SIDE_OF = {RAISE_LEFT: LEFT, PLACE_LEFT: LEFT, RAISE_RIGHT: RIGHT, PLACE_RIGHT: RIGHT}
+SUPPORT_OF = {QUADRUPED: (LEFT, RIGHT), LEFT_TRIPOD: (LEFT,), RIGHT_TRIPOD: (RIGHT,)}
+
+Point = tuple[float, float]
+
+
+@dataclass(frozen=True)
+class QuasiStaticConfig:
+    """Named parameters of the quasi-static plant."""
+
+    allowable_distance: float = 0.03
+    """Sec. IV-B: motions stop when the COM projection is this far from the ZMP (3 cm)."""
+    stabilizer_tolerance: float = 1e-3
+    """A stabilizer has converged when |COM - ZMP| is below this (m)."""
+    wheel_step: float = 0.002
+    """Forward/reverse reference velocity times the control period (m per control step)."""
+    turn_step: float = 0.01
+    """Rotation reference velocity times the control period (rad per control step)."""
+    stabilizer_gain: float = 1.0
+    max_base_step: float = 0.02
+    """Largest base translation per stabilizer iteration (m)."""
+    max_turn_step: float = 0.05
+    """Largest base rotation per stabilizer iteration (rad)."""
+    raised_height: float = 0.10
+    """Height of a raised endpoint above the floor (m)."""
+    minimum_margin: float = 0.01
+    """Motions also stop before the COM comes this close to the support polygon's edge (m)."""
+    max_iterations: int = 2000
+
+
+@dataclass(frozen=True)
+class Configuration:
+    """The robot relative to its own base frame: invariant to where it stands in the world."""
+
+    left: Point | None
+    right: Point | None
+    stance: int
+    motions: frozenset[int] = frozenset()
+    placed: tuple[bool, bool] = (False, False)
+
+    def endpoint(self, side: int) -> Point | None:
+        return self.left if side == LEFT else self.right
+
+    def snapped(self) -> Configuration:
+        def snap(p: Point | None) -> Point | None:
+            return None if p is None else (round(p[0] / SNAP) * SNAP, round(p[1] / SNAP) * SNAP)
+
+        return replace(self, left=snap(self.left), right=snap(self.right))
+
+
+def support_zmp(contacts: list[np.ndarray]) -> np.ndarray:
+    """ZMP of a support set with the load shared equally by its contacts (module docstring)."""
+    result: np.ndarray = np.mean(contacts, axis=0)
+    return result
+
+
+class _Episode:
+    """The working state of one transition, in the start-of-action frame."""
+
+    def __init__(self, plant: QuasiStaticPlant, config: Configuration) -> None:
+        self.geo = plant.geometry
+        self.cfg = plant.config
+        self.pose = np.zeros(3)  # base x (right), y (forward), heading (ccw) in the start frame
+        self.down: dict[int, np.ndarray] = {}
+        for side in (LEFT, RIGHT):
+            p = config.endpoint(side)
+            if p is not None:
+                self.down[side] = np.array(p, dtype=float)
+        self.stance = config.stance
+        self.motions = set(config.motions)
+        self.placed = {LEFT: config.placed[0], RIGHT: config.placed[1]}
+        self.slid = 0.0
+
+    # --- frames ----------------------------------------------------------------------------
+    def _axes(self, heading: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+        h = self.pose[2] if heading is None else heading
+        return np.array([math.cos(h), math.sin(h)]), np.array([-math.sin(h), math.cos(h)])
+
+    def to_base(self, q: np.ndarray, pose: np.ndarray | None = None) -> np.ndarray:
+        pose = self.pose if pose is None else pose
+        right, forward = self._axes(pose[2])
+        d = q - pose[:2]
+        return np.array([d @ right, d @ forward])
+
+    def to_start(self, b: np.ndarray) -> np.ndarray:
+        right, forward = self._axes()
+        result: np.ndarray = self.pose[:2] + b[0] * right + b[1] * forward
+        return result
+
+    # --- physics ---------------------------------------------------------------------------
+    def contacts_base(
+        self, sides: tuple[int, ...], pose: np.ndarray | None = None
+    ) -> list[np.ndarray]:
+        pts = [self.geo.wheel(LEFT), self.geo.wheel(RIGHT)]
+        pts += [self.to_base(self.down[s], pose) for s in sides if s in self.down]
+        return pts
+
+    def zmp_base(self, stance: int, pose: np.ndarray | None = None) -> np.ndarray:
+        return support_zmp(self.contacts_base(SUPPORT_OF[stance], pose))
+
+    def com_error(self, stance: int, pose: np.ndarray | None = None) -> float:
+        return float(np.linalg.norm(self.geo.com - self.zmp_base(stance, pose)))
+
+    def supported(self, stance: int) -> bool:
+        return all(s in self.down for s in SUPPORT_OF[stance])
+
+    def reach_ok(self, pose: np.ndarray | None = None) -> bool:
+        for side, p in self.down.items():
+            dist = float(np.linalg.norm(self.to_base(p, pose) - self.geo.shoulder(side)))
+            if not self.geo.reach_min <= dist <= self.geo.reach_max:
+                return False
+        return True
+
+    def slide_into_reach(self) -> None:
+        """An arm at full stretch drags its knuckle along the floor instead of letting go: put
+        every floor endpoint back on its reach boundary, and count the sliding."""
+        for side, p in self.down.items():
+            shoulder = self.geo.shoulder(side)
+            offset = self.to_base(p) - shoulder
+            dist = float(np.linalg.norm(offset))
+            if dist > self.geo.reach_max:
+                clamped = shoulder + offset * (self.geo.reach_max / dist)
+                self.down[side] = self.to_start(clamped)
+                self.slid += dist - self.geo.reach_max
+
+    def margin(self, pose: np.ndarray | None = None) -> float:
+        return stability_margin(self.geo.com, self.contacts_base((LEFT, RIGHT), pose))
+
+    def moved(self, forward: float, turn: float) -> np.ndarray:
+        """Pose after rolling ``forward`` along the heading and turning ``turn`` (ccw)."""
+        _, fwd = self._axes()
+        new = self.pose.copy()
+        new[:2] += forward * fwd
+        new[2] += turn
+        return new
+
+    def fault(self, what: str) -> PlantFault:
+        return PlantFault(f"{what} (base pose in action frame {np.round(self.pose, 4).tolist()})")
+
+    # --- controllers -----------------------------------------------------------------------
+    def stabilize(self, stance: int) -> None:
+        name = CONTROLLERS[stance - 1]
+        if not self.supported(stance):
+            raise self.fault(f"{name}: its support endpoints are not all on the floor")
+        tol = self.cfg.stabilizer_tolerance
+        controller = _stabilizer(self, stance, tol)
+        # An endpoint outside the stance's support set is being unloaded by this very
+        # controller: its arm holds it in the base frame and it slides with the base.
+        free = {s: self.to_base(p) for s, p in self.down.items() if s not in SUPPORT_OF[stance]}
+        for _ in range(self.cfg.max_iterations):
+            out = controller.step(self)
+            if controller.predicate.converged:
+                break
+            dy, dalpha = out.delta_tau
+            scale = max(abs(dy) / self.cfg.max_base_step, abs(dalpha) / self.cfg.max_turn_step, 1.0)
+            self.pose = self.moved(-dy / scale, -dalpha / scale)
+            for side, held in free.items():
+                self.down[side] = self.to_start(held)
+            self.slide_into_reach()
+        else:
+            raise self.fault(
+                f"{name} did not converge in {self.cfg.max_iterations} iterations "
+                f"(|COM - ZMP| = {self.com_error(stance):.4f} m)"
+            )
+        if self.margin() < 0.0:
+            raise self.fault(f"{name}: the COM left the support polygon (a fall)")
+        self.stance = stance
+        self.motions.clear()
+
+    def move(self, motions: tuple[int, ...]) -> None:
+        forward = self.cfg.wheel_step * ((FORWARD in motions) - (REVERSE in motions))
+        turn = self.cfg.turn_step * ((COUNTERCLOCKWISE in motions) - (CLOCKWISE in motions))
+        limit = self.cfg.allowable_distance
+        for _ in range(self.cfg.max_iterations):
+            new = self.moved(forward, turn)
+            if self.com_error(self.stance, new) > limit or not self.reach_ok(new):
+                break
+            if self.margin(new) < self.cfg.minimum_margin:
+                break
+            self.pose = new
+        else:
+            names = "+".join(CONTROLLERS[m - 1] for m in motions)
+            raise self.fault(f"{names} never reached its stopping condition")
+        self.motions = set(motions)
+
+    def raise_endpoint(self, side: int) -> None:
+        name = CONTROLLERS[(RAISE_LEFT if side == LEFT else RAISE_RIGHT) - 1]
+        if side not in self.down:
+            raise self.fault(f"{name}: the endpoint is already raised")
+        self._check_remaining_support(side, name)
+        _drive_to(self, f"{name}.height", np.array([0.0]), np.array([self.cfg.raised_height]))
+        del self.down[side]
+        self.placed[side] = False
+
+    def _check_remaining_support(self, side: int, name: str) -> None:
+        remaining = tuple(s for s in (LEFT, RIGHT) if s != side)
+        margin = stability_margin(self.geo.com, self.contacts_base(remaining))
+        if margin < 0.0:
+            raise self.fault(
+                f"{name}: the remaining support does not contain the COM "
+                f"(margin {margin * 100:.1f} cm): lifting the endpoint would make the robot fall"
+            )
+
+    def place_endpoint(self, side: int) -> None:
+        name = CONTROLLERS[(PLACE_LEFT if side == LEFT else PLACE_RIGHT) - 1]
+        start = self.geo.nominal_endpoint(side)
+        if side in self.down:  # reposition: lift it off the floor first
+            self._check_remaining_support(side, name)
+            start = self.to_base(self.down.pop(side))
+        others = [self.geo.wheel(LEFT), self.geo.wheel(RIGHT)]
+        forward = (len(others) + 1) * self.geo.com_forward - sum(p[1] for p in others)
+        target = np.array([side * self.geo.shoulder_offset, forward])
+        shoulder = self.geo.shoulder(side)
+        offset = target - shoulder
+        dist = float(np.linalg.norm(offset))
+        if dist > self.geo.reach_max:
+            target = shoulder + offset * (self.geo.reach_max / dist)
+        final = _drive_to(self, f"{name}.position", start, target)
+        self.down[side] = self.to_start(final)
+        self.placed[side] = True
+
+    # --- result ----------------------------------------------------------------------------
+    def configuration(self) -> Configuration:
+        def rel(side: int) -> Point | None:
+            if side not in self.down:
+                return None
+            b = self.to_base(self.down[side])
+            return (float(b[0]), float(b[1]))
+
+        return Configuration(
+            rel(LEFT),
+            rel(RIGHT),
+            self.stance,
+            frozenset(self.motions),
+            (self.placed[LEFT], self.placed[RIGHT]),
+        ).snapped()
+
+
+def _zmp_sensitivity(ep: _Episode, stance: int) -> np.ndarray:
+    z = ep.zmp_base(stance)
+    rho = math.hypot(z[0], z[1])
+    alpha = math.atan2(z[1], z[0])
+    return np.array([[0.0, -rho * math.sin(alpha)], [1.0, rho * math.cos(alpha)]])
+
+
+STABILIZER_RESOURCE = ControlResource("base", ("y_z", "alpha"))
+"""tau = [y_z alpha] of Sec. III-B."""
+
+
+def _stabilizer(ep: _Episode, stance: int, tolerance: float) -> Controller:
+    com = SensorResource("com", 2, lambda e: e.geo.com, {"base": lambda e: np.zeros((2, 2))})
+    zmp = SensorResource(
+        f"zmp_{CONTROLLERS[stance - 1].removeprefix('stabilize_')}",
+        2,
+        lambda e: e.zmp_base(stance),
+        {"base": lambda e: _zmp_sensitivity(e, stance)},
+    )
+    predicate = ConvergencePredicate(phi_tolerance=tolerance**2, rate_tolerance=0.0)
+    return Controller(
+        CONTROLLERS[stance - 1],
+        QuadraticPotential(),
+        com,
+        STABILIZER_RESOURCE,
+        zmp,
+        gain=ep.cfg.stabilizer_gain,
+        predicate=predicate,
+    )
+
+
+def _drive_to(ep: _Episode, name: str, start: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """Run a quadratic-potential controller on an endpoint coordinate until it converges."""
+    n = start.shape[0]
+    resource = ControlResource(name, tuple(f"{name}[{i}]" for i in range(n)))
+    sensor = SensorResource(name, n, lambda x: x, {name: lambda x: np.eye(n)})
+    controller = Controller(
+        name,
+        QuadraticPotential(),
+        sensor,
+        resource,
+        target,
+        gain=1.0,
+        predicate=ConvergencePredicate(phi_tolerance=1e-12, rate_tolerance=0.0),
+    )
+    x = start.astype(float)
+    for _ in range(ep.cfg.max_iterations):
+        out = controller.step(x)
+        if controller.predicate.converged:
+            return x
+        x = x + out.delta_tau
+    raise ep.fault(f"{name} did not converge")
+
+
+@dataclass
+class QuasiStaticPlant:
+    """The knuckle-walking plant of Fig. 4; implements :class:`dexmo.knuckle.plant.Plant`."""
+
+    params: UBotParameters = DEFAULT_PARAMETERS
+    config: QuasiStaticConfig = field(default_factory=QuasiStaticConfig)
+
+    def __post_init__(self) -> None:
+        self.geometry = StanceGeometry.from_parameters(self.params)
+        self._cache: dict[tuple[Configuration, Action], tuple[Configuration, np.ndarray]] = {}
+        self._world = np.zeros(3)
+        self._configuration = self._initial_configuration()
+
+    def _initial_configuration(self) -> Configuration:
+        geo = self.geometry
+        left, right = geo.nominal_endpoint(LEFT), geo.nominal_endpoint(RIGHT)
+        raw = Configuration((left[0], left[1]), (right[0], right[1]), QUADRUPED)
+        ep = _Episode(self, raw)
+        ep.stabilize(QUADRUPED)
+        return ep.configuration()
+
+    @property
+    def pose(self) -> tuple[float, float, float]:
+        return (float(self._world[0]), float(self._world[1]), float(self._world[2]))
+
+    @property
+    def configuration(self) -> Configuration:
+        return self._configuration
+
+    def reset(self) -> State:
+        self._world = np.zeros(3)
+        self._configuration = self._initial_configuration()
+        return self.state
+
+    @property
+    def state(self) -> State:
+        return self.bits(self._configuration)
+
+    def bits(self, config: Configuration) -> State:
+        """Read every controller's predicate on a configuration (Sec. IV-B state)."""
+        ep = _Episode(self, config)
+        bits = [0] * N_CONTROLLERS
+        stance = config.stance
+        if stance in STABILITY and ep.supported(stance):
+            within = ep.com_error(stance) <= self.config.allowable_distance + SNAP * 10
+            bits[stance - 1] = int(within)
+        for m in config.motions:
+            bits[m - 1] = 1
+        for side, raise_id, place_id in (
+            (LEFT, RAISE_LEFT, PLACE_LEFT),
+            (RIGHT, RAISE_RIGHT, PLACE_RIGHT),
+        ):
+            down = config.endpoint(side) is not None
+            bits[raise_id - 1] = int(not down)
+            bits[place_id - 1] = int(down and config.placed[0 if side == LEFT else 1])
+        return tuple(bits)
+
+    def transition(self, config: Configuration, action: Action) -> tuple[Configuration, np.ndarray]:
+        """Pure function: next configuration and base displacement ``(x, y, heading)`` in the
+        start-of-action frame. Memoised."""
+        key = (config, action)
+        hit = self._cache.get(key)
+        if hit is not None:
+            return hit
+        ep = _Episode(self, config)
+        ids = action.controllers
+        for c in ids:
+            if c in STABILITY:
+                ep.stabilize(c)
+        for c in ids:
+            if c in (RAISE_LEFT, RAISE_RIGHT):
+                ep.raise_endpoint(SIDE_OF[c])
+        motions = tuple(c for c in ids if c in MOTION)
+        if motions:
+            ep.move(motions)
+        for c in ids:
+            if c in (PLACE_LEFT, PLACE_RIGHT):
+                ep.place_endpoint(SIDE_OF[c])
+        result = (ep.configuration(), np.round(ep.pose / SNAP) * SNAP)
+        self._cache[key] = result
+        return result
+
+    def execute(self, action: Action) -> StepResult:
+        config, delta = self.transition(self._configuration, action)
+        heading = self._world[2]
+        right = np.array([math.sin(heading), -math.cos(heading)])
+        forward = np.array([math.cos(heading), math.sin(heading)])
+        self._world[:2] += delta[0] * right + delta[1] * forward
+        self._world[2] += delta[2]
+        self._configuration = config
+        state = self.bits(config)
+        if not any(state[k - 1] for k in STABILITY):
+            raise PlantFault(
+                f"action {action.label} left no stability controller converged (state {state})"
+            )
+        return StepResult(
+            state=state,
+            forward=float(delta[1]),
+            translation=float(math.hypot(delta[0], delta[1])),
+            rotation_cw=float(-delta[2]),
+        )

@@ -1,0 +1,79 @@
+r"""Which actions may run from which state (Table III and the stability rule, Sec. IV-B).
+
+:math:`\mathrm{Valid}(s, a) \Leftrightarrow \forall i, j: s[i] \wedge a[j] \Rightarrow C(i, j)`, and
+at least one stability controller (1-3) must be converged in the state the action starts from
+(every action runs subject to a stability controller).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from dexmo.knuckle.actions import Action, State
+from dexmo.knuckle.exceptions import InvalidActionError
+from dexmo.knuckle.tables import CONTROLLERS, N_CONTROLLERS, STABILITY, KnuckleTables
+
+
+def check_state(state: State) -> State:
+    """Validate an 11-bit state tuple."""
+    if len(state) != N_CONTROLLERS or any(b not in (0, 1) for b in state):
+        raise InvalidActionError(f"a state is 11 bits of 0/1, got {state!r}")
+    return tuple(int(b) for b in state)
+
+
+def is_stable(state: State) -> bool:
+    """At least one of controllers 1-3 converged."""
+    return any(state[i - 1] for i in STABILITY)
+
+
+@dataclass(frozen=True)
+class Violation:
+    """Why an action is not executable: state bit ``bit`` forbids controller ``controller``."""
+
+    bit: int
+    controller: int
+
+    def __str__(self) -> str:
+        return (
+            f"C({self.bit}, {self.controller}) = F: controller {self.controller} "
+            f"({CONTROLLERS[self.controller - 1]}) may not run while controller {self.bit} "
+            f"({CONTROLLERS[self.bit - 1]}) is converged"
+        )
+
+
+def violations(state: State, action: Action, tables: KnuckleTables) -> list[Violation]:
+    """Every Table III entry that forbids ``action`` in ``state``."""
+    return [
+        Violation(i + 1, j)
+        for i in range(N_CONTROLLERS)
+        if state[i]
+        for j in action.controllers
+        if not tables.executability[i, j - 1]
+    ]
+
+
+def why_invalid(state: State, action: Action, tables: KnuckleTables | None = None) -> str | None:
+    """A sentence explaining why ``action`` is invalid in ``state``, or ``None`` if it is valid."""
+    tables = tables or KnuckleTables.paper()
+    state = check_state(state)
+    if not is_stable(state):
+        return "no stability controller (1-3) is converged in this state"
+    found = violations(state, action, tables)
+    if found:
+        return "; ".join(str(v) for v in found)
+    return None
+
+
+def is_valid(state: State, action: Action, tables: KnuckleTables) -> bool:
+    """``Valid(s, a)`` of Sec. IV-B together with the stability rule."""
+    if not is_stable(state):
+        return False
+    rows = [i for i in range(N_CONTROLLERS) if state[i]]
+    return all(tables.executability[i, j - 1] for i in rows for j in action.controllers)
+
+
+def require_valid(state: State, action: Action, tables: KnuckleTables) -> None:
+    """Raise :class:`InvalidActionError` naming the forbidding table entries."""
+    reason = why_invalid(state, action, tables)
+    if reason is not None:
+        raise InvalidActionError(f"action {action.label} is invalid in state {state}: {reason}")

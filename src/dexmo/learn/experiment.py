@@ -1,0 +1,138 @@
+"""One on-line learning trial (Sec. IV-C) and its evaluation.
+
+The robot starts in the stable quadruped state and learns in one continuing trial. Convergence
+is the paper's: the greedy policy unchanged for :data:`STABLE_STEPS` consecutive steps. The
+converged greedy policy is then executed (without exploration) for :data:`EVALUATION_ACTIONS`
+actions from the quadruped to measure what it achieves.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from dexmo.knuckle.actions import Action, State
+from dexmo.knuckle.plant import Plant
+from dexmo.knuckle.reachability import KnuckleMDP
+from dexmo.knuckle.validity import require_valid
+from dexmo.learn.qlearning import ALPHA, EPSILON, GAMMA, QLearner
+from dexmo.learn.tasks import get_task
+
+STABLE_STEPS = 50
+"""Sec. IV-C: a policy is fixed if it remains unchanged for 50 time steps while learning."""
+
+MAX_STEPS = 20_000
+"""Give up (and report no convergence) after this many learning steps."""
+
+EVALUATION_ACTIONS = 50
+"""Actions of the converged greedy policy executed to measure translation and rotation."""
+
+
+@dataclass(frozen=True)
+class Trace:
+    """Cumulative body-frame forward translation (m) and clockwise rotation (rad) after each
+    action, with the states visited and the actions taken."""
+
+    forward: list[float]
+    rotation: list[float]
+    states: list[State]
+    actions: list[str]
+
+
+@dataclass
+class ExperimentResult:
+    task: str
+    seed: int
+    concurrency: bool
+    converged: bool
+    convergence_steps: int
+    policy: dict[State, int]
+    actions: tuple[Action, ...]
+    q: dict[State, np.ndarray] = field(repr=False)
+    greedy_trace: Trace | None = None
+
+    @property
+    def greedy_translation_m(self) -> float:
+        return self.greedy_trace.forward[-1] if self.greedy_trace else 0.0
+
+    @property
+    def greedy_rotation_rad(self) -> float:
+        return self.greedy_trace.rotation[-1] if self.greedy_trace else 0.0
+
+
+def run_policy(
+    plant: Plant, mdp: KnuckleMDP, choose: Callable[[State, tuple[int, ...]], int], n: int
+) -> Trace:
+    """Execute ``n`` actions chosen by ``choose(state, valid)`` from the stable quadruped."""
+    state = plant.reset()
+    forward, rotation, states, labels = [], [], [state], []
+    total_f = total_r = 0.0
+    for _ in range(n):
+        valid = mdp.valid_action_indices(state)
+        k = choose(state, valid)
+        action = mdp.actions[k]
+        require_valid(state, action, mdp.tables)
+        result = plant.execute(action)
+        # net forward translation in the body frame (what the forward reward pays for) and net
+        # clockwise rotation; the world pose is kept in plant.pose
+        total_f += result.forward
+        total_r += result.rotation_cw
+        forward.append(total_f)
+        rotation.append(total_r)
+        state = result.state
+        states.append(state)
+        labels.append(action.label)
+    return Trace(forward, rotation, states, labels)
+
+
+def learn(
+    plant: Plant,
+    task: str = "forward",
+    *,
+    seed: int = 0,
+    concurrency: bool = True,
+    alpha: float = ALPHA,
+    gamma: float = GAMMA,
+    epsilon: float = EPSILON,
+    mdp: KnuckleMDP | None = None,
+    max_steps: int = MAX_STEPS,
+    on_step: Callable[[int], None] | None = None,
+) -> ExperimentResult:
+    """Learn on-line in one continuing trial until the greedy policy is fixed."""
+    reward_of = get_task(task).reward
+    mdp = mdp or KnuckleMDP(concurrency=concurrency)
+    learner = QLearner(len(mdp.actions), alpha, gamma, epsilon, seed=seed)
+    state = plant.reset()
+    unchanged = 0
+    step = 0
+    converged = False
+    while step < max_steps:
+        valid = mdp.valid_action_indices(state)
+        k = learner.select(state, valid)
+        action = mdp.actions[k]
+        require_valid(state, action, mdp.tables)  # the learner never executes an invalid action
+        result = plant.execute(action)
+        nxt = result.state
+        next_valid = mdp.valid_action_indices(nxt)
+        learner.update(state, k, reward_of(result), nxt, next_valid)
+        changed = learner.refresh_greedy(state, valid)
+        step += 1
+        unchanged = 0 if changed else unchanged + 1
+        if on_step is not None:
+            on_step(step)
+        if unchanged >= STABLE_STEPS:
+            converged = True
+            break
+        state = nxt
+    policy = learner.policy()
+    result_ = ExperimentResult(
+        task, seed, concurrency, converged, step, policy, mdp.actions, learner.q
+    )
+
+    def greedy(s: State, valid: tuple[int, ...]) -> int:
+        return learner.best(s, valid)
+
+    result_.greedy_trace = run_policy(plant, mdp, greedy, EVALUATION_ACTIONS)
+    return result_

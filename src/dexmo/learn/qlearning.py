@@ -1,0 +1,86 @@
+r"""Single-step tabular Q-learning over valid actions (Sec. IV-A).
+
+.. math:: Q(s_t, a_t) \leftarrow (1-\alpha)Q(s_t, a_t)
+          + \alpha\,[r_{t+1} + \gamma \max_a Q(s_{t+1}, a)]
+
+with :math:`\varepsilon`-greedy selection. The max and the greedy choice range over the actions
+valid in the state (Table III), so no invalid action is ever chosen; ties go to the lowest action
+index, which makes the greedy policy a deterministic function of Q.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from dexmo.knuckle.actions import State
+
+ALPHA = 0.1
+GAMMA = 0.9
+EPSILON = 0.1
+"""The paper's learning rate, discount and exploration rate (Sec. IV-C)."""
+
+
+@dataclass
+class QLearner:
+    """Tabular Q over states discovered on-line; actions are indices into a fixed action list."""
+
+    n_actions: int
+    alpha: float = ALPHA
+    gamma: float = GAMMA
+    epsilon: float = EPSILON
+    seed: int = 0
+    q: dict[State, np.ndarray] = field(default_factory=dict)
+    greedy: dict[State, int] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        for name, value in (
+            ("alpha", self.alpha),
+            ("gamma", self.gamma),
+            ("epsilon", self.epsilon),
+        ):
+            if not 0.0 <= value <= 1.0:
+                raise ValueError(f"QLearner: {name} must be in [0, 1], got {value}")
+        self.rng = np.random.default_rng(self.seed)
+
+    def values(self, state: State) -> np.ndarray:
+        row = self.q.get(state)
+        if row is None:
+            row = self.q[state] = np.zeros(self.n_actions)
+        return row
+
+    def best(self, state: State, valid: Sequence[int]) -> int:
+        row = self.values(state)
+        return max(valid, key=lambda k: (row[k], -k))
+
+    def select(self, state: State, valid: Sequence[int]) -> int:
+        """epsilon-greedy over ``valid``."""
+        if not valid:
+            raise ValueError(f"QLearner: no valid action in state {state}")
+        if self.rng.random() < self.epsilon:
+            return int(valid[int(self.rng.integers(len(valid)))])
+        return self.best(state, valid)
+
+    def update(
+        self, state: State, action: int, reward: float, next_state: State, next_valid: Sequence[int]
+    ) -> None:
+        """Apply the Q-learning update; the max runs over ``next_valid`` only."""
+        row = self.values(state)
+        nxt = self.values(next_state)
+        target = reward + self.gamma * (max(nxt[k] for k in next_valid) if next_valid else 0.0)
+        row[action] = (1.0 - self.alpha) * row[action] + self.alpha * target
+
+    def refresh_greedy(self, state: State, valid: Sequence[int]) -> bool:
+        """Recompute the greedy action of ``state``; return whether the greedy policy changed.
+
+        Before its first update a state's greedy action is the one an all-zero Q row gives (the
+        lowest valid index), so a first visit alone is no change."""
+        new = self.best(state, valid)
+        old = self.greedy.get(state, min(valid))
+        self.greedy[state] = new
+        return old != new
+
+    def policy(self) -> dict[State, int]:
+        return dict(self.greedy)

@@ -1,0 +1,66 @@
+"""Repeated experiments (Sec. IV-C: 10 per task) and their summary."""
+
+from __future__ import annotations
+
+import statistics
+from dataclasses import dataclass
+from typing import Any
+
+from dexmo.knuckle.quasistatic import QuasiStaticPlant
+from dexmo.knuckle.reachability import KnuckleMDP
+from dexmo.learn.experiment import EVALUATION_ACTIONS, ExperimentResult, Trace, learn, run_policy
+
+PAPER_CONVERGENCE_STEPS = {"forward": 282.1, "rotate": 292.2}
+"""Sec. IV-C: mean steps to a fixed greedy policy over 10 experiments."""
+
+
+@dataclass
+class Summary:
+    task: str
+    concurrency: bool
+    results: list[ExperimentResult]
+
+    def to_dict(self) -> dict[str, Any]:
+        steps = [r.convergence_steps for r in self.results]
+        return {
+            "task": self.task,
+            "concurrency": self.concurrency,
+            "seeds": [r.seed for r in self.results],
+            "converged": [r.converged for r in self.results],
+            "convergence_steps": steps,
+            "mean": statistics.fmean(steps),
+            "std": statistics.pstdev(steps),
+            "paper_mean": PAPER_CONVERGENCE_STEPS.get(self.task),
+            "greedy_translation_m": [r.greedy_translation_m for r in self.results],
+            "greedy_rotation_rad": [r.greedy_rotation_rad for r in self.results],
+        }
+
+
+def run_experiments(task: str, runs: int, seed: int = 0, *, concurrency: bool = True) -> Summary:
+    """``runs`` independent trials with seeds ``seed, seed + 1, ...`` on one quasi-static plant
+    (its transition memo is shared; results do not depend on it)."""
+    plant = QuasiStaticPlant()
+    mdp = KnuckleMDP(concurrency=concurrency)
+    results = [
+        learn(plant, task, seed=seed + k, concurrency=concurrency, mdp=mdp) for k in range(runs)
+    ]
+    return Summary(task, concurrency, results)
+
+
+def random_policy_traces(
+    n_trials: int = 10, seed: int = 0, n_actions: int = EVALUATION_ACTIONS
+) -> list[Trace]:
+    """Fig. 8's random policy (concurrent actions allowed), one trace per trial."""
+    import numpy as np
+
+    plant = QuasiStaticPlant()
+    mdp = KnuckleMDP(concurrency=True)
+    traces = []
+    for k in range(n_trials):
+        rng = np.random.default_rng(seed + k)
+
+        def choose(_s: object, valid: tuple[int, ...], rng: np.random.Generator = rng) -> int:
+            return int(valid[int(rng.integers(len(valid)))])
+
+        traces.append(run_policy(plant, mdp, choose, n_actions))
+    return traces

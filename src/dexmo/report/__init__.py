@@ -1,0 +1,1 @@
+"""Figures of the reproduction: policy graphs (Fig. 6, 7) and gait comparison (Fig. 8)."""

@@ -1,0 +1,42 @@
+"""Fig. 8: cumulative translation (a) and rotation (b) against number of actions for the learned
+concurrent policy, the learned single-controller policy and a random policy (mean of 10)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from dexmo.learn.experiment import Trace  # noqa: E402
+
+
+def mean_curve(traces: list[Trace], which: str) -> np.ndarray:
+    curve: np.ndarray = np.mean([getattr(t, which) for t in traces], axis=0)
+    return curve
+
+
+def draw_gait_comparison(
+    forward: dict[str, np.ndarray], rotation: dict[str, np.ndarray], path: Path
+) -> Path:
+    """``forward``/``rotation`` map a curve name to its cumulative values per action."""
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for ax, curves, ylabel, title in (
+        (axes[0], forward, "cumulative forward translation [m]", "(a) forward task"),
+        (axes[1], rotation, "cumulative clockwise rotation [rad]", "(b) rotate task"),
+    ):
+        for name, values in curves.items():
+            ax.plot(np.arange(1, len(values) + 1), values, label=name)
+        ax.set_xlabel("number of actions")
+        ax.set_ylabel(ylabel)
+        ax.set_title(title)
+        ax.grid(alpha=0.3)
+        ax.legend()
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path)
+    plt.close(fig)
+    return path

@@ -1,0 +1,58 @@
+import pytest
+
+from dexmo.knuckle.actions import Action, allowable_actions
+from dexmo.knuckle.exceptions import InvalidActionError
+from dexmo.knuckle.reachability import KnuckleMDP
+from dexmo.knuckle.transitions import STABLE_QUADRUPED, TransitionRules
+from dexmo.knuckle.validity import why_invalid
+
+
+def test_exactly_25_allowable_actions_out_of_231():
+    actions = allowable_actions()
+    assert len(actions) == 25
+    assert sum(1 for a in actions if len(a.controllers) == 3) == 4
+    assert Action((4, 6, 9)) in actions
+    assert Action((4, 5)) not in actions
+    assert Action((9, 6, 4)).bits == (0, 0, 0, 1, 0, 1, 0, 0, 1, 0, 0)  # the paper's example
+
+
+def test_validity_from_table_three_and_the_reason():
+    left_tripod = (0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0)  # the paper's example state
+    assert why_invalid(left_tripod, Action((9,))) is None
+    reason = why_invalid(left_tripod, Action((8,)))
+    assert reason is not None and "C(2, 8) = F" in reason
+    right_tripod = (0, 0, 1) + (0,) * 8
+    assert "C(3, 9) = F" in why_invalid(right_tripod, Action((9,)))
+    assert "no stability controller" in why_invalid((0,) * 11, Action((1,)))
+    with pytest.raises(InvalidActionError, match="11 bits"):
+        why_invalid((1, 0), Action((1,)))
+
+
+def test_reachable_states_with_the_documented_rules():
+    mdp = KnuckleMDP()
+    assert mdp.summary() == {"allowable_actions": 25, "reachable_states": 84, "transitions": 408}
+    assert all(any(s[:3]) for s in mdp.states)  # a stability controller is always converged
+
+
+def test_the_rules_without_motion_reset_give_the_papers_144_but_no_gait():
+    mdp = KnuckleMDP(rules=TransitionRules(stabilizers_reset_motion=False))
+    assert len(mdp.states) == 144
+    assert not mdp.has_cycle_with(4)
+
+
+@pytest.mark.parametrize("concurrency", [True, False])
+def test_walking_and_turning_cycles_are_reachable(concurrency):
+    mdp = KnuckleMDP(concurrency=concurrency)
+    assert mdp.has_cycle_with(4)
+    assert mdp.has_cycle_with(6)
+
+
+def test_transition_model_examples():
+    rules = TransitionRules()
+    s = rules.next_state(STABLE_QUADRUPED, Action((2,)))
+    assert s == (0, 1, 0) + (0,) * 8
+    s = rules.next_state(s, Action((4, 9)))
+    assert s == (0, 1, 0, 1, 0, 0, 0, 0, 1, 0, 0)
+    s = rules.next_state(s, Action((11,)))
+    assert s == (0, 1, 0, 1, 0, 0, 0, 0, 0, 0, 1)
+    assert rules.next_state(s, Action((3,))) == (0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 1)

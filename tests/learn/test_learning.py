@@ -1,0 +1,47 @@
+import numpy as np
+import pytest
+
+from dexmo.knuckle.quasistatic import QuasiStaticPlant
+from dexmo.knuckle.reachability import KnuckleMDP
+from dexmo.knuckle.validity import is_valid
+from dexmo.learn.experiment import learn
+from dexmo.learn.qlearning import QLearner
+from dexmo.learn.tasks import get_task
+
+
+def test_q_update_is_the_papers():
+    q = QLearner(3, alpha=0.1, gamma=0.9, seed=0)
+    s, t = (1,) + (0,) * 10, (0, 1) + (0,) * 9
+    q.values(t)[:] = [1.0, 2.0, 5.0]
+    q.update(s, 1, reward=0.5, next_state=t, next_valid=(0, 1))  # max over valid only: 2.0
+    assert q.values(s)[1] == pytest.approx(0.1 * (0.5 + 0.9 * 2.0))
+
+
+def test_same_seed_same_q_table():
+    a = learn(QuasiStaticPlant(), "forward", seed=3)
+    b = learn(QuasiStaticPlant(), "forward", seed=3)
+    assert a.convergence_steps == b.convergence_steps
+    assert a.q.keys() == b.q.keys()
+    for s in a.q:
+        np.testing.assert_array_equal(a.q[s], b.q[s])
+
+
+def test_no_invalid_action_is_ever_executed():
+    plant = QuasiStaticPlant()
+    mdp = KnuckleMDP()
+    executed = []
+    original = plant.execute
+
+    def spy(action):
+        executed.append((plant.state, action))
+        return original(action)
+
+    plant.execute = spy
+    learn(plant, "rotate", seed=1, mdp=mdp, max_steps=400)
+    assert executed
+    assert all(is_valid(s, a, mdp.tables) for s, a in executed)
+
+
+def test_unknown_task():
+    with pytest.raises(ValueError, match="unknown task 'fly'"):
+        get_task("fly")
