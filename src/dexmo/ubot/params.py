@@ -1,10 +1,10 @@
 """The one parameter set of the simulated uBot-5.
 
 Every physical number of the robot lives here, with its source or the reason for the estimate
-(also tabulated in ``src/dexmo/ubot/README.md``). The MuJoCo model (``assets/ubot5.xml``, written
-from these values by :mod:`dexmo.ubot.mjcf`) and the quasi-static knuckle-walking plant both read
-this set, so changing a value here changes both. Lengths in metres, masses in kilograms, torques in
-newton-metres, angles in radians.
+(also tabulated in ``src/dexmo/ubot/README.md``). The sagittal kinematics and the quasi-static
+knuckle-walking plant read this set (and the MuJoCo model will), so changing a value here changes
+every consumer. Lengths in metres, masses in kilograms, torques in newton-metres, angles in
+radians.
 
 Published facts used: uBot-5 is an 11-DOF, two-wheeled, dynamically balancing mobile manipulator
 with a rotating trunk and two 4-DOF arms (Sec. I); its body is much heavier than its arms
