@@ -42,7 +42,7 @@ def reference_update(jacobians: list[np.ndarray], phis: list[float]) -> np.ndarr
 
 def core_update(jacobians: list[np.ndarray], phis: list[float]) -> np.ndarray:
     deltas = [-phi * pseudoinverse(j)[:, 0] for j, phi in zip(jacobians, phis, strict=True)]
-    return prioritized_update(deltas, jacobians)[0]
+    return prioritized_update(deltas, jacobians, remaining_nullspace=False)[0]
 
 
 def make_stack(depth: int, n: int, rng: np.random.Generator) -> PriorityStack:

@@ -84,11 +84,13 @@ def prioritized_update(
     task_jacobians: Sequence[FloatArray],
     *,
     atol: float = DEFAULT_ATOL,
+    remaining_nullspace: bool = True,
 ) -> tuple[FloatArray, list[FloatArray]]:
     r"""The numeric core of Eq. (2) cascaded: :math:`\sum_k N_{k-1}\Delta\tau_k`.
 
     ``deltas[k]`` and ``task_jacobians[k]`` belong to level *k*, highest priority first, all in
-    the same dofs. Returns the total update and the projectors :math:`N_0, \dots, N_n`.
+    the same dofs. Returns the total update and the projectors :math:`N_0, \dots, N_n`; the
+    last, :math:`N_n` (what every level leaves free), only with ``remaining_nullspace``.
     """
     n = deltas[0].shape[0]
     projector = np.eye(n)
@@ -98,7 +100,8 @@ def prioritized_update(
         projector = project_out(projector, task_jacobians[k - 1], atol=atol)
         projectors.append(projector)
         total += projector @ deltas[k]
-    projectors.append(project_out(projector, task_jacobians[-1], atol=atol))
+    if remaining_nullspace:
+        projectors.append(project_out(projector, task_jacobians[-1], atol=atol))
     return total, projectors
 
 
