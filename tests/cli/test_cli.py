@@ -30,3 +30,19 @@ def test_reproduce_refuses_an_unwritable_directory(tmp_path):
     result = runner.invoke(app, ["reproduce", "--out", str(blocker / "sub")])
     assert result.exit_code != 0
     assert "not writable" in result.output
+
+
+def test_model_json_contract():
+    result = runner.invoke(app, ["model", "--json"])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert data["actuated_dof"] == 11
+    assert data["total_mass_kg"] == 19.0
+    assert 0.6 <= data["upright_height_m"] <= 0.75
+    assert data["warnings"] == 0
+
+
+def test_render_unknown_posture():
+    result = runner.invoke(app, ["render", "--posture", "sitting"])
+    assert result.exit_code == 2
+    assert "unknown posture" in result.output

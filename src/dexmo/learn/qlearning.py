@@ -25,13 +25,17 @@ EPSILON = 0.1
 
 @dataclass
 class QLearner:
-    """Tabular Q over states discovered on-line; actions are indices into a fixed action list."""
+    """Tabular Q over states discovered on-line; actions are indices into a fixed action list.
+
+    ``initial_value`` is the Q of an unvisited pair. The paper does not give it; 0 (the usual
+    choice) is the default, and larger values explore more before the policy settles."""
 
     n_actions: int
     alpha: float = ALPHA
     gamma: float = GAMMA
     epsilon: float = EPSILON
     seed: int = 0
+    initial_value: float = 0.0
     q: dict[State, np.ndarray] = field(default_factory=dict)
     greedy: dict[State, int] = field(default_factory=dict)
 
@@ -48,7 +52,7 @@ class QLearner:
     def values(self, state: State) -> np.ndarray:
         row = self.q.get(state)
         if row is None:
-            row = self.q[state] = np.zeros(self.n_actions)
+            row = self.q[state] = np.full(self.n_actions, self.initial_value)
         return row
 
     def best(self, state: State, valid: Sequence[int]) -> int:

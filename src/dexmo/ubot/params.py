@@ -80,6 +80,11 @@ class UBotParameters:
     """Batteries, computer and drive electronics sit in the trunk: body >> arms (Sec. III-B)."""
     trunk_com_height: float = 0.20
     """Trunk COM along the body axis above the axle. Low, battery-heavy base. Estimate."""
+    trunk_rotation_height: float = 0.30
+    """Height of the trunk-rotation joint above the axle: the upper trunk (shoulders, head)
+    turns about the body axis above it."""
+    upper_trunk_mass: float = 3.4
+    """Part of ``trunk_mass`` that turns with the trunk-rotation joint."""
     head_mass: float = 1.0
     wheel_mass: float = 1.0
     shoulder_mass: float = 0.4
