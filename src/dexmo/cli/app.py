@@ -31,12 +31,13 @@ def root(
 
 
 def _register() -> None:
-    from dexmo.cli import demo_cmd, knuckle_cmd, model_cmd, reproduce_cmd
+    from dexmo.cli import demo_cmd, knuckle_cmd, model_cmd, reproduce_cmd, sweep_cmd
 
     demo_cmd.register(app)
     knuckle_cmd.register(app)
     model_cmd.register(app)
     reproduce_cmd.register(app)
+    sweep_cmd.register(app)
 
 
 _register()

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 
@@ -87,6 +88,62 @@ def run_policy(
     return Trace(forward, rotation, states, labels)
 
 
+class Session(Protocol):
+    """Where a learner acts: a plant driven directly, or a Gymnasium environment."""
+
+    def reset(self) -> tuple[State, tuple[int, ...]]:
+        """Start the trial; return the state and the indices of its valid actions."""
+
+    def step(self, k: int) -> tuple[float, State, tuple[int, ...]]:
+        """Run action ``k``; return the reward, the next state and its valid actions."""
+
+
+class PlantSession:
+    """A plant, its MDP structure and a task's reward, as a :class:`Session`."""
+
+    def __init__(self, plant: Plant, mdp: KnuckleMDP, task: str) -> None:
+        self.plant = plant
+        self.mdp = mdp
+        self.reward_of = get_task(task).reward
+        self.state: State = plant.reset()
+
+    def reset(self) -> tuple[State, tuple[int, ...]]:
+        self.state = self.plant.reset()
+        return self.state, self.mdp.valid_action_indices(self.state)
+
+    def step(self, k: int) -> tuple[float, State, tuple[int, ...]]:
+        action = self.mdp.actions[k]
+        require_valid(self.state, action, self.mdp.tables)  # never execute an invalid action
+        result = self.plant.execute(action)
+        self.state = result.state
+        return self.reward_of(result), self.state, self.mdp.valid_action_indices(self.state)
+
+
+def learning_loop(
+    session: Session,
+    learner: QLearner,
+    *,
+    max_steps: int = MAX_STEPS,
+    on_step: Callable[[int], None] | None = None,
+) -> tuple[bool, int]:
+    """On-line Q-learning in one continuing trial until the greedy policy has been unchanged for
+    :data:`STABLE_STEPS` steps. Returns (converged, steps)."""
+    state, valid = session.reset()
+    unchanged = 0
+    for step in range(1, max_steps + 1):
+        k = learner.select(state, valid)
+        reward, nxt, next_valid = session.step(k)
+        learner.update(state, k, reward, nxt, next_valid)
+        changed = learner.refresh_greedy(state, valid)
+        unchanged = 0 if changed else unchanged + 1
+        if on_step is not None:
+            on_step(step)
+        if unchanged >= STABLE_STEPS:
+            return True, step
+        state, valid = nxt, next_valid
+    return False, max_steps
+
+
 def learn(
     plant: Plant,
     task: str = "forward",
@@ -100,39 +157,18 @@ def learn(
     max_steps: int = MAX_STEPS,
     on_step: Callable[[int], None] | None = None,
 ) -> ExperimentResult:
-    """Learn on-line in one continuing trial until the greedy policy is fixed."""
-    reward_of = get_task(task).reward
+    """Learn on-line on ``plant`` until the greedy policy is fixed, then evaluate it."""
     mdp = mdp or KnuckleMDP(concurrency=concurrency)
     learner = QLearner(len(mdp.actions), alpha, gamma, epsilon, seed=seed)
-    state = plant.reset()
-    unchanged = 0
-    step = 0
-    converged = False
-    while step < max_steps:
-        valid = mdp.valid_action_indices(state)
-        k = learner.select(state, valid)
-        action = mdp.actions[k]
-        require_valid(state, action, mdp.tables)  # the learner never executes an invalid action
-        result = plant.execute(action)
-        nxt = result.state
-        next_valid = mdp.valid_action_indices(nxt)
-        learner.update(state, k, reward_of(result), nxt, next_valid)
-        changed = learner.refresh_greedy(state, valid)
-        step += 1
-        unchanged = 0 if changed else unchanged + 1
-        if on_step is not None:
-            on_step(step)
-        if unchanged >= STABLE_STEPS:
-            converged = True
-            break
-        state = nxt
-    policy = learner.policy()
-    result_ = ExperimentResult(
-        task, seed, concurrency, converged, step, policy, mdp.actions, learner.q
+    converged, steps = learning_loop(
+        PlantSession(plant, mdp, task), learner, max_steps=max_steps, on_step=on_step
+    )
+    result = ExperimentResult(
+        task, seed, concurrency, converged, steps, learner.policy(), mdp.actions, learner.q
     )
 
     def greedy(s: State, valid: tuple[int, ...]) -> int:
         return learner.best(s, valid)
 
-    result_.greedy_trace = run_policy(plant, mdp, greedy, EVALUATION_ACTIONS)
-    return result_
+    result.greedy_trace = run_policy(plant, mdp, greedy, EVALUATION_ACTIONS)
+    return result

@@ -1,0 +1,55 @@
+"""``dexmo sweep``: many seeds on a local process pool or on Ray."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import typer
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
+
+from dexmo.learn.sweep import SweepError, SweepInterrupted, check_inputs, sweep
+
+
+def sweep_cmd(
+    task: str = typer.Option("forward", help="forward, rotate, reverse or ccw."),
+    runs: int = typer.Option(10, help="Number of experiments."),
+    seed: int = typer.Option(0, help="Seed of the first run (then seed+1, ...)."),
+    backend: str = typer.Option("local", help="local (process pool) or ray."),
+    workers: int = typer.Option(2, min=1, help="Local processes, or CPUs of a local Ray."),
+    address: str = typer.Option("", help="Ray cluster address (host:port); empty: start Ray here."),
+    no_concurrency: bool = typer.Option(False, "--no-concurrency", help="Single controllers only."),
+    out: Path = typer.Option(Path("sweep.csv"), help="CSV of one row per run."),
+) -> None:
+    """Run independent learning experiments and write one row per run plus a summary."""
+    try:
+        check_inputs(task, backend, out)
+        with Progress(
+            "[progress.description]{task.description}",
+            BarColumn(),
+            MofNCompleteColumn(),
+            TimeElapsedColumn(),
+        ) as progress:
+            bar = progress.add_task(f"{task} on {backend}", total=runs)
+            summary = sweep(
+                task,
+                runs,
+                seed,
+                out,
+                backend=backend,
+                workers=workers,
+                address=address or None,
+                concurrency=not no_concurrency,
+                on_row=lambda _row: progress.advance(bar),
+            )
+    except SweepError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        raise typer.Exit(2) from exc
+    except SweepInterrupted as exc:
+        typer.echo(f"interrupted: {exc}", err=True)
+        raise typer.Exit(130) from exc
+    typer.echo(json.dumps(summary))
+
+
+def register(app: typer.Typer) -> None:
+    app.command("sweep")(sweep_cmd)

@@ -1,0 +1,128 @@
+"""``dexmo/KnuckleWalk-v0``: the knuckle-walking MDP of Sec. IV as a Gymnasium environment.
+
+* observation: the 11 controller-convergence bits (``MultiBinary(11)``);
+* action: an index into the 25 allowable actions (``Discrete(25)``; 11 without concurrency),
+  whose Table I labels are in ``env.action_labels``;
+* ``info["action_mask"]``: 1 for the actions valid in the current state (Table III). An invalid
+  action raises :class:`~dexmo.knuckle.exceptions.InvalidActionError` naming the table entries
+  that forbid it: it is never silently ignored;
+* reward: the task's (``forward``, ``rotate``, ``reverse``, ``ccw``; :mod:`dexmo.learn.tasks`);
+* the task is continuing (the paper learns in a single trial): ``terminated`` is always False;
+  pass ``max_episode_steps`` to ``gymnasium.make`` to truncate.
+
+The plant is a constructor option: ``plant="quasistatic"`` (default) or any zero-argument callable
+returning a :class:`~dexmo.knuckle.plant.Plant` (the physics plant slots in here).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from dexmo.knuckle.actions import State
+from dexmo.knuckle.plant import Plant
+from dexmo.knuckle.quasistatic import QuasiStaticPlant
+from dexmo.knuckle.reachability import KnuckleMDP
+from dexmo.knuckle.tables import N_CONTROLLERS
+from dexmo.knuckle.validity import require_valid
+from dexmo.learn.tasks import TASKS, get_task
+
+PLANTS: dict[str, Callable[[], Plant]] = {"quasistatic": QuasiStaticPlant}
+
+
+class ValidActionSpace(spaces.Discrete):
+    """``Discrete(n)`` whose unmasked :meth:`sample` draws among the actions valid right now, so
+    a random agent (or ``check_env``) never trips the invalid-action error; ``contains`` still
+    accepts every index, and stepping an invalid one still raises."""
+
+    def __init__(self, n: int, valid: Callable[[], np.ndarray]) -> None:
+        super().__init__(n)
+        self._valid = valid
+
+    def sample(self, mask: Any = None, probability: Any = None) -> np.int64:
+        if mask is None and probability is None:
+            mask = self._valid()
+        return super().sample(mask=mask, probability=probability)
+
+
+class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
+    metadata = {"render_modes": []}
+
+    def __init__(
+        self,
+        task: str = "forward",
+        concurrency: bool = True,
+        plant: str | Callable[[], Plant] = "quasistatic",
+    ) -> None:
+        self.task = get_task(task)
+        if isinstance(plant, str):
+            if plant not in PLANTS:
+                raise ValueError(f"unknown plant {plant!r}; choose one of {', '.join(PLANTS)}")
+            plant = PLANTS[plant]
+        self.plant = plant()
+        self.mdp = KnuckleMDP(concurrency=concurrency)
+        self.action_labels = tuple(a.label for a in self.mdp.actions)
+        self.action_space = ValidActionSpace(len(self.mdp.actions), self.action_mask)
+        self.observation_space = spaces.MultiBinary(N_CONTROLLERS)
+        self.state: State = self.plant.reset()
+
+    def action_mask(self) -> np.ndarray:
+        """1 for every action valid in the current state (Table III and the stability rule)."""
+        mask = np.zeros(len(self.mdp.actions), dtype=np.int8)
+        mask[list(self.mdp.valid_action_indices(self.state))] = 1
+        return mask
+
+    def _observe(self) -> tuple[np.ndarray, dict[str, Any]]:
+        info = {"action_mask": self.action_mask(), "state": self.state, "pose": self.plant.pose}
+        return np.asarray(self.state, dtype=np.int8), info
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        super().reset(seed=seed)
+        if options and "task" in options:
+            if options["task"] not in TASKS:
+                raise ValueError(
+                    f"unknown task {options['task']!r}; choose one of {', '.join(TASKS)}"
+                )
+            self.task = get_task(options["task"])
+        self.state = self.plant.reset()
+        return self._observe()
+
+    def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        if not self.action_space.contains(action):
+            raise ValueError(f"action {action!r} is not in {self.action_space}")
+        chosen = self.mdp.actions[int(action)]
+        require_valid(self.state, chosen, self.mdp.tables)
+        result = self.plant.execute(chosen)
+        self.state = result.state
+        obs, info = self._observe()
+        info.update(forward=result.forward, rotation_cw=result.rotation_cw, action=chosen.label)
+        return obs, self.task.reward(result), False, False, info
+
+
+class GymSession:
+    """A Gymnasium environment as a :class:`dexmo.learn.experiment.Session`."""
+
+    def __init__(self, env: gym.Env[np.ndarray, Any], seed: int | None = None) -> None:
+        self.env = env
+        self.seed = seed
+
+    @staticmethod
+    def _unpack(obs: np.ndarray, info: dict[str, Any]) -> tuple[State, tuple[int, ...]]:
+        return tuple(int(b) for b in obs), tuple(
+            int(k) for k in np.flatnonzero(info["action_mask"])
+        )
+
+    def reset(self) -> tuple[State, tuple[int, ...]]:
+        obs, info = self.env.reset(seed=self.seed)
+        return self._unpack(obs, info)
+
+    def step(self, k: int) -> tuple[float, State, tuple[int, ...]]:
+        obs, reward, _, _, info = self.env.step(k)
+        state, valid = self._unpack(obs, info)
+        return float(reward), state, valid

@@ -1,0 +1,207 @@
+"""Sweeps: many independent learning experiments on a local process pool or on Ray.
+
+Each run is :func:`dexmo.learn.experiment.learn` on a fresh quasi-static plant with its own seed,
+so a row depends only on (task, seed, concurrency): both backends give identical rows for the
+same seeds. Rows are appended to the CSV as runs finish (an interrupted sweep keeps them) and the
+file is rewritten in seed order at the end, with a ``.summary.json`` beside it.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import socket
+import statistics
+import time
+from collections.abc import Callable, Iterator
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from dexmo.learn.runner import PAPER_CONVERGENCE_STEPS
+from dexmo.learn.tasks import TASKS
+
+BACKENDS = ("local", "ray")
+ROW_FIELDS = (
+    "task",
+    "seed",
+    "concurrency",
+    "converged",
+    "convergence_steps",
+    "greedy_translation_m",
+    "greedy_rotation_rad",
+)
+RAY_CONNECT_TIMEOUT_S = 5.0
+"""How long a Ray address may take to accept a TCP connection before the sweep gives up."""
+
+
+class SweepError(RuntimeError):
+    """Bad sweep input (task, backend, output path, Ray address) or a missing backend."""
+
+
+class SweepInterrupted(RuntimeError):
+    """Ctrl-C during a sweep; the finished rows are on disk."""
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    task: str
+    seed: int
+    concurrency: bool = True
+
+
+def run_one(spec: RunSpec) -> dict[str, Any]:
+    """One experiment as a CSV row (module-level so process pools and Ray can ship it)."""
+    from dexmo.knuckle.quasistatic import QuasiStaticPlant
+    from dexmo.learn.experiment import learn
+
+    result = learn(QuasiStaticPlant(), spec.task, seed=spec.seed, concurrency=spec.concurrency)
+    return {
+        "task": spec.task,
+        "seed": spec.seed,
+        "concurrency": spec.concurrency,
+        "converged": result.converged,
+        "convergence_steps": result.convergence_steps,
+        "greedy_translation_m": round(result.greedy_translation_m, 9),
+        "greedy_rotation_rad": round(result.greedy_rotation_rad, 9),
+    }
+
+
+def check_inputs(task: str, backend: str, out: Path) -> None:
+    if task not in TASKS:
+        raise SweepError(f"unknown task {task!r}; choose one of {', '.join(TASKS)}")
+    if backend not in BACKENDS:
+        raise SweepError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
+    parent = out.resolve().parent
+    if not parent.is_dir():
+        raise SweepError(f"output directory {parent} does not exist")
+    if not os.access(parent, os.W_OK):
+        raise SweepError(f"output directory {parent} is not writable")
+    if out.exists() and not os.access(out, os.W_OK):
+        raise SweepError(f"output file {out} is not writable")
+
+
+def check_ray_address(address: str) -> None:
+    """Fail fast, with a clear message, if a Ray head address does not accept connections."""
+    if address in ("auto", "local"):
+        return
+    hostport = address.split("://", 1)[-1]
+    host, _, port = hostport.rpartition(":")
+    if not host or not port.isdigit():
+        raise SweepError(f"Ray address {address!r} is not host:port")
+    try:
+        with socket.create_connection((host, int(port)), timeout=RAY_CONNECT_TIMEOUT_S):
+            pass
+    except OSError as exc:
+        raise SweepError(f"Ray address {address} does not answer: {exc}") from exc
+
+
+def _local(specs: list[RunSpec], workers: int) -> Iterator[dict[str, Any]]:
+    pool = ProcessPoolExecutor(max_workers=workers)
+    try:
+        pending = {pool.submit(run_one, s) for s in specs}
+        while pending:
+            done, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for future in done:
+                yield future.result()
+    finally:
+        pool.shutdown(wait=False, cancel_futures=True)
+
+
+def _ray(specs: list[RunSpec], workers: int, address: str | None) -> Iterator[dict[str, Any]]:
+    try:
+        import ray
+    except ImportError as exc:
+        raise SweepError("the ray backend needs Ray: pip install 'dexmo[ray]'") from exc
+    if address:
+        check_ray_address(address)
+    started_here = not ray.is_initialized()
+    if started_here:
+        kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False}
+        if address:
+            kwargs["address"] = address
+        else:
+            kwargs["num_cpus"] = workers
+        ray.init(**kwargs)
+    remote = ray.remote(run_one)
+    try:
+        pending = [remote.remote(s) for s in specs]
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            for ref in done:
+                yield ray.get(ref)
+    finally:
+        for ref in locals().get("pending", []):
+            ray.cancel(ref, force=True)
+        if started_here:
+            ray.shutdown()
+
+
+def sweep(
+    task: str,
+    runs: int,
+    seed: int,
+    out: Path,
+    *,
+    backend: str = "local",
+    workers: int = 2,
+    address: str | None = None,
+    concurrency: bool = True,
+    on_row: Callable[[dict[str, Any]], None] | None = None,
+) -> dict[str, Any]:
+    """Run ``runs`` experiments with seeds ``seed .. seed + runs - 1``; write rows and summary."""
+    check_inputs(task, backend, out)
+    if runs < 1:
+        raise SweepError(f"runs must be >= 1, got {runs}")
+    specs = [RunSpec(task, seed + k, concurrency) for k in range(runs)]
+    rows: list[dict[str, Any]] = []
+    start = time.perf_counter()
+    source = _local(specs, workers) if backend == "local" else _ray(specs, workers, address)
+    with out.open("w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=ROW_FIELDS)
+        writer.writeheader()
+        try:
+            for row in source:
+                rows.append(row)
+                writer.writerow(row)
+                handle.flush()
+                if on_row is not None:
+                    on_row(row)
+        except KeyboardInterrupt:
+            _summary(task, backend, rows, runs, time.perf_counter() - start, out)
+            raise SweepInterrupted(
+                f"interrupted after {len(rows)} of {runs} runs; finished rows kept in {out}"
+            ) from None
+    rows.sort(key=lambda r: r["seed"])
+    with out.open("w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=ROW_FIELDS)
+        writer.writeheader()
+        writer.writerows(rows)
+    return _summary(task, backend, rows, runs, time.perf_counter() - start, out)
+
+
+def _summary(
+    task: str, backend: str, rows: list[dict[str, Any]], requested: int, wall: float, out: Path
+) -> dict[str, Any]:
+    steps = [r["convergence_steps"] for r in rows]
+    summary = {
+        "task": task,
+        "backend": backend,
+        "runs_requested": requested,
+        "runs_finished": len(rows),
+        "mean_convergence_steps": statistics.fmean(steps) if steps else None,
+        "std_convergence_steps": statistics.pstdev(steps) if steps else None,
+        "paper_mean_convergence_steps": PAPER_CONVERGENCE_STEPS.get(task),
+        "converged_fraction": sum(r["converged"] for r in rows) / len(rows) if rows else None,
+        "wall_s": wall,
+        "rows": str(out),
+    }
+    out.with_suffix(out.suffix + ".summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    return summary
+
+
+def read_rows(path: Path) -> list[dict[str, str]]:
+    with path.open() as handle:
+        return list(csv.DictReader(handle))

@@ -1,0 +1,50 @@
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import dexmo.envs  # noqa: F401  (registers the environment)
+from dexmo.envs.knuckle_walk import GymSession, KnuckleWalkEnv
+from dexmo.knuckle.exceptions import InvalidActionError
+from dexmo.knuckle.quasistatic import QuasiStaticPlant
+from dexmo.learn.experiment import learn, learning_loop
+from dexmo.learn.qlearning import QLearner
+
+
+def test_registered_and_passes_the_env_checker():
+    env = gym.make("dexmo/KnuckleWalk-v0")
+    assert env.action_space == gym.spaces.Discrete(25)
+    assert env.observation_space == gym.spaces.MultiBinary(11)
+    check_env(env.unwrapped, skip_render_check=True)
+
+
+def test_mask_and_invalid_action_error():
+    env = KnuckleWalkEnv()
+    obs, info = env.reset(seed=0)
+    assert obs.tolist() == [1] + [0] * 10
+    mask = info["action_mask"]
+    assert mask.sum() == 5  # actions 1-5 from the stable quadruped (Table III row 1)
+    invalid = int(np.flatnonzero(mask == 0)[0])
+    with pytest.raises(InvalidActionError, match=r"C\(1, "):
+        env.step(invalid)
+
+
+def test_task_option_and_bad_input():
+    env = KnuckleWalkEnv()
+    env.reset(options={"task": "ccw"})
+    assert env.task.name == "ccw"
+    with pytest.raises(ValueError, match="unknown task"):
+        env.reset(options={"task": "fly"})
+    with pytest.raises(ValueError, match="unknown plant"):
+        KnuckleWalkEnv(plant="hydraulic")
+
+
+def test_learning_through_the_env_equals_learning_directly():
+    direct = learn(QuasiStaticPlant(), "forward", seed=4)
+    env = KnuckleWalkEnv("forward", plant=QuasiStaticPlant)
+    learner = QLearner(env.action_space.n, seed=4)
+    converged, steps = learning_loop(GymSession(env, seed=4), learner)
+    assert (converged, steps) == (direct.converged, direct.convergence_steps)
+    assert learner.q.keys() == direct.q.keys()
+    for s in direct.q:
+        np.testing.assert_array_equal(learner.q[s], direct.q[s])
