@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -55,16 +56,41 @@ def knuckle_learning(runs: int, seed: int) -> dict[str, Any]:
     return out
 
 
-def run_reproduction(out: Path, *, quick: bool = False, seed: int = 0) -> dict[str, Any]:
-    """Run every section; ``out`` receives figures and other artefacts."""
+def run_reproduction(
+    out: Path, *, quick: bool = False, seed: int = 0, progress: Callable[[str], None] | None = None
+) -> dict[str, Any]:
+    """Run every section, write figures, media and ``report.html`` into ``out``; return the
+    results (every number; the CLI writes them to ``results.json``)."""
     from dexmo.report.figures import write_figures
+    from dexmo.report.html import draw_transition_graph, environment, write_report
+
+    def step(label: str) -> None:
+        if progress is not None:
+            progress(label)
 
     runs = 3 if quick else 10
-    return {
+    step("push-up objectives (kinematic)")
+    results: dict[str, Any] = {
         "seed": seed,
         "quick": quick,
-        "pushup_kinematic": kinematic_pushup(),
-        "knuckle_states": knuckle_states(),
-        "knuckle_learning": knuckle_learning(runs, seed),
-        "figures": write_figures(out, seed),
+        "environment": environment(seed, quick),
     }
+    results["pushup_kinematic"] = kinematic_pushup()
+    step("reachable states")
+    results["knuckle_states"] = knuckle_states()
+    step("Q-learning, 4 configurations")
+    results["knuckle_learning"] = knuckle_learning(runs, seed)
+    step("figures 6-8")
+    results["figures"] = write_figures(out, seed)
+    step("robot media")
+    media: dict[str, Path] = {"fig2": draw_transition_graph(out / "fig2_transition_graph.svg")}
+    try:
+        from dexmo.report.robot_media import posture_strip, quadruped_clip
+
+        media["strip"] = posture_strip(out / "fig5_postures.png")
+        media["video"] = quadruped_clip(out / "quadruped.mp4", 2.0 if quick else 3.0)
+    except Exception as exc:  # rendering is optional: the report says it is missing
+        results["media_error"] = f"{type(exc).__name__}: {exc}"
+    step("report")
+    write_report(out, results, media)
+    return results

@@ -82,7 +82,7 @@ def figures(
 
     result = write_figures(out, seed)
     for name, path in result["files"].items():
-        typer.echo(f"{name}: {path}")
+        typer.echo(f"{name}: {out / path}")
 
 
 def register(app: typer.Typer) -> None:

@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 
 import typer
+from rich.progress import BarColumn, Progress, SpinnerColumn, TimeElapsedColumn
 
 from dexmo.reproduce import run_reproduction
 
@@ -24,9 +25,21 @@ def reproduce(
     except OSError as exc:
         typer.echo(f"error: output directory {out} is not writable: {exc}", err=True)
         raise typer.Exit(2) from exc
-    results = run_reproduction(out, quick=quick, seed=seed)
+    sections = 6
+    with Progress(
+        SpinnerColumn(),
+        "[progress.description]{task.description}",
+        BarColumn(),
+        TimeElapsedColumn(),
+    ) as bar:
+        task = bar.add_task("reproducing", total=sections)
+
+        def advance(label: str) -> None:
+            bar.update(task, description=label, advance=1)
+
+        results = run_reproduction(out, quick=quick, seed=seed, progress=advance)
     (out / "results.json").write_text(json.dumps(results, indent=2, sort_keys=True) + "\n")
-    typer.echo(f"wrote {out / 'results.json'}")
+    typer.echo(f"wrote {out / 'results.json'} and {out / 'report.html'}")
 
 
 def register(app: typer.Typer) -> None:

@@ -42,7 +42,7 @@ def write_figures(out: Path, seed: int = 0, runs: int = 1) -> dict[str, Any]:
     }
     files["fig8"] = draw_gait_comparison(forward, rotation, out / "fig8_gait_comparison.png")  # type: ignore[arg-type]
     return {
-        "files": {k: str(v) for k, v in files.items()},
+        "files": {k: v.name for k, v in files.items()},
         "fig8_end_values": {
             "forward_m": {k: float(v[-1]) for k, v in forward.items()},
             "rotation_rad": {k: float(v[-1]) for k, v in rotation.items()},

@@ -1,0 +1,205 @@
+"""The reproduction report: one self-contained HTML file (figures and video embedded)."""
+
+from __future__ import annotations
+
+import base64
+import html
+import platform
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import networkx as nx  # noqa: E402
+
+from dexmo import __version__  # noqa: E402
+from dexmo.posture.graph import transition_graph  # noqa: E402
+
+CSS = """
+body { font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto; color: #222;
+       line-height: 1.45; padding: 0 1em; }
+h1 { margin-bottom: 0.1em; } .sub { color: #666; margin-top: 0; }
+table { border-collapse: collapse; margin: 1em 0; width: 100%; }
+th, td { border-bottom: 1px solid #ddd; padding: 0.45em 0.6em; text-align: left; vertical-align: top; }
+th { background: #f4f6f8; }
+.ok { color: #1a7f37; font-weight: 600; } .no { color: #b42318; font-weight: 600; }
+figure { margin: 1.5em 0; } figcaption { color: #555; font-size: 0.92em; }
+img, svg, video { max-width: 100%; height: auto; }
+.grid { display: grid; grid-template-columns: 1fr 1fr; gap: 1em; }
+code { background: #f4f6f8; padding: 0 0.25em; }
+"""
+
+
+def _data_uri(path: Path, mime: str) -> str:
+    return f"data:{mime};base64,{base64.b64encode(path.read_bytes()).decode()}"
+
+
+def _figure(path: Path, caption: str, element_id: str) -> str:
+    mime = {".svg": "image/svg+xml", ".png": "image/png"}[path.suffix]
+    return (
+        f'<figure id="{element_id}"><img alt="{html.escape(caption)}" src="{_data_uri(path, mime)}">'
+        f"<figcaption>{html.escape(caption)}</figcaption></figure>"
+    )
+
+
+def draw_transition_graph(path: Path) -> Path:
+    """Fig. 2 as a drawing of :func:`dexmo.posture.graph.transition_graph`."""
+    g = transition_graph()
+    pos = {
+        "prone": (0, 0),
+        "quadruped": (1.4, 0),
+        "left_tripod": (2.6, 0.8),
+        "right_tripod": (2.6, -0.8),
+        "balancing": (1.4, 1.2),
+    }
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    nx.draw_networkx_nodes(g, pos, node_color="#cfe3f5", edgecolors="#333", node_size=2600, ax=ax)
+    nx.draw_networkx_labels(g, pos, labels={n: n.replace("_", "\n") for n in g}, font_size=9, ax=ax)
+    nx.draw_networkx_edges(
+        g, pos, arrows=True, arrowsize=16, node_size=2600, connectionstyle="arc3,rad=0.18", ax=ax
+    )
+    ax.set_title("Fig. 2: postural stability transition graph")
+    ax.axis("off")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
+def _row(quantity: str, paper: str, ours: str, reproduced: bool | None, note: str = "") -> str:
+    mark = (
+        ""
+        if reproduced is None
+        else ('<span class="ok">yes</span>' if reproduced else '<span class="no">no</span>')
+    )
+    return (
+        f"<tr><td>{html.escape(quantity)}</td><td>{html.escape(paper)}</td>"
+        f"<td>{html.escape(ours)}</td><td>{mark}</td><td>{html.escape(note)}</td></tr>"
+    )
+
+
+def _learning_rows(results: dict[str, Any]) -> list[str]:
+    rows = []
+    for key, paper in (("forward_concurrent", 282.1), ("rotate_concurrent", 292.2)):
+        d = results["knuckle_learning"][key]
+        walk_key = "greedy_translation_m" if key.startswith("forward") else "greedy_rotation_rad"
+        unit = "m" if key.startswith("forward") else "rad"
+        moved = d[walk_key]
+        working = sum(1 for v in moved if v > (0.05 if unit == "m" else 0.2))
+        rows.append(
+            _row(
+                f"{d['task']}: steps to a fixed greedy policy (Sec. IV-C)",
+                f"{paper}",
+                f"{d['mean']:.1f} ± {d['std']:.1f} ({len(d['convergence_steps'])} runs)",
+                working == len(moved),
+                f"{working}/{len(moved)} converged policies actually {'walk' if unit == 'm' else 'turn'}"
+                f" (50 greedy actions: mean {sum(moved) / len(moved):+.2f} {unit})",
+            )
+        )
+    return rows
+
+
+def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> Path:
+    """Write ``out/report.html`` from ``results`` (the results.json dictionary) and media files."""
+    states = results["knuckle_states"]
+    fig8 = results["figures"]["fig8_end_values"]
+    table = [
+        _row(
+            "allowable actions (Sec. IV-B)",
+            "25",
+            str(states["allowable_actions"]),
+            states["allowable_actions"] == 25,
+        ),
+        _row(
+            "reachable states",
+            "144",
+            str(states["reachable_states"]),
+            states["reachable_states"] == 144,
+            f"documented rules; {states['reachable_states_without_motion_reset']} if nothing "
+            "clears a motion bit, but then no gait is possible",
+        ),
+        _row("valid state-action pairs", "not given", str(states["transitions"]), None),
+        *_learning_rows(results),
+        _row(
+            "Fig. 8a: forward after 50 actions, concurrent vs single vs random",
+            "concurrent > single > random",
+            " / ".join(f"{v:+.2f} m" for v in fig8["forward_m"].values()),
+            None,
+            ", ".join(fig8["forward_m"]),
+        ),
+        _row(
+            "Fig. 8b: rotation after 50 actions, concurrent vs single vs random",
+            "concurrent > single > random",
+            " / ".join(f"{v:+.2f} rad" for v in fig8["rotation_rad"].values()),
+            None,
+            ", ".join(fig8["rotation_rad"]),
+        ),
+    ]
+    push = results["pushup_kinematic"]
+    env = results["environment"]
+    video = media.get("video")
+    video_html = (
+        f'<figure id="tour-video"><video controls muted playsinline src="{_data_uri(video, "video/mp4")}">'
+        "</video><figcaption>The simulated uBot-5 (MuJoCo) holding the quadruped posture on its "
+        "servos. The postural tour of Fig. 2 in physics is not built yet.</figcaption></figure>"
+        if video
+        else "<p>No video: rendering was unavailable.</p>"
+    )
+    body = f"""<!doctype html>
+<html lang="en"><head><meta charset="utf-8"><title>dexmo reproduction report</title>
+<style>{CSS}</style></head><body>
+<h1>Dexterous Mobility with the uBot-5: reproduction</h1>
+<p class="sub">Kuindersma, Hannigan, Ruiken, Grupen, ICAR 2009 &middot; dexmo {html.escape(__version__)}</p>
+
+<h2>Paper vs dexmo</h2>
+<table id="paper-vs-dexmo"><thead><tr><th>quantity</th><th>paper</th><th>dexmo</th><th>reproduced</th><th>note</th></tr></thead>
+<tbody>{"".join(table)}</tbody></table>
+
+<h2>Control basis: the push-up objectives (Sec. III-A, kinematic closed chain)</h2>
+<table id="pushup"><thead><tr><th>composition</th><th>iterations</th><th>final |θ1 − π/6|</th><th>mean |θ4 − π/2|</th></tr></thead><tbody>
+<tr><td>shoulder ◁ forelimb (paper)</td><td>{push["forelimb_superior"]["iterations"]}</td><td>{push["forelimb_superior"]["final_theta1_error_rad"]:.2e} rad</td><td>{push["forelimb_superior"]["mean_forelimb_error_rad"]:.3f} rad</td></tr>
+<tr><td>forelimb ◁ shoulder (reversed)</td><td>{push["shoulder_superior"]["iterations"]}</td><td>{push["shoulder_superior"]["final_theta1_error_rad"]:.2e} rad</td><td>{push["shoulder_superior"]["mean_forelimb_error_rad"]:.3f} rad</td></tr>
+</tbody></table>
+
+<h2>Postures</h2>
+{_figure(media["fig2"], "Fig. 2 reproduction: the postural transition graph (dexmo.posture.graph).", "fig2")}
+{_figure(media["strip"], "Fig. 5 style: the MuJoCo uBot-5 posed prone, quadruped (θ1 = π/6) and upright.", "fig5-strip") if "strip" in media else ""}
+{video_html}
+
+<h2>Learned policies</h2>
+<div class="grid">
+{_figure(out / results["figures"]["files"]["fig6"], "Fig. 6 reproduction: learned forward policy (greedy, from the stable quadruped).", "fig6")}
+{_figure(out / results["figures"]["files"]["fig7"], "Fig. 7 reproduction: learned rotate policy.", "fig7")}
+</div>
+{_figure(out / results["figures"]["files"]["fig8"], "Fig. 8 reproduction: cumulative translation and rotation against number of actions.", "fig8")}
+
+<h2>Environment</h2>
+<table id="environment"><tbody>
+{"".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(str(v))}</td></tr>" for k, v in env.items())}
+</tbody></table>
+<script>document.body.dataset.ready = "1";</script>
+</body></html>
+"""
+    path = out / "report.html"
+    path.write_text(body)
+    return path
+
+
+def environment(seed: int, quick: bool) -> dict[str, str]:
+    """What the reproduction ran on (no timestamps: results.json must be reproducible)."""
+    import mujoco
+    import numpy
+    import scipy
+
+    return {
+        "dexmo": __version__,
+        "python": platform.python_version(),
+        "platform": platform.platform(terse=True),
+        "numpy": numpy.__version__,
+        "scipy": scipy.__version__,
+        "mujoco": mujoco.__version__,
+        "seed": str(seed),
+        "quick": str(quick),
+    }

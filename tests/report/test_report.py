@@ -1,0 +1,51 @@
+import json
+
+import pytest
+
+from dexmo.report.browser import BrowserUnavailable, chromium, inspect_page
+from dexmo.reproduce import run_reproduction
+
+
+@pytest.fixture(scope="module")
+def quick_report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("reproduction")
+    results = run_reproduction(out, quick=True, seed=0)
+    return out, results
+
+
+def need_chromium():
+    try:
+        chromium()
+    except BrowserUnavailable as exc:
+        pytest.skip(str(exc))
+
+
+def test_results_are_reproducible_for_the_same_seed(quick_report, tmp_path):
+    _, first = quick_report
+    again = run_reproduction(tmp_path, quick=True, seed=0)
+    assert json.dumps(first, sort_keys=True) == json.dumps(again, sort_keys=True)
+    assert first["knuckle_states"]["paper_reachable_states"] == 144
+
+
+def test_report_opens_in_chromium_with_table_figures_video_and_no_console_errors(
+    quick_report, tmp_path
+):
+    need_chromium()
+    out, _ = quick_report
+    check = inspect_page(out / "report.html", tmp_path / "report.png")
+    assert 'data-ready="1"' in check.dom  # the page's script ran
+    assert 'id="paper-vs-dexmo"' in check.dom and "<td>144</td>" in check.dom
+    for figure in ("fig2", "fig6", "fig7", "fig8", "fig5-strip"):
+        assert f'id="{figure}"' in check.dom, figure
+    assert "<video" in check.dom
+    assert check.console == []
+    assert check.screenshot.stat().st_size > 50_000
+
+
+def test_console_errors_are_detected(tmp_path):
+    need_chromium()
+    page = tmp_path / "bad.html"
+    page.write_text("<html><body><script>console.error('boom'); missing();</script></body></html>")
+    check = inspect_page(page, tmp_path / "bad.png", width=200, height=200)
+    assert any("boom" in line for line in check.console)
+    assert any("Uncaught ReferenceError" in line for line in check.console)
