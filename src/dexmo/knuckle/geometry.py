@@ -18,8 +18,15 @@ QUADRUPED_TILT = math.pi / 6
 """Body tilt of the knuckle-walking quadruped (Sec. III-C)."""
 
 REACH_MARGIN = 1.0
-"""Fraction of the geometric maximum reach the plant allows an endpoint (keeps arms off their
-singular, fully stretched configuration)."""
+"""Fraction of the geometric maximum reach the plant allows an endpoint."""
+
+LATERAL_RANGE = 0.10
+"""How far (m) a knuckle may stray sideways from its arm's shoulder line: keeps the two
+knuckles apart and clear of the wheels (the shoulder roll joint allows more)."""
+
+FRONT_CLEARANCE = 0.03
+"""How far (m) behind the shoulder's ground projection a knuckle may go: in knuckle walking the
+forelimbs stay roughly under or ahead of the shoulders."""
 
 
 @dataclass(frozen=True)
@@ -35,6 +42,8 @@ class StanceGeometry:
     """Nominal l4 of the quadruped at body tilt pi/6 with a vertical forelimb."""
     reach_max: float
     reach_min: float
+    lateral_range: float = LATERAL_RANGE
+    front_clearance: float = FRONT_CLEARANCE
 
     @classmethod
     def from_parameters(
@@ -73,6 +82,28 @@ class StanceGeometry:
 
     def nominal_endpoint(self, side: int) -> np.ndarray:
         return np.array([side * self.shoulder_offset, self.endpoint_forward])
+
+    def in_workspace(self, side: int, point: np.ndarray) -> bool:
+        """Can the ``side`` arm hold its knuckle on the floor at ``point`` (base frame)?"""
+        shoulder = self.shoulder(side)
+        dist = float(np.hypot(*(point - shoulder)))
+        return (
+            self.reach_min <= dist <= self.reach_max
+            and abs(point[0] - shoulder[0]) <= self.lateral_range
+            and point[1] >= shoulder[1] - self.front_clearance
+        )
+
+    def clamp_to_workspace(self, side: int, point: np.ndarray) -> np.ndarray:
+        """The nearest point (approximately) of the arm's floor workspace."""
+        shoulder = self.shoulder(side)
+        p = np.array(point, dtype=float)
+        p[0] = np.clip(p[0], shoulder[0] - self.lateral_range, shoulder[0] + self.lateral_range)
+        p[1] = max(p[1], shoulder[1] - self.front_clearance)
+        offset = p - shoulder
+        dist = float(np.hypot(*offset))
+        if dist > self.reach_max:
+            p = shoulder + offset * (self.reach_max / dist)
+        return p
 
 
 def convex_hull(points: list[np.ndarray]) -> list[np.ndarray]:

@@ -8,23 +8,30 @@ predicate converges:
 
 * **stabilizers 1-3** are :mod:`dexmo.basis` controllers with
   :math:`\phi_T = |\sigma_{com} - \sigma_{zmp}|^2` over :math:`\tau = (y_z, \alpha)` and the
-  paper's Jacobian :math:`J_3` (ZMP taken world-fixed for the sensitivity, polar
-  :math:`(l, \alpha)` about the axle for the rotation); :math:`\Delta y_z` rolls the base
-  backwards, :math:`\Delta\alpha` turns it clockwise. Converged at :attr:`stabilizer_tolerance`.
+  paper's Jacobian :math:`J_3`; :math:`\Delta y_z` rolls the base backwards,
+  :math:`\Delta\alpha` turns it clockwise. Converged at :attr:`stabilizer_tolerance`.
 * **motions 4-7** roll or turn at a fixed reference velocity until the COM strays
-  :attr:`allowable_distance` (3 cm) from the ZMP of the active stance, or an arm would leave its
-  reach; that stopping condition is their convergence.
+  :attr:`allowable_distance` (3 cm) from the ZMP of the active stance, until a knuckle would
+  leave its arm's floor workspace, or until the COM would come within :attr:`minimum_margin` of
+  the edge of the stance's own support polygon; that stopping condition is their convergence.
 * **raise** lifts the endpoint to :attr:`raised_height` with a quadratic-potential controller on
-  its height, only if the remaining support polygon contains the COM.
+  its height, only if the remaining support polygon contains the COM (else a reported fall).
 * **place** moves the raised endpoint along its shoulder line to where the resulting tripod's ZMP
   has the COM's forward coordinate (the lateral part is left to the tripod stabilizer, whose
   rotation :math:`\alpha` can supply it), then sets it down.
 
-**ZMP.** The paper computes :math:`\sum p_i f_{iz} / \sum f_{iz}` from measured contact forces.
-A quasi-static model has no measured forces: the plant takes the contacts of a support set to
-share the load equally, so a set's ZMP is the centroid of its contacts. The MuJoCo model uses
-measured forces. This is the plant's one modelling substitution; change :func:`support_zmp` to
-use another load model.
+**ZMP.** The paper computes :math:`\sum p_i f_{iz} / \sum f_{iz}` from measured contact forces
+and assumes that, while a stabilizer moves the base, "the ZMP remains fixed in the world frame and
+the COM projection remains fixed in the robot base coordinate frame" (Sec. III-B). The plant makes
+that assumption exact: when a stabilizer starts it registers its support set's ZMP and holds it
+world-fixed until the next stabilizer. A quasi-static model has no measured forces, so the
+registered ZMP takes the set's contacts to share the load equally (the centroid of its contacts;
+:func:`support_zmp`). The MuJoCo model uses measured forces.
+
+**Arms.** A floor knuckle stays in its arm's workspace (:class:`StanceGeometry`); an endpoint
+outside the active stance's support set, which its stabilizer is unloading, is held in the base
+frame and slides with it, and a knuckle pushed to the edge of the workspace slides along it
+(reported as ``slid``).
 
 Dynamics are invariant to rigid motions of the world, so each transition is computed in the
 frame of the base at the start of the action, from a canonical (snapped to
@@ -100,7 +107,8 @@ class QuasiStaticConfig:
     raised_height: float = 0.10
     """Height of a raised endpoint above the floor (m)."""
     minimum_margin: float = 0.01
-    """Motions also stop before the COM comes this close to the support polygon's edge (m)."""
+    """Motions also stop before the COM comes this close to the edge of the active stance's
+    support polygon (m), so that the stance's free endpoint can always be lifted."""
     max_iterations: int = 2000
 
 
@@ -113,6 +121,8 @@ class Configuration:
     stance: int
     motions: frozenset[int] = frozenset()
     placed: tuple[bool, bool] = (False, False)
+    zmp: Point | None = None
+    """The active stance's ZMP, registered by its stabilizer and held world-fixed (base frame)."""
 
     def endpoint(self, side: int) -> Point | None:
         return self.left if side == LEFT else self.right
@@ -121,7 +131,7 @@ class Configuration:
         def snap(p: Point | None) -> Point | None:
             return None if p is None else (round(p[0] / SNAP) * SNAP, round(p[1] / SNAP) * SNAP)
 
-        return replace(self, left=snap(self.left), right=snap(self.right))
+        return replace(self, left=snap(self.left), right=snap(self.right), zmp=snap(self.zmp))
 
 
 def support_zmp(contacts: list[np.ndarray]) -> np.ndarray:
@@ -145,6 +155,7 @@ class _Episode:
         self.stance = config.stance
         self.motions = set(config.motions)
         self.placed = {LEFT: config.placed[0], RIGHT: config.placed[1]}
+        self.zmp = None if config.zmp is None else np.array(config.zmp, dtype=float)
         self.slid = 0.0
 
     # --- frames ----------------------------------------------------------------------------
@@ -171,36 +182,41 @@ class _Episode:
         pts += [self.to_base(self.down[s], pose) for s in sides if s in self.down]
         return pts
 
-    def zmp_base(self, stance: int, pose: np.ndarray | None = None) -> np.ndarray:
-        return support_zmp(self.contacts_base(SUPPORT_OF[stance], pose))
+    def zmp_base(self, pose: np.ndarray | None = None) -> np.ndarray:
+        """The registered (world-fixed) ZMP of the active stance, in the base frame."""
+        if self.zmp is None:
+            raise self.fault("no stance ZMP has been registered by a stabilizer")
+        return self.to_base(self.zmp, pose)
 
-    def com_error(self, stance: int, pose: np.ndarray | None = None) -> float:
-        return float(np.linalg.norm(self.geo.com - self.zmp_base(stance, pose)))
+    def com_error(self, pose: np.ndarray | None = None) -> float:
+        return float(np.linalg.norm(self.geo.com - self.zmp_base(pose)))
 
     def supported(self, stance: int) -> bool:
         return all(s in self.down for s in SUPPORT_OF[stance])
 
     def reach_ok(self, pose: np.ndarray | None = None) -> bool:
-        for side, p in self.down.items():
-            dist = float(np.linalg.norm(self.to_base(p, pose) - self.geo.shoulder(side)))
-            if not self.geo.reach_min <= dist <= self.geo.reach_max:
-                return False
-        return True
+        """Every floor knuckle inside its arm's workspace (:class:`StanceGeometry`)."""
+        return all(self.geo.in_workspace(side, self.to_base(p, pose)) for side, p in self.down.items())
 
     def slide_into_reach(self) -> None:
-        """An arm at full stretch drags its knuckle along the floor instead of letting go: put
-        every floor endpoint back on its reach boundary, and count the sliding."""
+        """An arm at the edge of its workspace drags its knuckle along the floor instead of
+        letting go: put every floor knuckle back inside, and count the sliding."""
         for side, p in self.down.items():
-            shoulder = self.geo.shoulder(side)
-            offset = self.to_base(p) - shoulder
-            dist = float(np.linalg.norm(offset))
-            if dist > self.geo.reach_max:
-                clamped = shoulder + offset * (self.geo.reach_max / dist)
-                self.down[side] = self.to_start(clamped)
-                self.slid += dist - self.geo.reach_max
+            here = self.to_base(p)
+            inside = self.geo.clamp_to_workspace(side, here)
+            moved = float(np.hypot(*(inside - here)))
+            if moved > 0.0:
+                self.down[side] = self.to_start(inside)
+                self.slid += moved
 
     def margin(self, pose: np.ndarray | None = None) -> float:
+        """Stability margin of the COM in the support polygon of every floor contact."""
         return stability_margin(self.geo.com, self.contacts_base((LEFT, RIGHT), pose))
+
+    def stance_margin(self, pose: np.ndarray | None = None) -> float:
+        """Margin in the active stance's own support polygon: a tripod must stay able to lift
+        its free endpoint."""
+        return stability_margin(self.geo.com, self.contacts_base(SUPPORT_OF[self.stance], pose))
 
     def moved(self, forward: float, turn: float) -> np.ndarray:
         """Pose after rolling ``forward`` along the heading and turning ``turn`` (ccw)."""
@@ -219,6 +235,8 @@ class _Episode:
         if not self.supported(stance):
             raise self.fault(f"{name}: its support endpoints are not all on the floor")
         tol = self.cfg.stabilizer_tolerance
+        # Sec. III-B: the ZMP of the support set, taken fixed in the world while the base moves
+        self.zmp = self.to_start(support_zmp(self.contacts_base(SUPPORT_OF[stance])))
         controller = _stabilizer(self, stance, tol)
         # An endpoint outside the stance's support set is being unloaded by this very
         # controller: its arm holds it in the base frame and it slides with the base.
@@ -236,7 +254,7 @@ class _Episode:
         else:
             raise self.fault(
                 f"{name} did not converge in {self.cfg.max_iterations} iterations "
-                f"(|COM - ZMP| = {self.com_error(stance):.4f} m)"
+                f"(|COM - ZMP| = {self.com_error():.4f} m)"
             )
         if self.margin() < 0.0:
             raise self.fault(f"{name}: the COM left the support polygon (a fall)")
@@ -249,9 +267,9 @@ class _Episode:
         limit = self.cfg.allowable_distance
         for _ in range(self.cfg.max_iterations):
             new = self.moved(forward, turn)
-            if self.com_error(self.stance, new) > limit or not self.reach_ok(new):
+            if self.com_error(new) > limit or not self.reach_ok(new):
                 break
-            if self.margin(new) < self.cfg.minimum_margin:
+            if self.stance_margin(new) < self.cfg.minimum_margin:
                 break
             self.pose = new
         else:
@@ -286,11 +304,7 @@ class _Episode:
         others = [self.geo.wheel(LEFT), self.geo.wheel(RIGHT)]
         forward = (len(others) + 1) * self.geo.com_forward - sum(p[1] for p in others)
         target = np.array([side * self.geo.shoulder_offset, forward])
-        shoulder = self.geo.shoulder(side)
-        offset = target - shoulder
-        dist = float(np.linalg.norm(offset))
-        if dist > self.geo.reach_max:
-            target = shoulder + offset * (self.geo.reach_max / dist)
+        target = self.geo.clamp_to_workspace(side, target)
         final = _drive_to(self, f"{name}.position", start, target)
         self.down[side] = self.to_start(final)
         self.placed[side] = True
@@ -303,17 +317,22 @@ class _Episode:
             b = self.to_base(self.down[side])
             return (float(b[0]), float(b[1]))
 
+        zmp = None
+        if self.zmp is not None:
+            z = self.to_base(self.zmp)
+            zmp = (float(z[0]), float(z[1]))
         return Configuration(
             rel(LEFT),
             rel(RIGHT),
             self.stance,
             frozenset(self.motions),
             (self.placed[LEFT], self.placed[RIGHT]),
+            zmp,
         ).snapped()
 
 
-def _zmp_sensitivity(ep: _Episode, stance: int) -> np.ndarray:
-    z = ep.zmp_base(stance)
+def _zmp_sensitivity(ep: _Episode) -> np.ndarray:
+    z = ep.zmp_base()
     rho = math.hypot(z[0], z[1])
     alpha = math.atan2(z[1], z[0])
     return np.array([[0.0, -rho * math.sin(alpha)], [1.0, rho * math.cos(alpha)]])
@@ -328,8 +347,8 @@ def _stabilizer(ep: _Episode, stance: int, tolerance: float) -> Controller:
     zmp = SensorResource(
         f"zmp_{CONTROLLERS[stance - 1].removeprefix('stabilize_')}",
         2,
-        lambda e: e.zmp_base(stance),
-        {"base": lambda e: _zmp_sensitivity(e, stance)},
+        lambda e: e.zmp_base(),
+        {"base": _zmp_sensitivity},
     )
     predicate = ConvergencePredicate(phi_tolerance=tolerance**2, rate_tolerance=0.0)
     return Controller(
@@ -409,8 +428,8 @@ class QuasiStaticPlant:
         ep = _Episode(self, config)
         bits = [0] * N_CONTROLLERS
         stance = config.stance
-        if stance in STABILITY and ep.supported(stance):
-            within = ep.com_error(stance) <= self.config.allowable_distance + SNAP * 10
+        if stance in STABILITY and ep.supported(stance) and ep.zmp is not None:
+            within = ep.com_error() <= self.config.allowable_distance + SNAP * 10
             bits[stance - 1] = int(within)
         for m in config.motions:
             bits[m - 1] = 1
