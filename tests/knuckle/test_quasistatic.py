@@ -46,13 +46,21 @@ def test_clockwise_turns_clockwise(plant):
     assert result.rotation_cw > 0.05
 
 
-def test_a_hand_written_gait_walks_forward(plant):
-    plant.reset()
-    total = 0.0
-    for _ in range(3):
-        for ids in ((2,), (9,), (11,), (3,), (8,), (10,), (1,), (4,)):
-            total += plant.execute(Action(ids)).forward
-    assert total > 0.15
+GAIT = ((2,), (4, 9), (11,), (3,), (4, 8), (10,), (1,))
+
+
+def test_a_hand_written_gait_walks_forward_as_a_fixed_bit_policy(plant):
+    state = plant.reset()
+    policy, progress = {}, []
+    for _ in range(4):
+        total = 0.0
+        for ids in GAIT:
+            assert policy.setdefault(state, ids) == ids or state == STABLE_QUADRUPED
+            result = plant.execute(Action(ids))
+            total += result.forward
+            state = result.state
+        progress.append(total)
+    assert min(progress[1:]) > 0.10  # metres per 7-action cycle once in the gait
 
 
 def test_raising_the_supporting_endpoint_is_a_reported_fall(plant):
