@@ -1,0 +1,164 @@
+r"""LQR balancing of the upright uBot-5 on its wheels (Sec. III-C).
+
+The sagittal dynamics are linearised as a wheeled inverted pendulum whose parameters are read off
+the MuJoCo model in the upright posture (body mass :math:`M`, COM distance :math:`l` above the
+axle, body pitch inertia :math:`I` about the COM, wheel mass :math:`m_w` and inertia :math:`I_w`,
+radius :math:`r`). With :math:`x` the axle travel and :math:`\theta` the body tilt,
+
+.. math::
+   \begin{bmatrix} M + m_w + I_w/r^2 & M l \\ M l & I + M l^2 \end{bmatrix}
+   \begin{bmatrix} \ddot x \\ \ddot\theta \end{bmatrix}
+   = \begin{bmatrix} 0 \\ M g l\,\theta \end{bmatrix}
+   + \begin{bmatrix} 1/r \\ -1 \end{bmatrix}\tau,
+
+where :math:`\tau` is the total wheel torque (the motors push the wheels forward and the body
+back). The gain :math:`K` of :math:`\tau = -K s`, :math:`s = (x, \theta, \dot x, \dot\theta)`,
+comes from ``scipy.linalg.solve_continuous_are``. A small differential term damps yaw.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+import scipy.linalg
+
+from dexmo.ubot.physics import UBotPhysics
+from dexmo.ubot.posing import pose
+
+GRAVITY = 9.81
+
+STATE_WEIGHTS = (10.0, 200.0, 5.0, 10.0)
+"""LQR state weights on (x [m], theta [rad], x_dot [m/s], theta_dot [rad/s])."""
+
+DOCUMENTED_PUSH_N = 40.0
+"""The push the balancing robot must survive: 40 N on the upper trunk for 0.1 s (4 N s)."""
+
+YAW_DAMPING = 0.5
+"""Differential wheel torque per rad/s of yaw rate (N m s)."""
+
+
+@dataclass(frozen=True)
+class PendulumModel:
+    body_mass: float
+    com_height: float
+    body_inertia: float
+    wheel_mass: float
+    wheel_inertia: float
+    wheel_radius: float
+
+    def linear_system(self) -> tuple[np.ndarray, np.ndarray]:
+        """Continuous-time (A, B) of the linearised wheeled inverted pendulum."""
+        m, l, i = self.body_mass, self.com_height, self.body_inertia
+        r = self.wheel_radius
+        mass = np.array([[m + self.wheel_mass + self.wheel_inertia / r**2, m * l], [m * l, i + m * l * l]])
+        inv = np.linalg.inv(mass)
+        a = np.zeros((4, 4))
+        a[0, 2] = a[1, 3] = 1.0
+        a[2:, 1] = inv @ np.array([0.0, m * GRAVITY * l])
+        b = np.zeros((4, 1))
+        b[2:, 0] = inv @ np.array([1.0 / r, -1.0])
+        return a, b
+
+
+def pendulum_from_physics(physics: UBotPhysics) -> PendulumModel:
+    """Read the pendulum parameters off the MuJoCo model posed upright."""
+    pose(physics, "upright")
+    m, d = physics.model, physics.data
+    wheels = {m.body("left_wheel").id, m.body("right_wheel").id}
+    bodies = [b for b in range(1, m.nbody) if b not in wheels]
+    masses = m.body_mass[bodies]
+    com = (masses[:, None] * d.xipos[bodies]).sum(axis=0) / masses.sum()
+    axle = physics.axle_position()
+    inertia = 0.0
+    for b in bodies:
+        rot = d.ximat[b].reshape(3, 3)
+        inertia += (rot @ np.diag(m.body_inertia[b]) @ rot.T)[1, 1]
+        dx, dz = d.xipos[b][0] - com[0], d.xipos[b][2] - com[2]
+        inertia += m.body_mass[b] * (dx * dx + dz * dz)
+    wheel_inertia = 0.0
+    for b in wheels:
+        rot = d.ximat[b].reshape(3, 3)
+        wheel_inertia += (rot @ np.diag(m.body_inertia[b]) @ rot.T)[1, 1]
+    wheel_inertia += float(sum(m.dof_armature[m.jnt_dofadr[m.joint(j).id]] for j in ("left_wheel", "right_wheel")))
+    return PendulumModel(
+        body_mass=float(masses.sum()),
+        com_height=float(com[2] - axle[2]),
+        body_inertia=float(inertia),
+        wheel_mass=float(sum(m.body_mass[b] for b in wheels)),
+        wheel_inertia=wheel_inertia,
+        wheel_radius=physics.params.wheel_radius,
+    )
+
+
+def lqr_gain(model: PendulumModel, torque_limit: float) -> np.ndarray:
+    """K of the LQR (scipy's continuous algebraic Riccati solver)."""
+    a, b = model.linear_system()
+    q = np.diag(STATE_WEIGHTS)
+    r = np.array([[1.0 / (2.0 * torque_limit) ** 2]])
+    p = scipy.linalg.solve_continuous_are(a, b, q, r)
+    gain: np.ndarray = np.linalg.solve(r, b.T @ p)
+    return gain
+
+
+class BalanceController:
+    """Upright balance: wheel torques from the LQR, arms and trunk held by their servos."""
+
+    def __init__(self, physics: UBotPhysics) -> None:
+        self.physics = physics
+        self.model = pendulum_from_physics(physics)
+        self.torque_limit = physics.params.torques.wheel
+        self.gain = lqr_gain(self.model, self.torque_limit)
+        self._gyro = physics.model.sensor("imu_gyro").adr[0]
+        self.x_ref = 0.0
+
+    def state(self) -> np.ndarray:
+        p, d = self.physics, self.physics.data
+        theta = p.body_tilt()
+        gyro = d.sensordata[self._gyro : self._gyro + 3]
+        theta_dot = float(gyro[1])
+        wheels = (p.joint_angle("left_wheel") + p.joint_angle("right_wheel")) / 2.0
+        m = p.model
+        wheel_rate = float(np.mean([d.qvel[m.jnt_dofadr[m.joint(j).id]] for j in ("left_wheel", "right_wheel")]))
+        r = self.model.wheel_radius
+        return np.array([r * (wheels + theta) - self.x_ref, theta, r * (wheel_rate + theta_dot), theta_dot])
+
+    def apply(self) -> float:
+        """Set the wheel torques for this step; return the total torque commanded."""
+        d = self.physics.data
+        total = float(-(self.gain @ self.state())[0])
+        total = max(-2 * self.torque_limit, min(2 * self.torque_limit, total))
+        yaw_rate = float(d.sensordata[self._gyro + 2])
+        diff = -YAW_DAMPING * yaw_rate
+        self.physics.set_control("left_wheel", total / 2 - diff)
+        self.physics.set_control("right_wheel", total / 2 + diff)
+        return total
+
+
+def balance(
+    physics: UBotPhysics, seconds: float, *, push_newton: float = 0.0, push_at: float = 1.0,
+    push_duration: float = 0.1,
+) -> dict[str, float]:
+    """Balance upright for ``seconds``, optionally pushing the trunk forward with
+    ``push_newton`` N for ``push_duration`` s at ``push_at`` s. Reports the worst tilt and
+    whether the robot stayed up (no contact but the wheels)."""
+    controller = BalanceController(physics)
+    pose(physics, "upright")
+    trunk = physics.model.body("upper_body").id
+    worst = 0.0
+    fell = False
+    peak = 0.0
+    for _ in range(int(seconds / physics.timestep)):
+        t = physics.time
+        physics.data.xfrc_applied[trunk, 0] = push_newton if push_at <= t < push_at + push_duration else 0.0
+        peak = max(peak, abs(controller.apply()))
+        physics.step()
+        worst = max(worst, abs(physics.body_tilt()))
+        parts = set(physics.support_forces())
+        if parts - {"left_wheel", "right_wheel"}:
+            fell = True
+            break
+    physics.data.xfrc_applied[trunk] = 0.0
+    return {"worst_tilt_rad": worst, "fell": fell, "final_tilt_rad": physics.body_tilt(),
+            "peak_wheel_torque_nm": peak, "duration_s": physics.time}
