@@ -1,5 +1,4 @@
 import numpy as np
-import pytest
 
 from dexmo.posture.balance import DOCUMENTED_PUSH_N, balance, lqr_gain, pendulum_from_physics
 from dexmo.ubot.physics import UBotPhysics

@@ -31,13 +31,14 @@ def root(
 
 
 def _register() -> None:
-    from dexmo.cli import demo_cmd, knuckle_cmd, model_cmd, reproduce_cmd, sweep_cmd
+    from dexmo.cli import demo_cmd, knuckle_cmd, model_cmd, reproduce_cmd, sweep_cmd, tour_cmd
 
     demo_cmd.register(app)
     knuckle_cmd.register(app)
     model_cmd.register(app)
     reproduce_cmd.register(app)
     sweep_cmd.register(app)
+    tour_cmd.register(app)
 
 
 _register()

@@ -196,7 +196,9 @@ class _Episode:
 
     def reach_ok(self, pose: np.ndarray | None = None) -> bool:
         """Every floor knuckle inside its arm's workspace (:class:`StanceGeometry`)."""
-        return all(self.geo.in_workspace(side, self.to_base(p, pose)) for side, p in self.down.items())
+        return all(
+            self.geo.in_workspace(side, self.to_base(p, pose)) for side, p in self.down.items()
+        )
 
     def slide_into_reach(self) -> None:
         """An arm at the edge of its workspace drags its knuckle along the floor instead of

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import mujoco
 import numpy as np
 import scipy.linalg
 
@@ -50,20 +49,27 @@ class PendulumModel:
 
     def linear_system(self) -> tuple[np.ndarray, np.ndarray]:
         """Continuous-time (A, B) of the linearised wheeled inverted pendulum."""
-        m, l, i = self.body_mass, self.com_height, self.body_inertia
+        m, length, i = self.body_mass, self.com_height, self.body_inertia
         r = self.wheel_radius
-        mass = np.array([[m + self.wheel_mass + self.wheel_inertia / r**2, m * l], [m * l, i + m * l * l]])
+        mass = np.array(
+            [
+                [m + self.wheel_mass + self.wheel_inertia / r**2, m * length],
+                [m * length, i + m * length * length],
+            ]
+        )
         inv = np.linalg.inv(mass)
         a = np.zeros((4, 4))
         a[0, 2] = a[1, 3] = 1.0
-        a[2:, 1] = inv @ np.array([0.0, m * GRAVITY * l])
+        a[2:, 1] = inv @ np.array([0.0, m * GRAVITY * length])
         b = np.zeros((4, 1))
         b[2:, 0] = inv @ np.array([1.0 / r, -1.0])
         return a, b
 
 
 def pendulum_from_physics(physics: UBotPhysics) -> PendulumModel:
-    """Read the pendulum parameters off the MuJoCo model posed upright."""
+    """Read the pendulum parameters off a copy of the MuJoCo model posed upright (the given
+    physics is not touched)."""
+    physics = UBotPhysics(physics.params)
     pose(physics, "upright")
     m, d = physics.model, physics.data
     wheels = {m.body("left_wheel").id, m.body("right_wheel").id}
@@ -81,7 +87,9 @@ def pendulum_from_physics(physics: UBotPhysics) -> PendulumModel:
     for b in wheels:
         rot = d.ximat[b].reshape(3, 3)
         wheel_inertia += (rot @ np.diag(m.body_inertia[b]) @ rot.T)[1, 1]
-    wheel_inertia += float(sum(m.dof_armature[m.jnt_dofadr[m.joint(j).id]] for j in ("left_wheel", "right_wheel")))
+    wheel_inertia += float(
+        sum(m.dof_armature[m.jnt_dofadr[m.joint(j).id]] for j in ("left_wheel", "right_wheel"))
+    )
     return PendulumModel(
         body_mass=float(masses.sum()),
         com_height=float(com[2] - axle[2]),
@@ -120,9 +128,13 @@ class BalanceController:
         theta_dot = float(gyro[1])
         wheels = (p.joint_angle("left_wheel") + p.joint_angle("right_wheel")) / 2.0
         m = p.model
-        wheel_rate = float(np.mean([d.qvel[m.jnt_dofadr[m.joint(j).id]] for j in ("left_wheel", "right_wheel")]))
+        wheel_rate = float(
+            np.mean([d.qvel[m.jnt_dofadr[m.joint(j).id]] for j in ("left_wheel", "right_wheel")])
+        )
         r = self.model.wheel_radius
-        return np.array([r * (wheels + theta) - self.x_ref, theta, r * (wheel_rate + theta_dot), theta_dot])
+        return np.array(
+            [r * (wheels + theta) - self.x_ref, theta, r * (wheel_rate + theta_dot), theta_dot]
+        )
 
     def apply(self) -> float:
         """Set the wheel torques for this step; return the total torque commanded."""
@@ -137,7 +149,11 @@ class BalanceController:
 
 
 def balance(
-    physics: UBotPhysics, seconds: float, *, push_newton: float = 0.0, push_at: float = 1.0,
+    physics: UBotPhysics,
+    seconds: float,
+    *,
+    push_newton: float = 0.0,
+    push_at: float = 1.0,
     push_duration: float = 0.1,
 ) -> dict[str, float]:
     """Balance upright for ``seconds``, optionally pushing the trunk forward with
@@ -151,7 +167,9 @@ def balance(
     peak = 0.0
     for _ in range(int(seconds / physics.timestep)):
         t = physics.time
-        physics.data.xfrc_applied[trunk, 0] = push_newton if push_at <= t < push_at + push_duration else 0.0
+        physics.data.xfrc_applied[trunk, 0] = (
+            push_newton if push_at <= t < push_at + push_duration else 0.0
+        )
         peak = max(peak, abs(controller.apply()))
         physics.step()
         worst = max(worst, abs(physics.body_tilt()))
@@ -160,5 +178,10 @@ def balance(
             fell = True
             break
     physics.data.xfrc_applied[trunk] = 0.0
-    return {"worst_tilt_rad": worst, "fell": fell, "final_tilt_rad": physics.body_tilt(),
-            "peak_wheel_torque_nm": peak, "duration_s": physics.time}
+    return {
+        "worst_tilt_rad": worst,
+        "fell": fell,
+        "final_tilt_rad": physics.body_tilt(),
+        "peak_wheel_torque_nm": peak,
+        "duration_s": physics.time,
+    }

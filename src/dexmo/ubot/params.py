@@ -15,7 +15,6 @@ reachable: the quadruped at body tilt pi/6 with a vertical forelimb must reach t
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field, replace
 
 
@@ -23,10 +22,12 @@ from dataclasses import dataclass, field, replace
 class ArmJointLimits:
     """Joint ranges of one arm (rad), in the joint conventions of :mod:`dexmo.ubot.sagittal`."""
 
-    shoulder_pitch: tuple[float, float] = (-0.2, math.pi + 0.2)
+    shoulder_pitch: tuple[float, float] = (-6.0, 4.5)
+    """The shoulder turns through the overhead position: from prone the arms swing up and over
+    into the push-up configuration (elbows above the shoulders) and on to the quadruped."""
     shoulder_roll: tuple[float, float] = (-0.6, 0.6)
     upper_arm_rotation: tuple[float, float] = (-1.6, 1.6)
-    elbow: tuple[float, float] = (-0.3, 2.4)
+    elbow: tuple[float, float] = (-0.3, 2.8)
 
 
 @dataclass(frozen=True)

@@ -27,6 +27,12 @@ PARTS = (*QUADRUPED_SUPPORT, "body")
 trunk, head or an arm link) is ``"body"``."""
 
 
+def wrap_angle(angle: float) -> float:
+    """``angle`` wrapped to (-pi, pi]."""
+    wrapped = math.remainder(angle, 2.0 * math.pi)
+    return math.pi if wrapped == -math.pi else wrapped
+
+
 class PhysicsError(RuntimeError):
     """A physics fault: NaN or diverging state, or a MuJoCo warning during a step."""
 
@@ -64,6 +70,7 @@ class UBotPhysics:
         self._geom_part[self._floor] = -1
         self._axle = m.site("axle").id
         self._stamp = 0
+        self._warnings_seen = 0
         self._contact_key: tuple[float, int, int, int] | None = None
         self._contact_cache: tuple[np.ndarray, np.ndarray, np.ndarray] = (
             np.zeros(0, dtype=int),
@@ -80,17 +87,20 @@ class UBotPhysics:
         self._stamp += 1
 
     def step(self, n: int = 1) -> None:
-        """Advance ``n`` steps; raise :class:`PhysicsError` on NaN or a MuJoCo warning."""
-        before = self.warning_count()
+        """Advance ``n`` steps; raise :class:`PhysicsError` on NaN, divergence or a MuJoCo
+        warning (MuJoCo itself resets a diverging state and counts a warning)."""
+        m, d = self.model, self.data
         for _ in range(n):
-            mujoco.mj_step(self.model, self.data)
-        if not np.isfinite(self.data.qpos).all() or not np.isfinite(self.data.qvel).all():
-            raise PhysicsError(f"non-finite state at t={self.data.time:.3f} s")
-        if self.warning_count() > before:
-            raise PhysicsError(f"MuJoCo warning at t={self.data.time:.3f} s: {self.warnings()}")
+            mujoco.mj_step(m, d)
+        if not math.isfinite(float(d.qvel.sum()) + float(d.qpos.sum())):
+            raise PhysicsError(f"non-finite state at t={d.time:.3f} s")
+        count = self.warning_count()
+        if count > self._warnings_seen:
+            self._warnings_seen = count
+            raise PhysicsError(f"MuJoCo warning at t={d.time:.3f} s: {self.warnings()}")
 
     def warning_count(self) -> int:
-        return int(sum(w.number for w in self.data.warning))
+        return int(self.data.warning.number.sum())
 
     def warnings(self) -> dict[str, int]:
         return {
@@ -137,8 +147,8 @@ class UBotPhysics:
         return math.atan2(r[2] * math.cos(h) + r[5] * math.sin(h), r[8])
 
     def shoulder_angle(self, side: str = "left") -> float:
-        """theta_2 of Fig. 3 (body axis to upper arm)."""
-        return math.pi - self.joint_angle(f"{side}_shoulder_pitch")
+        """theta_2 of Fig. 3 (body axis to upper arm), wrapped to (-pi, pi]."""
+        return wrap_angle(math.pi - self.joint_angle(f"{side}_shoulder_pitch"))
 
     def elbow_angle(self, side: str = "left") -> float:
         """theta_3 of Fig. 3 (upper arm to forelimb)."""
@@ -222,6 +232,11 @@ class UBotPhysics:
                 mujoco.mj_contactForce(self.model, self.data, i, force)
                 slow.append(abs(force[0]))
         return float(np.max(np.abs(fast - np.asarray(slow)))) if slow else 0.0
+
+    def body_on_floor(self) -> bool:
+        """Is any robot part other than the wheels and knuckles touching the floor?"""
+        parts, _, _ = self.contact_arrays()
+        return bool((parts == len(PARTS) - 1).any())
 
     def support_forces(self) -> dict[str, float]:
         """Total normal force per contact part (N)."""

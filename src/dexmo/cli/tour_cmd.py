@@ -1,0 +1,44 @@
+"""``dexmo tour``: the postural tour of Fig. 2 in physics."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import typer
+
+
+def tour(
+    as_json: bool = typer.Option(False, "--json", help="Print JSON."),
+    video: Path | None = typer.Option(None, "--video", help="Also record an MP4 here."),
+    seed: int = typer.Option(0, help="Seed of the perturbed initial condition."),
+) -> None:
+    """prone -> quadruped -> upright balancing (5 s, push) -> quadruped -> prone, in MuJoCo."""
+    from dexmo.posture.tour import record_tour, run_tour, tour_summary
+
+    if video is not None:
+        from dexmo.ubot.render import RenderingUnavailable
+
+        try:
+            summary = record_tour(seed, video)
+        except RenderingUnavailable as exc:
+            typer.echo(f"error: {exc}", err=True)
+            raise typer.Exit(3) from exc
+    else:
+        summary = tour_summary(run_tour(seed))
+    if as_json:
+        typer.echo(json.dumps(summary))
+    else:
+        for phase in summary["phases"]:
+            mark = "ok " if phase["success"] else "FAIL"
+            typer.echo(
+                f"[{mark}] {phase['name']:<45} {phase['duration_s']:5.2f} s"
+                + ("  fell" if phase["fell"] else "")
+            )
+        typer.echo(f"not executed in physics yet: {', '.join(summary['skipped'])}")
+    if not summary["success"]:
+        raise typer.Exit(1)
+
+
+def register(app: typer.Typer) -> None:
+    app.command("tour")(tour)

@@ -1,0 +1,178 @@
+r"""The push-up of Sec. III-A executed on the MuJoCo uBot-5.
+
+As on the real robot, the controller measures :math:`\theta_2, \theta_3` with the joint encoders
+and determines :math:`\theta_1, \theta_4, l_4` from the closed-chain relations
+(:func:`dexmo.ubot.sagittal.closed_chain`); the stack ``shoulder ◁ forelimb`` of
+:mod:`dexmo.posture.pushup` turns them into arm reference updates, and the wheel references
+follow the change in :math:`l_4` so that wheels and arms do not fight through ground friction
+(the knuckles stay put, the axle moves by :math:`-\Delta l_4`). Both arms get the same sagittal
+references; all other joints hold.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from dexmo.posture.pushup import pushup_controller
+from dexmo.ubot.physics import UBotPhysics, wrap_angle
+from dexmo.ubot.sagittal import SagittalPose, arm_angles_for, closed_chain
+
+CONTROL_PERIOD_STEPS = 10
+"""Physics steps per control update (20 ms at the model's 2 ms timestep)."""
+
+MAX_JOINT_RATE = 0.8
+"""Largest arm reference rate (rad/s); the update is scaled down uniformly to respect it."""
+
+WHEEL_KP, WHEEL_KD = 40.0, 2.0
+"""Wheel position servo (N m / rad, N m s / rad) that tracks the l4-consistent wheel references."""
+
+SIDES = ("left", "right")
+BRACE_SIDES = ("left", "right")
+
+
+@dataclass
+class PushupRun:
+    theta1_ref: float
+    success: bool
+    duration_s: float
+    final_theta1_error_rad: float
+    worst_forelimb_deviation_rad: float
+    peak_torques_nm: dict[str, float]
+    fell: bool
+    samples: list[tuple[float, float, float]] = field(default_factory=list)
+    """(time, measured theta1, measured theta4) at every control update."""
+
+
+class _Encoders:
+    """The closed-chain estimate from the encoders (the push-up controller's context)."""
+
+    def __init__(self, physics: UBotPhysics) -> None:
+        self.physics = physics
+        self.pose: SagittalPose = self.read()
+
+    def read(self) -> SagittalPose:
+        p = self.physics
+        theta2 = float(np.mean([p.shoulder_angle(s) for s in SIDES]))
+        theta3 = float(np.mean([p.elbow_angle(s) for s in SIDES]))
+        self.pose = closed_chain(theta2, theta3, p.params)
+        return self.pose
+
+
+class _Servos:
+    """Arm and wheel references, with the wheel PD applied every physics step."""
+
+    def __init__(self, physics: UBotPhysics) -> None:
+        self.physics = physics
+        self.shoulder = float(np.mean([physics.joint_angle(f"{s}_shoulder_pitch") for s in SIDES]))
+        self.elbow = float(np.mean([physics.joint_angle(f"{s}_elbow") for s in SIDES]))
+        self.wheel = {w: physics.joint_angle(f"{w}_wheel") for w in SIDES}
+        m = physics.model
+        self._wheel_qpos = {w: int(m.jnt_qposadr[m.joint(f"{w}_wheel").id]) for w in SIDES}
+        self._wheel_dof = {w: int(m.jnt_dofadr[m.joint(f"{w}_wheel").id]) for w in SIDES}
+        self._wheel_act = {w: m.actuator(f"{w}_wheel").id for w in SIDES}
+        self._limit = physics.params.torques.wheel
+
+    def command_arms(self) -> None:
+        for s in SIDES:
+            self.physics.set_control(f"{s}_shoulder_pitch", self.shoulder)
+            self.physics.set_control(f"{s}_elbow", self.elbow)
+
+    def wheel_pd(self) -> None:
+        d = self.physics.data
+        for w in SIDES:
+            torque = WHEEL_KP * (self.wheel[w] - d.qpos[self._wheel_qpos[w]])
+            torque -= WHEEL_KD * d.qvel[self._wheel_dof[w]]
+            d.ctrl[self._wheel_act[w]] = min(self._limit, max(-self._limit, torque))
+
+
+def _body_contact(physics: UBotPhysics) -> bool:
+    return physics.body_on_floor()
+
+
+def arms_to_pushup(physics: UBotPhysics, duration: float = 1.5) -> None:
+    """From prone, swing both arms up and over into the push-up configuration: forelimbs
+    vertical with the knuckles on the floor beside the shoulders."""
+    servos = _Servos(physics)
+    theta2, theta3 = arm_angles_for(physics.body_tilt(), math.pi / 2, physics.params)
+    # q = pi - theta2 wrapped to (-pi, pi]: from prone the shoulder turns backwards, over the top
+    target_shoulder = wrap_angle(math.pi - theta2)
+    start_s, start_e = servos.shoulder, servos.elbow
+    steps = int(duration / physics.timestep)
+    for k in range(steps):
+        a = 0.5 - 0.5 * math.cos(math.pi * min(1.0, (k + 1) / steps))
+        servos.shoulder = start_s + a * (target_shoulder - start_s)
+        servos.elbow = start_e + a * (theta3 - start_e)
+        servos.command_arms()
+        servos.wheel_pd()
+        physics.step()
+    for _ in range(int(0.3 / physics.timestep)):
+        servos.wheel_pd()
+        physics.step()
+
+
+def run_pushup(
+    physics: UBotPhysics,
+    theta1_ref: float,
+    *,
+    reversed_priority: bool = False,
+    max_time: float = 8.0,
+    tolerance: float = 0.02,
+) -> PushupRun:
+    """Run the push-up stack in physics until theta1 is within ``tolerance`` of the reference and
+    both objectives have converged, or ``max_time`` passes."""
+    stack = pushup_controller(
+        theta1_ref, gain=0.5, reversed_priority=reversed_priority, phi_tolerance=1e-5
+    )
+    encoders = _Encoders(physics)
+    servos = _Servos(physics)
+    start = physics.time
+    worst = 0.0
+    names = [physics.model.actuator(i).name for i in range(physics.model.nu)]
+    peak = np.zeros(physics.model.nu)
+    samples = []
+    r = physics.params.wheel_radius
+    dt = CONTROL_PERIOD_STEPS * physics.timestep
+    success = fell = False
+    while physics.time - start < max_time:
+        pose = encoders.read()
+        plan = stack.plan(encoders, observe=True)
+        d2, d3 = plan.delta_tau
+        scale = max(abs(d2), abs(d3)) / (MAX_JOINT_RATE * dt)
+        if scale > 1.0:
+            d2, d3 = d2 / scale, d3 / scale
+        servos.shoulder -= d2  # q = pi - theta2
+        servos.elbow += d3
+        d_l4 = pose.dl4_dtheta2 * d2 + pose.dl4_dtheta3 * d3
+        d_theta1 = pose.dtheta1_dtheta2 * d2 + pose.dtheta1_dtheta3 * d3
+        for w in SIDES:  # axle moves by -d_l4 with the knuckles fixed: x = r (q_w + theta1)
+            servos.wheel[w] += -d_l4 / r - d_theta1
+        servos.command_arms()
+        for _ in range(CONTROL_PERIOD_STEPS):
+            servos.wheel_pd()
+            physics.step()
+            np.maximum(peak, np.abs(physics.data.actuator_force), out=peak)
+        theta1 = physics.body_tilt()
+        theta4 = physics.forelimb_attitude("left")
+        samples.append((physics.time - start, theta1, theta4))
+        worst = max(worst, abs(theta4 - math.pi / 2))
+        if theta1_ref < 1.4 and _body_contact(physics) and physics.time - start > 1.0:
+            fell = True
+            break
+        converged = all(c.predicate.converged for c in stack.levels)
+        if converged and abs(theta1 - theta1_ref) < tolerance:
+            success = True
+            break
+    peaks = {name: float(v) for name, v in zip(names, peak, strict=True)}
+    return PushupRun(
+        theta1_ref,
+        success,
+        physics.time - start,
+        abs(physics.body_tilt() - theta1_ref),
+        worst,
+        peaks,
+        fell,
+        samples,
+    )

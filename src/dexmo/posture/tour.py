@@ -1,0 +1,280 @@
+"""The postural tour of Fig. 2 in physics: prone -> quadruped -> upright balancing -> quadruped
+-> prone, with per-phase measurements. (The tripod excursions are not executed in physics yet:
+they need whole-arm inverse kinematics for the compensating endpoint motions.)"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from dexmo.posture.balance import DOCUMENTED_PUSH_N, BalanceController
+from dexmo.posture.pushup import QUADRUPED_TILT, SET_DOWN_TILT, VERTICAL_TILT
+from dexmo.posture.pushup_physics import SIDES, _Servos, run_pushup
+from dexmo.ubot.physics import UBotPhysics, wrap_angle
+from dexmo.ubot.posing import PRONE_ARMS, UPRIGHT_ARMS, pose
+from dexmo.ubot.sagittal import arm_angles_for
+
+BALANCE_HOLD_S = 5.0
+"""How long the robot balances upright in the tour (the issue asks for 5 s)."""
+
+PUSH_DURATION_S = 0.1
+INITIAL_TILT_NOISE = 0.01
+"""Std of the random perturbation of the initial body tilt and arm angles (rad) per seed."""
+
+SKIPPED_PHASES = ("left tripod (raise and replace)", "right tripod (raise and replace)")
+
+
+@dataclass
+class Phase:
+    name: str
+    success: bool
+    duration_s: float
+    theta1_error_rad: float | None = None
+    com_zmp_distance_m: float | None = None
+    worst_forelimb_deviation_rad: float | None = None
+    peak_torques_nm: dict[str, float] = field(default_factory=dict)
+    fell: bool = False
+    note: str = ""
+
+
+def _com_zmp(physics: UBotPhysics) -> float | None:
+    zmp = physics.zmp(("left_wheel", "right_wheel", "left_knuckle", "right_knuckle"))
+    return None if zmp is None else float(np.linalg.norm(physics.com_ground() - zmp))
+
+
+def _body_down(physics: UBotPhysics) -> bool:
+    return physics.body_on_floor()
+
+
+def _knuckle_on_floor(physics: UBotPhysics) -> bool:
+    forces = physics.support_forces()
+    return forces.get("left_knuckle", 0.0) > 1.0 or forces.get("right_knuckle", 0.0) > 1.0
+
+
+def _move_arms(
+    physics: UBotPhysics,
+    shoulder: float,
+    elbow: float,
+    seconds: float,
+    each_step: Callable[[], object],
+) -> dict[str, float]:
+    servos = _Servos(physics)
+    start_s, start_e = servos.shoulder, servos.elbow
+    steps = int(seconds / physics.timestep)
+    peaks: dict[str, float] = {}
+    for k in range(steps):
+        a = 0.5 - 0.5 * math.cos(math.pi * min(1.0, (k + 1) / steps))
+        servos.shoulder = start_s + a * (shoulder - start_s)
+        servos.elbow = start_e + a * (elbow - start_e)
+        servos.command_arms()
+        each_step()
+        physics.step()
+        _peaks(physics, peaks)
+    return peaks
+
+
+def _peaks(physics: UBotPhysics, peaks: dict[str, float]) -> None:
+    if not peaks:
+        peaks.update({physics.model.actuator(i).name: 0.0 for i in range(physics.model.nu)})
+    for name, force in zip(peaks, np.abs(physics.data.actuator_force), strict=True):
+        if force > peaks[name]:
+            peaks[name] = float(force)
+
+
+def _pushup_phase(name: str, physics: UBotPhysics, ref: float) -> Phase:
+    run = run_pushup(physics, ref)
+    return Phase(
+        name,
+        run.success and not run.fell,
+        run.duration_s,
+        run.final_theta1_error_rad,
+        _com_zmp(physics),
+        run.worst_forelimb_deviation_rad,
+        run.peak_torques_nm,
+        run.fell,
+    )
+
+
+def run_tour(
+    seed: int = 0,
+    *,
+    push_newton: float = DOCUMENTED_PUSH_N,
+    on_step: Callable[[UBotPhysics], None] | None = None,
+) -> list[Phase]:
+    """Run the tour from a seeded, slightly perturbed prone start; stop at the first failure."""
+    rng = np.random.default_rng(seed)
+    physics = UBotPhysics()
+    pose(physics, "prone")
+    physics.data.qpos[3:7] += 0.0  # orientation perturbed below through the root pitch rate
+    physics.data.qvel[4] = rng.normal(0.0, INITIAL_TILT_NOISE)
+    if on_step is not None:
+        original = physics.step
+
+        def stepping(n: int = 1) -> None:
+            for _ in range(n):
+                original()
+                on_step(physics)
+
+        physics.step = stepping  # type: ignore[method-assign]
+    phases: list[Phase] = []
+
+    def run(phase: Phase) -> bool:
+        phases.append(phase)
+        return phase.success
+
+    t0 = physics.time
+    peaks = _move_arms(physics, *_prone_to_pushup_targets(physics, rng), 1.5, lambda: None)
+    settle = _Servos(physics)
+    for _ in range(150):
+        settle.wheel_pd()
+        physics.step()
+    if not run(
+        Phase(
+            "arms to push-up configuration",
+            not _body_lifted_badly(physics),
+            physics.time - t0,
+            peak_torques_nm=peaks,
+        )
+    ):
+        return phases
+    if not run(_pushup_phase("push-up to quadruped (theta1_ref = pi/6)", physics, QUADRUPED_TILT)):
+        return phases
+    if not run(_pushup_phase("push-up to vertical (theta1_ref = 0)", physics, VERTICAL_TILT)):
+        return phases
+    if not run(_balance_phase(physics, push_newton)):
+        return phases
+    if not run(_brace_phase(physics)):
+        return phases
+    if not run(_pushup_phase("down to quadruped (theta1_ref = pi/6)", physics, QUADRUPED_TILT)):
+        return phases
+    if not run(_pushup_phase("set-down (theta1_ref = pi/2)", physics, SET_DOWN_TILT)):
+        return phases
+    t0 = physics.time
+    peaks = _move_arms(physics, *_rest_targets(physics), 1.5, _Servos(physics).wheel_pd)
+    for _ in range(250):
+        physics.step()
+    run(
+        Phase(
+            "arms back to prone",
+            _body_down(physics),
+            physics.time - t0,
+            abs(physics.body_tilt() - math.pi / 2),
+            peak_torques_nm=peaks,
+            note="the trunk resting on the floor is planned",
+        )
+    )
+    return phases
+
+
+def _prone_to_pushup_targets(physics: UBotPhysics, rng: np.random.Generator) -> tuple[float, float]:
+    theta2, theta3 = arm_angles_for(physics.body_tilt(), math.pi / 2, physics.params)
+    noise = rng.normal(0.0, INITIAL_TILT_NOISE, size=2)
+    return wrap_angle(math.pi - theta2) + noise[0], theta3 + noise[1]
+
+
+def _rest_targets(physics: UBotPhysics) -> tuple[float, float]:
+    shoulder = physics.joint_angle("left_shoulder_pitch")
+    # unwind the shoulder to the prone rest angle through the nearest branch
+    target = PRONE_ARMS[0] + 2 * math.pi * round((shoulder - PRONE_ARMS[0]) / (2 * math.pi))
+    return target, PRONE_ARMS[1]
+
+
+def _body_lifted_badly(physics: UBotPhysics) -> bool:
+    return abs(physics.forelimb_attitude("left") - math.pi / 2) > 0.2
+
+
+def _balance_phase(physics: UBotPhysics, push_newton: float) -> Phase:
+    """Activate the LQR, withdraw the endpoints, hold, take a push."""
+    t0 = physics.time
+    lqr = BalanceController(physics)
+    lqr.x_ref = float(lqr.state()[0])
+    shoulder = physics.joint_angle("left_shoulder_pitch")
+    target = UPRIGHT_ARMS[0] + 2 * math.pi * round((shoulder - UPRIGHT_ARMS[0]) / (2 * math.pi))
+    peaks = _move_arms(physics, target, UPRIGHT_ARMS[1], 1.0, lqr.apply)
+    trunk = physics.model.body("upper_body").id
+    worst = 0.0
+    fell = False
+    start = physics.time
+    while physics.time - start < BALANCE_HOLD_S:
+        t = physics.time - start
+        physics.data.xfrc_applied[trunk, 0] = (
+            push_newton if 2.0 <= t < 2.0 + PUSH_DURATION_S else 0.0
+        )
+        lqr.apply()
+        physics.step()
+        _peaks(physics, peaks)
+        worst = max(worst, abs(physics.body_tilt()))
+        if physics.body_on_floor() or _knuckle_on_floor(physics):
+            fell = True
+            break
+    physics.data.xfrc_applied[trunk] = 0.0
+    knuckles_free = all(physics.knuckle_position(s)[2] > 0.05 for s in SIDES)
+    return Phase(
+        "upright balancing (LQR, 5 s, push)",
+        not fell and knuckles_free,
+        physics.time - t0,
+        abs(physics.body_tilt()),
+        None,
+        None,
+        peaks,
+        fell,
+        f"push {push_newton:.0f} N for {PUSH_DURATION_S} s at 2 s; worst tilt {worst:.3f} rad",
+    )
+
+
+def _brace_phase(physics: UBotPhysics) -> Phase:
+    """Position the endpoints for a four-point brace under the LQR, then deactivate it."""
+    t0 = physics.time
+    lqr = BalanceController(physics)
+    lqr.x_ref = float(lqr.state()[0])
+    theta2, theta3 = arm_angles_for(max(physics.body_tilt(), 0.0), math.pi / 2, physics.params)
+    shoulder = physics.joint_angle("left_shoulder_pitch")
+    base = wrap_angle(math.pi - theta2)
+    target = base + 2 * math.pi * round((shoulder - base) / (2 * math.pi))
+    peaks = _move_arms(physics, target, theta3, 1.5, lqr.apply)
+    braced = all(physics.support_forces().get(f"{s}_knuckle", 0.0) > 1.0 for s in SIDES)
+    hold = _Servos(physics)
+    for _ in range(250):
+        hold.wheel_pd()
+        physics.step()
+    return Phase(
+        "four-point brace, LQR off",
+        braced and not _body_down(physics),
+        physics.time - t0,
+        abs(physics.body_tilt() - VERTICAL_TILT),
+        _com_zmp(physics),
+        None,
+        peaks,
+        _body_down(physics),
+    )
+
+
+def tour_summary(phases: list[Phase]) -> dict[str, Any]:
+    return {
+        "phases": [asdict(p) for p in phases],
+        "success": all(p.success for p in phases) and len(phases) == 8,
+        "skipped": list(SKIPPED_PHASES),
+        "simulated_s": sum(p.duration_s for p in phases),
+    }
+
+
+def record_tour(seed: int, video: Path, fps: int = 25) -> dict[str, Any]:
+    """Run the tour while recording an MP4."""
+    from dexmo.ubot.render import VideoRecorder
+
+    recorder: dict[str, VideoRecorder] = {}
+
+    def capture(physics: UBotPhysics) -> None:
+        if "r" not in recorder:
+            recorder["r"] = VideoRecorder(physics, fps=fps, camera="track", width=480, height=360)
+        recorder["r"].maybe_capture()
+
+    summary = tour_summary(run_tour(seed, on_step=capture))
+    if "r" in recorder:
+        recorder["r"].save(video)
+    return summary
