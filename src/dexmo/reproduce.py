@@ -68,6 +68,8 @@ def run_reproduction(
         if progress is not None:
             progress(label)
 
+    from dexmo.ubot.render import RenderingUnavailable
+
     runs = 3 if quick else 10
     step("push-up objectives (kinematic)")
     results: dict[str, Any] = {
@@ -82,15 +84,21 @@ def run_reproduction(
     results["knuckle_learning"] = knuckle_learning(runs, seed)
     step("figures 6-8")
     results["figures"] = write_figures(out, seed)
-    step("robot media")
+    step("postural tour in physics")
     media: dict[str, Path] = {"fig2": draw_transition_graph(out / "fig2_transition_graph.svg")}
     try:
-        from dexmo.report.robot_media import posture_strip, quadruped_clip
+        from dexmo.posture.tour import record_tour
 
-        media["strip"] = posture_strip(out / "fig5_postures.png")
-        media["video"] = quadruped_clip(out / "quadruped.mp4", 2.0 if quick else 3.0)
-    except Exception as exc:  # rendering is optional: the report says it is missing
-        results["media_error"] = f"{type(exc).__name__}: {exc}"
+        results["tour"] = record_tour(
+            seed, out / "tour.mp4", fps=10 if quick else 25, strip=out / "fig5_tour_strip.png"
+        )
+        media["video"] = out / "tour.mp4"
+        media["strip"] = out / "fig5_tour_strip.png"
+    except RenderingUnavailable as exc:  # the report says the video is missing
+        from dexmo.posture.tour import run_tour, tour_summary
+
+        results["tour"] = tour_summary(run_tour(seed))
+        results["media_error"] = str(exc)
     step("report")
     write_report(out, results, media)
     return results

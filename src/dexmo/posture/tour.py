@@ -263,8 +263,12 @@ def tour_summary(phases: list[Phase]) -> dict[str, Any]:
     }
 
 
-def record_tour(seed: int, video: Path, fps: int = 25) -> dict[str, Any]:
-    """Run the tour while recording an MP4."""
+def record_tour(
+    seed: int, video: Path, fps: int = 25, strip: Path | None = None, strip_frames: int = 6
+) -> dict[str, Any]:
+    """Run the tour while recording an MP4 (and, optionally, a Fig. 5 style strip of frames)."""
+    import imageio.v2 as imageio
+
     from dexmo.ubot.render import VideoRecorder
 
     recorder: dict[str, VideoRecorder] = {}
@@ -276,5 +280,9 @@ def record_tour(seed: int, video: Path, fps: int = 25) -> dict[str, Any]:
 
     summary = tour_summary(run_tour(seed, on_step=capture))
     if "r" in recorder:
+        frames = recorder["r"].frames
+        if strip is not None and frames:
+            picks = np.linspace(0, len(frames) - 1, strip_frames).round().astype(int)
+            imageio.imwrite(strip, np.concatenate([frames[i][::2, ::2] for i in picks], axis=1))
         recorder["r"].save(video)
     return summary

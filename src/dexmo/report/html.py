@@ -68,6 +68,14 @@ def draw_transition_graph(path: Path) -> Path:
     return path
 
 
+def _num(value: float | None, fmt: str = ".3f") -> str:
+    return "" if value is None else format(value, fmt)
+
+
+def _yes_no(ok: bool) -> str:
+    return '<span class="ok">yes</span>' if ok else '<span class="no">no</span>'
+
+
 def _row(quantity: str, paper: str, ours: str, reproduced: bool | None, note: str = "") -> str:
     mark = (
         ""
@@ -142,10 +150,20 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
     video = media.get("video")
     video_html = (
         f'<figure id="tour-video"><video controls muted playsinline src="{_data_uri(video, "video/mp4")}">'
-        "</video><figcaption>The simulated uBot-5 (MuJoCo) holding the quadruped posture on its "
-        "servos. The postural tour of Fig. 2 in physics is not built yet.</figcaption></figure>"
+        "</video><figcaption>The postural tour in MuJoCo: push-up from prone to the quadruped "
+        "(θ1 = π/6), on to vertical, LQR balancing with the endpoints withdrawn (a 40 N push at "
+        "2 s), four-point brace, back to the quadruped and set-down to prone.</figcaption></figure>"
         if video
         else "<p>No video: rendering was unavailable.</p>"
+    )
+    tour = results.get("tour", {"phases": [], "skipped": []})
+    tour_rows = "".join(
+        f"<tr><td>{html.escape(p['name'])}</td><td>{_yes_no(p['success'])}</td>"
+        f"<td>{p['duration_s']:.2f}</td><td>{_num(p['theta1_error_rad'])}</td>"
+        f"<td>{_num(p['worst_forelimb_deviation_rad'])}</td>"
+        f"<td>{max(p['peak_torques_nm'].values(), default=0.0):.1f}</td><td>{'yes' if p['fell'] else 'no'}</td>"
+        f"<td>{html.escape(p['note'])}</td></tr>"
+        for p in tour["phases"]
     )
     body = f"""<!doctype html>
 <html lang="en"><head><meta charset="utf-8"><title>dexmo reproduction report</title>
@@ -165,8 +183,11 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
 
 <h2>Postures</h2>
 {_figure(media["fig2"], "Fig. 2 reproduction: the postural transition graph (dexmo.posture.graph).", "fig2")}
-{_figure(media["strip"], "Fig. 5 style: the MuJoCo uBot-5 posed prone, quadruped (θ1 = π/6) and upright.", "fig5-strip") if "strip" in media else ""}
+{_figure(media["strip"], "Fig. 5 style: frames of the postural tour in MuJoCo.", "fig5-strip") if "strip" in media else ""}
 {video_html}
+<table id="tour"><thead><tr><th>phase</th><th>success</th><th>duration [s]</th><th>θ1 error [rad]</th><th>worst |θ4 − π/2| [rad]</th><th>peak joint torque [N m]</th><th>fell</th><th>note</th></tr></thead>
+<tbody>{tour_rows}</tbody></table>
+<p>Not executed in physics yet: {html.escape(", ".join(tour["skipped"]))}.</p>
 
 <h2>Learned policies</h2>
 <div class="grid">
