@@ -13,7 +13,7 @@ def tour(
     video: Path | None = typer.Option(None, "--video", help="Also record an MP4 here."),
     seed: int = typer.Option(0, help="Seed of the perturbed initial condition."),
 ) -> None:
-    """prone -> quadruped -> upright balancing (5 s, push) -> quadruped -> prone, in MuJoCo."""
+    """The Fig. 2 tour in MuJoCo: prone, quadruped, both tripods, balancing, back to prone."""
     from dexmo.posture.tour import record_tour, run_tour, tour_summary
 
     if video is not None:
@@ -35,7 +35,8 @@ def tour(
                 f"[{mark}] {phase['name']:<45} {phase['duration_s']:5.2f} s"
                 + ("  fell" if phase["fell"] else "")
             )
-        typer.echo(f"not executed in physics yet: {', '.join(summary['skipped'])}")
+        if summary["skipped"]:
+            typer.echo(f"not executed in physics yet: {', '.join(summary['skipped'])}")
     if not summary["success"]:
         raise typer.Exit(1)
 

@@ -1,6 +1,6 @@
-"""The postural tour of Fig. 2 in physics: prone -> quadruped -> upright balancing -> quadruped
--> prone, with per-phase measurements. (The tripod excursions are not executed in physics yet:
-they need whole-arm inverse kinematics for the compensating endpoint motions.)"""
+"""The postural tour of Fig. 2 in physics, with per-phase measurements: prone -> quadruped ->
+left tripod (raise and replace the free endpoint) -> quadruped -> right tripod (same) ->
+quadruped -> upright balancing (5 s, a documented push) -> quadruped -> prone."""
 
 from __future__ import annotations
 
@@ -15,6 +15,7 @@ import numpy as np
 from dexmo.posture.balance import DOCUMENTED_PUSH_N, BalanceController
 from dexmo.posture.pushup import QUADRUPED_TILT, SET_DOWN_TILT, VERTICAL_TILT
 from dexmo.posture.pushup_physics import SIDES, _Servos, run_pushup
+from dexmo.posture.tripod_physics import TripodPhase, raise_and_replace, stabilize
 from dexmo.ubot.physics import UBotPhysics, wrap_angle
 from dexmo.ubot.posing import PRONE_ARMS, UPRIGHT_ARMS, pose
 from dexmo.ubot.sagittal import arm_angles_for
@@ -26,7 +27,23 @@ PUSH_DURATION_S = 0.1
 INITIAL_TILT_NOISE = 0.01
 """Std of the random perturbation of the initial body tilt and arm angles (rad) per seed."""
 
-SKIPPED_PHASES = ("left tripod (raise and replace)", "right tripod (raise and replace)")
+TRIPOD_EXCURSIONS: tuple[Callable[[UBotPhysics], TripodPhase], ...] = (
+    lambda p: stabilize(p, "left_tripod"),
+    lambda p: raise_and_replace(p, "right"),
+    lambda p: stabilize(p, "quadruped"),
+    lambda p: stabilize(p, "right_tripod"),
+    lambda p: raise_and_replace(p, "left"),
+    lambda p: stabilize(p, "quadruped"),
+)
+"""quadruped -> left tripod (raise and replace the right endpoint) -> quadruped -> right tripod
+(same with the left) -> quadruped."""
+
+N_PHASES = 14
+
+
+def _from_tripod(t: TripodPhase) -> Phase:
+    distance = None if math.isnan(t.com_zmp_distance_m) else t.com_zmp_distance_m
+    return Phase(t.name, t.success, t.duration_s, None, distance, None, {}, t.fell, t.note)
 
 
 @dataclass
@@ -63,8 +80,16 @@ def _move_arms(
     seconds: float,
     each_step: Callable[[], object],
 ) -> dict[str, float]:
+    """Move both arms' shoulder pitch and elbow to the targets (cosine profile), and bring the
+    out-of-plane joints (shoulder roll, upper-arm rotation) that tripod IK may have used back to
+    zero, calling ``each_step`` before every physics step."""
     servos = _Servos(physics)
     start_s, start_e = servos.shoulder, servos.elbow
+    lateral = {
+        f"{side}_{joint}": physics.joint_angle(f"{side}_{joint}")
+        for side in SIDES
+        for joint in ("shoulder_roll", "upper_arm_rotation")
+    }
     steps = int(seconds / physics.timestep)
     peaks: dict[str, float] = {}
     for k in range(steps):
@@ -72,6 +97,8 @@ def _move_arms(
         servos.shoulder = start_s + a * (shoulder - start_s)
         servos.elbow = start_e + a * (elbow - start_e)
         servos.command_arms()
+        for name, start in lateral.items():
+            physics.set_control(name, (1.0 - a) * start)
         each_step()
         physics.step()
         _peaks(physics, peaks)
@@ -144,6 +171,9 @@ def run_tour(
         return phases
     if not run(_pushup_phase("push-up to quadruped (theta1_ref = pi/6)", physics, QUADRUPED_TILT)):
         return phases
+    for step in TRIPOD_EXCURSIONS:
+        if not run(_from_tripod(step(physics))):
+            return phases
     if not run(_pushup_phase("push-up to vertical (theta1_ref = 0)", physics, VERTICAL_TILT)):
         return phases
     if not run(_balance_phase(physics, push_newton)):
@@ -257,8 +287,8 @@ def _brace_phase(physics: UBotPhysics) -> Phase:
 def tour_summary(phases: list[Phase]) -> dict[str, Any]:
     return {
         "phases": [asdict(p) for p in phases],
-        "success": all(p.success for p in phases) and len(phases) == 8,
-        "skipped": list(SKIPPED_PHASES),
+        "success": all(p.success for p in phases) and len(phases) == N_PHASES,
+        "skipped": [],
         "simulated_s": sum(p.duration_s for p in phases),
     }
 

@@ -151,12 +151,14 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
     video_html = (
         f'<figure id="tour-video"><video controls muted playsinline src="{_data_uri(video, "video/mp4")}">'
         "</video><figcaption>The postural tour in MuJoCo: push-up from prone to the quadruped "
-        "(θ1 = π/6), on to vertical, LQR balancing with the endpoints withdrawn (a 40 N push at "
+        "(θ1 = π/6), left and right tripods with the free endpoint raised and replaced, on to vertical, LQR balancing with the endpoints withdrawn (a 40 N push at "
         "2 s), four-point brace, back to the quadruped and set-down to prone.</figcaption></figure>"
         if video
         else "<p>No video: rendering was unavailable.</p>"
     )
     tour = results.get("tour", {"phases": [], "skipped": []})
+    skipped = ", ".join(tour["skipped"])
+    skipped_html = f"<p>Not executed in physics yet: {html.escape(skipped)}.</p>" if skipped else ""
     tour_rows = "".join(
         f"<tr><td>{html.escape(p['name'])}</td><td>{_yes_no(p['success'])}</td>"
         f"<td>{p['duration_s']:.2f}</td><td>{_num(p['theta1_error_rad'])}</td>"
@@ -187,7 +189,7 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
 {video_html}
 <table id="tour"><thead><tr><th>phase</th><th>success</th><th>duration [s]</th><th>θ1 error [rad]</th><th>worst |θ4 − π/2| [rad]</th><th>peak joint torque [N m]</th><th>fell</th><th>note</th></tr></thead>
 <tbody>{tour_rows}</tbody></table>
-<p>Not executed in physics yet: {html.escape(", ".join(tour["skipped"]))}.</p>
+{skipped_html}
 
 <h2>Learned policies</h2>
 <div class="grid">

@@ -1,0 +1,278 @@
+r"""Tripod excursions in physics (Sec. III-B): stabilize a tripod, raise the free endpoint,
+replace it, and stabilize the quadruped again, on the MuJoCo uBot-5.
+
+The stabilizer is the paper's: :math:`\phi_T = |\sigma_{com} - \sigma_{zmp}|^2` over
+:math:`\tau = (y_z, \alpha)` with the Jacobian :math:`J_3`, the ZMP registered when the stabilizer
+starts and held world-fixed (the paper's assumption), the COM measured. Its output moves a
+*desired base pose*; the wheels track it (differential drive), and the arms hold the knuckles at
+their world contacts by inverse kinematics of the desired pose ("a change in y_z can be translated
+into position changes in each wheel and corresponding changes in each endpoint position").
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from dexmo.basis import (
+    Controller,
+    ControlResource,
+    ConvergencePredicate,
+    QuadraticPotential,
+    SensorResource,
+)
+from dexmo.knuckle.geometry import stability_margin
+from dexmo.ubot.mjcf import ARM_JOINTS
+from dexmo.ubot.physics import UBotPhysics
+
+SIDES = ("left", "right")
+CONTROL_PERIOD_STEPS = 10
+MAX_BASE_SPEED = 0.05
+"""Largest commanded base speed (m/s) and, in rad/s, turning rate of the stabilizer."""
+MAX_TURN_RATE = 0.25
+WHEEL_KP, WHEEL_KD = 40.0, 2.0
+STABILIZER_TOLERANCE = 0.015
+"""A stabilizer in physics has converged when |COM - ZMP| is below this (m)."""
+IK_ITERATIONS = 20
+IK_DAMPING = 1e-3
+
+
+@dataclass
+class TripodPhase:
+    name: str
+    success: bool
+    duration_s: float
+    com_zmp_distance_m: float
+    fell: bool
+    note: str = ""
+
+
+class _BaseTracker:
+    """Desired planar base pose -> wheel references and arm IK holding the knuckles."""
+
+    def __init__(self, physics: UBotPhysics, tilt: float = math.pi / 6) -> None:
+        self.physics = physics
+        self.tilt = tilt
+        m = physics.model
+        self.scratch = mujoco.MjData(m)
+        self.r = physics.params.wheel_radius
+        self.track = physics.params.track_width
+        self.wheel_ref = {w: physics.joint_angle(f"{w}_wheel") for w in SIDES}
+        self.arm_q = {
+            s: np.array([physics.joint_angle(f"{s}_{j}") for j in ARM_JOINTS]) for s in SIDES
+        }
+        self.arm_dofs = {
+            s: [int(m.jnt_dofadr[m.joint(f"{s}_{j}").id]) for j in ARM_JOINTS] for s in SIDES
+        }
+        self.arm_qpos = {
+            s: [int(m.jnt_qposadr[m.joint(f"{s}_{j}").id]) for j in ARM_JOINTS] for s in SIDES
+        }
+        self.site = {s: m.site(f"{s}_knuckle").id for s in SIDES}
+        self.targets = {
+            s: physics.knuckle_position(s)
+            for s in SIDES
+            if physics.support_forces().get(f"{s}_knuckle", 0) > 1.0
+        }
+        # axle-midpoint position of the free joint's origin, and heading
+        self.desired = np.array([physics.data.qpos[0], physics.data.qpos[1], physics.heading()])
+
+    def move_base(self, forward: float, turn: float) -> None:
+        """Roll the desired base ``forward`` metres and turn it ``turn`` rad (ccw)."""
+        half = self.track / 2.0
+        self.wheel_ref["left"] += (forward - turn * half) / self.r
+        self.wheel_ref["right"] += (forward + turn * half) / self.r
+        h = self.desired[2]
+        self.desired += np.array([forward * math.cos(h), forward * math.sin(h), turn])
+        self._solve_arms()
+
+    def _solve_arms(self) -> None:
+        """IK: the arm angles that keep each held knuckle at its world point with the body at
+        the desired pose (integrated from the commands, so measurement errors do not creep in)."""
+        p, m, d = self.physics, self.physics.model, self.scratch
+        d.qpos[:] = p.data.qpos
+        d.qpos[0], d.qpos[1] = self.desired[0], self.desired[1]
+        heading = float(self.desired[2])
+        # the desired body: moved and turned, at the stance's body tilt (the arms hold it there)
+        yaw = np.array([math.cos(heading / 2), 0.0, 0.0, math.sin(heading / 2)])
+        pitch = np.array([math.cos(self.tilt / 2), 0.0, math.sin(self.tilt / 2), 0.0])
+        quat = np.zeros(4)
+        mujoco.mju_mulQuat(quat, yaw, pitch)
+        d.qpos[3:7] = quat
+        jac = np.zeros((3, m.nv))
+        for side, target in self.targets.items():
+            for i, adr in enumerate(self.arm_qpos[side]):
+                d.qpos[adr] = self.arm_q[side][i]
+            for _ in range(IK_ITERATIONS):
+                mujoco.mj_kinematics(m, d)
+                error = target - d.site_xpos[self.site[side]]
+                if float(error @ error) < 1e-10:
+                    break
+                mujoco.mj_comPos(m, d)  # Jacobians need com-based quantities, not just poses
+                mujoco.mj_jacSite(m, d, jac, None, self.site[side])
+                j = jac[:, self.arm_dofs[side]]
+                dq = j.T @ np.linalg.solve(j @ j.T + IK_DAMPING * np.eye(3), error)
+                for i, adr in enumerate(self.arm_qpos[side]):
+                    d.qpos[adr] += dq[i]
+            self.arm_q[side] = np.array([d.qpos[adr] for adr in self.arm_qpos[side]])
+
+    def command(self) -> None:
+        p = self.physics
+        for side, q in self.arm_q.items():
+            for joint, value in zip(ARM_JOINTS, q, strict=True):
+                p.set_control(f"{side}_{joint}", float(value))
+
+    def wheel_pd(self) -> None:
+        p = self.physics
+        m, d = p.model, p.data
+        limit = p.params.torques.wheel
+        for w in SIDES:
+            dof = m.jnt_dofadr[m.joint(f"{w}_wheel").id]
+            torque = (
+                WHEEL_KP * (self.wheel_ref[w] - p.joint_angle(f"{w}_wheel"))
+                - WHEEL_KD * d.qvel[dof]
+            )
+            p.set_control(f"{w}_wheel", float(np.clip(torque, -limit, limit)))
+
+    def run(self, seconds: float) -> None:
+        self.command()
+        for _ in range(int(seconds / self.physics.timestep)):
+            self.wheel_pd()
+            self.physics.step()
+
+
+SUPPORT = {
+    "quadruped": ("left_knuckle", "right_knuckle"),
+    "left_tripod": ("left_knuckle",),
+    "right_tripod": ("right_knuckle",),
+}
+
+
+def _contact_points(physics: UBotPhysics, knuckles: tuple[str, ...]) -> list[np.ndarray]:
+    from dexmo.ubot.physics import PARTS
+
+    parts, positions, forces = physics.contact_arrays()
+    wanted = {"left_wheel", "right_wheel", *knuckles}
+    points: dict[str, list[np.ndarray]] = {}
+    for k, pos, f in zip(parts, positions, forces, strict=True):
+        if PARTS[k] in wanted and f > 1e-6:
+            points.setdefault(PARTS[k], []).append(pos[:2])
+    # one point per supporting part (a wheel touches the floor at several contact points)
+    return [np.mean(p, axis=0) for p in points.values()]
+
+
+def stabilize(physics: UBotPhysics, stance: str, max_time: float = 8.0) -> TripodPhase:
+    """Run the stance's stabilizer until |COM - ZMP| < tolerance (or time out)."""
+    contacts = _contact_points(physics, SUPPORT[stance])
+    zmp = np.mean(contacts, axis=0)  # equal load shares over the stance's contacts, world-fixed
+    tracker = _BaseTracker(physics)
+    base = ControlResource("base", ("y_z", "alpha"))
+
+    def com_base(p: UBotPhysics) -> np.ndarray:
+        return _to_base(p, p.com_ground())
+
+    def zmp_base(p: UBotPhysics) -> np.ndarray:
+        return _to_base(p, zmp)
+
+    def zmp_sensitivity(p: UBotPhysics) -> np.ndarray:
+        z = zmp_base(p)
+        rho, alpha = math.hypot(z[0], z[1]), math.atan2(z[1], z[0])
+        return np.array([[0.0, -rho * math.sin(alpha)], [1.0, rho * math.cos(alpha)]])
+
+    controller = Controller(
+        f"stabilize_{stance}",
+        QuadraticPotential(),
+        SensorResource("com", 2, com_base, {"base": lambda p: np.zeros((2, 2))}),
+        base,
+        SensorResource("zmp", 2, zmp_base, {"base": zmp_sensitivity}),
+        gain=0.5,
+        predicate=ConvergencePredicate(phi_tolerance=STABILIZER_TOLERANCE**2, rate_tolerance=0.0),
+    )
+    start = physics.time
+    dt = CONTROL_PERIOD_STEPS * physics.timestep
+    fell = False
+    while physics.time - start < max_time:
+        out = controller.step(physics)
+        if controller.predicate.converged:
+            break
+        dy, dalpha = out.delta_tau
+        scale = max(abs(dy) / (MAX_BASE_SPEED * dt), abs(dalpha) / (MAX_TURN_RATE * dt), 1.0)
+        tracker.move_base(-dy / scale, -dalpha / scale)
+        tracker.command()
+        for _ in range(CONTROL_PERIOD_STEPS):
+            tracker.wheel_pd()
+            physics.step()
+        if physics.body_on_floor():
+            fell = True
+            break
+    tracker.run(0.3)
+    error = float(np.linalg.norm(physics.com_ground() - zmp))
+    return TripodPhase(
+        f"stabilize {stance.replace('_', ' ')}",
+        controller.predicate.converged and not fell,
+        physics.time - start,
+        error,
+        fell,
+    )
+
+
+def _to_base(physics: UBotPhysics, point: np.ndarray) -> np.ndarray:
+    """World ground point -> base frame (x right, y forward) about the axle midpoint."""
+    h = physics.heading()
+    d = point - physics.axle_position()[:2]
+    forward = np.array([math.cos(h), math.sin(h)])
+    right = np.array([math.sin(h), -math.cos(h)])
+    return np.array([d @ right, d @ forward])
+
+
+def raise_and_replace(physics: UBotPhysics, side: str, hold: float = 1.0) -> TripodPhase:
+    """Lift the ``side`` knuckle (guarded by the remaining support polygon), hold, put it back."""
+    others = [
+        p for p in _contact_points(physics, tuple(f"{s}_knuckle" for s in SIDES if s != side))
+    ]
+    margin = stability_margin(physics.com_ground(), others)
+    start = physics.time
+    if margin < 0.0:
+        return TripodPhase(
+            f"raise and replace {side} endpoint",
+            False,
+            0.0,
+            float("nan"),
+            False,
+            f"refused: COM {-margin * 100:.1f} cm outside the remaining support",
+        )
+    tracker = _BaseTracker(physics)
+    tracker.targets.pop(side, None)
+    elbow = f"{side}_elbow"
+    index = ARM_JOINTS.index("elbow")
+    rest = tracker.arm_q[side][index]
+    fell = False
+    steps = int(0.6 / physics.timestep)
+    for phase, (a, b) in enumerate(((0.0, 0.7), (0.7, 0.7), (0.7, 0.0))):
+        n = steps if phase != 1 else int(hold / physics.timestep)
+        for k in range(n):
+            s = a + (b - a) * (0.5 - 0.5 * math.cos(math.pi * (k + 1) / n))
+            tracker.arm_q[side][index] = rest + s
+            tracker.command()
+            physics.set_control(elbow, float(rest + s))
+            tracker.wheel_pd()
+            physics.step()
+            if physics.body_on_floor():
+                fell = True
+                break
+        if fell:
+            break
+    tracker.run(0.3)
+    down = physics.support_forces().get(f"{side}_knuckle", 0.0) > 1.0
+    zmp = physics.zmp()
+    distance = float("nan") if zmp is None else float(np.linalg.norm(physics.com_ground() - zmp))
+    return TripodPhase(
+        f"raise and replace {side} endpoint",
+        down and not fell,
+        physics.time - start,
+        distance,
+        fell,
+        f"support margin while raised {margin * 100:.1f} cm",
+    )
