@@ -68,6 +68,7 @@ def run_reproduction(
         if progress is not None:
             progress(label)
 
+    from dexmo.posture.tour import record_tour, run_tour, tour_summary
     from dexmo.ubot.render import RenderingUnavailable
 
     runs = 3 if quick else 10
@@ -87,18 +88,21 @@ def run_reproduction(
     step("postural tour in physics")
     media: dict[str, Path] = {"fig2": draw_transition_graph(out / "fig2_transition_graph.svg")}
     try:
-        from dexmo.posture.tour import record_tour
-
         results["tour"] = record_tour(
             seed, out / "tour.mp4", fps=10 if quick else 25, strip=out / "fig5_tour_strip.png"
         )
         media["video"] = out / "tour.mp4"
         media["strip"] = out / "fig5_tour_strip.png"
     except RenderingUnavailable as exc:  # the report says the video is missing
-        from dexmo.posture.tour import run_tour, tour_summary
-
         results["tour"] = tour_summary(run_tour(seed))
         results["media_error"] = str(exc)
+    seeds = list(range(seed, seed + (3 if quick else 10)))
+    outcomes = [tour_summary(run_tour(s))["success"] for s in seeds]
+    results["tour_success_rate"] = {
+        "seeds": seeds,
+        "success": outcomes,
+        "rate": sum(outcomes) / len(outcomes),
+    }
     step("report")
     write_report(out, results, media)
     return results

@@ -15,7 +15,7 @@ import numpy as np
 from dexmo.posture.balance import DOCUMENTED_PUSH_N, BalanceController
 from dexmo.posture.pushup import QUADRUPED_TILT, SET_DOWN_TILT, VERTICAL_TILT
 from dexmo.posture.pushup_physics import SIDES, _Servos, run_pushup
-from dexmo.posture.tripod_physics import TripodPhase, raise_and_replace, stabilize
+from dexmo.posture.tripod_physics import TripodPhase, place_endpoint, raise_endpoint, stabilize
 from dexmo.ubot.physics import UBotPhysics, wrap_angle
 from dexmo.ubot.posing import PRONE_ARMS, UPRIGHT_ARMS, pose
 from dexmo.ubot.sagittal import arm_angles_for
@@ -27,23 +27,15 @@ PUSH_DURATION_S = 0.1
 INITIAL_TILT_NOISE = 0.01
 """Std of the random perturbation of the initial body tilt and arm angles (rad) per seed."""
 
-TRIPOD_EXCURSIONS: tuple[Callable[[UBotPhysics], TripodPhase], ...] = (
-    lambda p: stabilize(p, "left_tripod"),
-    lambda p: raise_and_replace(p, "right"),
-    lambda p: stabilize(p, "quadruped"),
-    lambda p: stabilize(p, "right_tripod"),
-    lambda p: raise_and_replace(p, "left"),
-    lambda p: stabilize(p, "quadruped"),
-)
-"""quadruped -> left tripod (raise and replace the right endpoint) -> quadruped -> right tripod
-(same with the left) -> quadruped."""
-
-N_PHASES = 14
+N_PHASES = 16
+"""Phases of the full tour (two per edge of TOUR_ROUTE)."""
 
 
 def _from_tripod(t: TripodPhase) -> Phase:
     distance = None if math.isnan(t.com_zmp_distance_m) else t.com_zmp_distance_m
-    return Phase(t.name, t.success, t.duration_s, None, distance, None, {}, t.fell, t.note)
+    return Phase(
+        t.name, t.success, t.duration_s, None, distance, None, t.peak_torques_nm, t.fell, t.note
+    )
 
 
 @dataclass
@@ -127,17 +119,140 @@ def _pushup_phase(name: str, physics: UBotPhysics, ref: float) -> Phase:
     )
 
 
+def _prone_to_quadruped(physics: UBotPhysics, rng: np.random.Generator) -> list[Phase]:
+    t0 = physics.time
+    peaks = _move_arms(physics, *_prone_to_pushup_targets(physics, rng), 1.5, lambda: None)
+    settle = _Servos(physics)
+    for _ in range(150):
+        settle.wheel_pd()
+        physics.step()
+    arms = Phase(
+        "arms to push-up configuration",
+        not _body_lifted_badly(physics),
+        physics.time - t0,
+        peak_torques_nm=peaks,
+    )
+    if not arms.success:
+        return [arms]
+    return [
+        arms,
+        _pushup_phase("push-up to quadruped (theta1_ref = pi/6)", physics, QUADRUPED_TILT),
+    ]
+
+
+def _to_tripod(stance: str, free: str) -> Callable[[UBotPhysics, np.random.Generator], list[Phase]]:
+    def run(physics: UBotPhysics, _rng: np.random.Generator) -> list[Phase]:
+        first = _from_tripod(stabilize(physics, stance))
+        return (
+            [first] if not first.success else [first, _from_tripod(raise_endpoint(physics, free))]
+        )
+
+    return run
+
+
+def _from_tripod_to_quadruped(
+    free: str,
+) -> Callable[[UBotPhysics, np.random.Generator], list[Phase]]:
+    def run(physics: UBotPhysics, _rng: np.random.Generator) -> list[Phase]:
+        first = _from_tripod(place_endpoint(physics, free))
+        return (
+            [first] if not first.success else [first, _from_tripod(stabilize(physics, "quadruped"))]
+        )
+
+    return run
+
+
+def _quadruped_to_balancing(physics: UBotPhysics, push_newton: float) -> list[Phase]:
+    up = _pushup_phase("push-up to vertical (theta1_ref = 0)", physics, VERTICAL_TILT)
+    return [up] if not up.success else [up, _balance_phase(physics, push_newton)]
+
+
+def _balancing_to_quadruped(physics: UBotPhysics, _rng: np.random.Generator) -> list[Phase]:
+    brace = _brace_phase(physics)
+    if not brace.success:
+        return [brace]
+    return [brace, _pushup_phase("down to quadruped (theta1_ref = pi/6)", physics, QUADRUPED_TILT)]
+
+
+def _quadruped_to_prone(physics: UBotPhysics, _rng: np.random.Generator) -> list[Phase]:
+    down = _pushup_phase("set-down (theta1_ref = pi/2)", physics, SET_DOWN_TILT)
+    if not down.success:
+        return [down]
+    t0 = physics.time
+    peaks = _move_arms(physics, *_rest_targets(physics), 1.5, _Servos(physics).wheel_pd)
+    for _ in range(250):
+        physics.step()
+    rest = Phase(
+        "arms back to prone",
+        _body_down(physics),
+        physics.time - t0,
+        abs(physics.body_tilt() - math.pi / 2),
+        peak_torques_nm=peaks,
+        note="the trunk resting on the floor is planned",
+    )
+    return [down, rest]
+
+
+EdgeRunner = Callable[[UBotPhysics, np.random.Generator], list[Phase]]
+
+TOUR_ROUTE = (
+    "prone",
+    "quadruped",
+    "left_tripod",
+    "quadruped",
+    "right_tripod",
+    "quadruped",
+    "balancing",
+    "quadruped",
+    "prone",
+)
+"""The tour of issue 5: every edge of Fig. 2 once."""
+
+
+def edge_runners(push_newton: float = DOCUMENTED_PUSH_N) -> dict[tuple[str, str], EdgeRunner]:
+    """Each edge of :func:`dexmo.posture.graph.transition_graph`, bound to the physics controller
+    sequence that performs it (the graph's ``controllers`` attribute describes the same)."""
+    return {
+        ("prone", "quadruped"): _prone_to_quadruped,
+        ("quadruped", "left_tripod"): _to_tripod("left_tripod", "right"),
+        ("left_tripod", "quadruped"): _from_tripod_to_quadruped("right"),
+        ("quadruped", "right_tripod"): _to_tripod("right_tripod", "left"),
+        ("right_tripod", "quadruped"): _from_tripod_to_quadruped("left"),
+        ("quadruped", "balancing"): lambda p, _rng: _quadruped_to_balancing(p, push_newton),
+        ("balancing", "quadruped"): _balancing_to_quadruped,
+        ("quadruped", "prone"): _quadruped_to_prone,
+    }
+
+
+def run_route(
+    physics: UBotPhysics,
+    route: tuple[str, ...],
+    rng: np.random.Generator,
+    push_newton: float = DOCUMENTED_PUSH_N,
+) -> list[Phase]:
+    """Execute consecutive edges of the transition graph; stop at the first failed phase."""
+    runners = edge_runners(push_newton)
+    phases: list[Phase] = []
+    for edge in zip(route, route[1:], strict=False):
+        if edge not in runners:
+            raise ValueError(f"the transition graph has no edge {edge[0]} -> {edge[1]}")
+        done = runners[edge](physics, rng)
+        phases.extend(done)
+        if not all(p.success for p in done):
+            break
+    return phases
+
+
 def run_tour(
     seed: int = 0,
     *,
     push_newton: float = DOCUMENTED_PUSH_N,
     on_step: Callable[[UBotPhysics], None] | None = None,
 ) -> list[Phase]:
-    """Run the tour from a seeded, slightly perturbed prone start; stop at the first failure."""
+    """Run :data:`TOUR_ROUTE` from a seeded, slightly perturbed prone start."""
     rng = np.random.default_rng(seed)
     physics = UBotPhysics()
     pose(physics, "prone")
-    physics.data.qpos[3:7] += 0.0  # orientation perturbed below through the root pitch rate
     physics.data.qvel[4] = rng.normal(0.0, INITIAL_TILT_NOISE)
     if on_step is not None:
         original = physics.step
@@ -148,57 +263,7 @@ def run_tour(
                 on_step(physics)
 
         physics.step = stepping  # type: ignore[method-assign]
-    phases: list[Phase] = []
-
-    def run(phase: Phase) -> bool:
-        phases.append(phase)
-        return phase.success
-
-    t0 = physics.time
-    peaks = _move_arms(physics, *_prone_to_pushup_targets(physics, rng), 1.5, lambda: None)
-    settle = _Servos(physics)
-    for _ in range(150):
-        settle.wheel_pd()
-        physics.step()
-    if not run(
-        Phase(
-            "arms to push-up configuration",
-            not _body_lifted_badly(physics),
-            physics.time - t0,
-            peak_torques_nm=peaks,
-        )
-    ):
-        return phases
-    if not run(_pushup_phase("push-up to quadruped (theta1_ref = pi/6)", physics, QUADRUPED_TILT)):
-        return phases
-    for step in TRIPOD_EXCURSIONS:
-        if not run(_from_tripod(step(physics))):
-            return phases
-    if not run(_pushup_phase("push-up to vertical (theta1_ref = 0)", physics, VERTICAL_TILT)):
-        return phases
-    if not run(_balance_phase(physics, push_newton)):
-        return phases
-    if not run(_brace_phase(physics)):
-        return phases
-    if not run(_pushup_phase("down to quadruped (theta1_ref = pi/6)", physics, QUADRUPED_TILT)):
-        return phases
-    if not run(_pushup_phase("set-down (theta1_ref = pi/2)", physics, SET_DOWN_TILT)):
-        return phases
-    t0 = physics.time
-    peaks = _move_arms(physics, *_rest_targets(physics), 1.5, _Servos(physics).wheel_pd)
-    for _ in range(250):
-        physics.step()
-    run(
-        Phase(
-            "arms back to prone",
-            _body_down(physics),
-            physics.time - t0,
-            abs(physics.body_tilt() - math.pi / 2),
-            peak_torques_nm=peaks,
-            note="the trunk resting on the floor is planned",
-        )
-    )
-    return phases
+    return run_route(physics, TOUR_ROUTE, rng, push_newton)
 
 
 def _prone_to_pushup_targets(physics: UBotPhysics, rng: np.random.Generator) -> tuple[float, float]:

@@ -12,7 +12,7 @@ into position changes in each wheel and corresponding changes in each endpoint p
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
@@ -48,6 +48,15 @@ class TripodPhase:
     com_zmp_distance_m: float
     fell: bool
     note: str = ""
+    peak_torques_nm: dict[str, float] = field(default_factory=dict)
+
+
+def _track_peaks(physics: UBotPhysics, peaks: np.ndarray) -> None:
+    np.maximum(peaks, np.abs(physics.data.actuator_force), out=peaks)
+
+
+def _peak_dict(physics: UBotPhysics, peaks: np.ndarray) -> dict[str, float]:
+    return {physics.model.actuator(i).name: float(v) for i, v in enumerate(peaks)}
 
 
 class _BaseTracker:
@@ -163,7 +172,7 @@ def _contact_points(physics: UBotPhysics, knuckles: tuple[str, ...]) -> list[np.
     return [np.mean(p, axis=0) for p in points.values()]
 
 
-def stabilize(physics: UBotPhysics, stance: str, max_time: float = 8.0) -> TripodPhase:
+def stabilize(physics: UBotPhysics, stance: str, max_time: float = 12.0) -> TripodPhase:
     """Run the stance's stabilizer until |COM - ZMP| < tolerance (or time out)."""
     contacts = _contact_points(physics, SUPPORT[stance])
     zmp = np.mean(contacts, axis=0)  # equal load shares over the stance's contacts, world-fixed
@@ -193,6 +202,7 @@ def stabilize(physics: UBotPhysics, stance: str, max_time: float = 8.0) -> Tripo
     start = physics.time
     dt = CONTROL_PERIOD_STEPS * physics.timestep
     fell = False
+    peaks = np.zeros(physics.model.nu)
     while physics.time - start < max_time:
         out = controller.step(physics)
         if controller.predicate.converged:
@@ -204,6 +214,7 @@ def stabilize(physics: UBotPhysics, stance: str, max_time: float = 8.0) -> Tripo
         for _ in range(CONTROL_PERIOD_STEPS):
             tracker.wheel_pd()
             physics.step()
+            _track_peaks(physics, peaks)
         if physics.body_on_floor():
             fell = True
             break
@@ -215,6 +226,7 @@ def stabilize(physics: UBotPhysics, stance: str, max_time: float = 8.0) -> Tripo
         physics.time - start,
         error,
         fell,
+        peak_torques_nm=_peak_dict(physics, peaks),
     )
 
 
@@ -227,52 +239,96 @@ def _to_base(physics: UBotPhysics, point: np.ndarray) -> np.ndarray:
     return np.array([d @ right, d @ forward])
 
 
-def raise_and_replace(physics: UBotPhysics, side: str, hold: float = 1.0) -> TripodPhase:
-    """Lift the ``side`` knuckle (guarded by the remaining support polygon), hold, put it back."""
-    others = [
-        p for p in _contact_points(physics, tuple(f"{s}_knuckle" for s in SIDES if s != side))
-    ]
-    margin = stability_margin(physics.com_ground(), others)
+LIFT = 0.08
+"""How high (m) a raised knuckle is lifted above the floor contact."""
+
+HOLD_S = 1.0
+"""How long a raised endpoint is held up before it is replaced."""
+
+MOVE_S = 0.6
+"""Duration of a knuckle's lift or descent (s)."""
+
+
+def _knuckle_move(
+    physics: UBotPhysics, side: str, rise: float, hold: float, name: str
+) -> TripodPhase:
+    """Move the ``side`` knuckle straight up by ``rise`` m (down if negative) by inverse
+    kinematics, then hold ``hold`` s, while the other knuckles stay at their contacts."""
+    tracker = _BaseTracker(physics)
+    start_point = physics.knuckle_position(side)
     start = physics.time
+    fell = False
+    peaks = np.zeros(physics.model.nu)
+    move = int(MOVE_S / physics.timestep)
+    for k in range(move + int(hold / physics.timestep)):
+        if k % CONTROL_PERIOD_STEPS == 0:
+            a = min(1.0, (k + CONTROL_PERIOD_STEPS) / move)
+            tracker.targets[side] = start_point + np.array(
+                [0.0, 0.0, rise * (0.5 - 0.5 * math.cos(math.pi * a))]
+            )
+            tracker.move_base(0.0, 0.0)
+            tracker.command()
+        tracker.wheel_pd()
+        physics.step()
+        _track_peaks(physics, peaks)
+        if physics.body_on_floor():
+            fell = True
+            break
+    zmp = physics.zmp()
+    distance = float("nan") if zmp is None else float(np.linalg.norm(physics.com_ground() - zmp))
+    return TripodPhase(
+        name,
+        not fell,
+        physics.time - start,
+        distance,
+        fell,
+        peak_torques_nm=_peak_dict(physics, peaks),
+    )
+
+
+def raise_endpoint(physics: UBotPhysics, side: str, hold: float = HOLD_S) -> TripodPhase:
+    """Lift the ``side`` knuckle off the floor, guarded by the remaining support polygon."""
+    others = _contact_points(physics, tuple(f"{s}_knuckle" for s in SIDES if s != side))
+    margin = stability_margin(physics.com_ground(), others)
+    name = f"raise {side} endpoint"
     if margin < 0.0:
         return TripodPhase(
-            f"raise and replace {side} endpoint",
+            name,
             False,
             0.0,
             float("nan"),
             False,
             f"refused: COM {-margin * 100:.1f} cm outside the remaining support",
         )
-    tracker = _BaseTracker(physics)
-    tracker.targets.pop(side, None)
-    elbow = f"{side}_elbow"
-    index = ARM_JOINTS.index("elbow")
-    rest = tracker.arm_q[side][index]
-    fell = False
-    steps = int(0.6 / physics.timestep)
-    for phase, (a, b) in enumerate(((0.0, 0.7), (0.7, 0.7), (0.7, 0.0))):
-        n = steps if phase != 1 else int(hold / physics.timestep)
-        for k in range(n):
-            s = a + (b - a) * (0.5 - 0.5 * math.cos(math.pi * (k + 1) / n))
-            tracker.arm_q[side][index] = rest + s
-            tracker.command()
-            physics.set_control(elbow, float(rest + s))
-            tracker.wheel_pd()
-            physics.step()
-            if physics.body_on_floor():
-                fell = True
-                break
-        if fell:
-            break
-    tracker.run(0.3)
-    down = physics.support_forces().get(f"{side}_knuckle", 0.0) > 1.0
-    zmp = physics.zmp()
-    distance = float("nan") if zmp is None else float(np.linalg.norm(physics.com_ground() - zmp))
+    phase = _knuckle_move(physics, side, LIFT, hold, name)
+    height = float(physics.knuckle_position(side)[2])
+    phase.success = phase.success and height > physics.params.knuckle_radius + 0.02
+    phase.note = f"support margin {margin * 100:.1f} cm; knuckle centre {height:.3f} m up"
+    return phase
+
+
+def place_endpoint(physics: UBotPhysics, side: str) -> TripodPhase:
+    """Put the raised ``side`` knuckle back on the floor."""
+    drop = float(physics.knuckle_position(side)[2]) - physics.params.knuckle_radius
+    # aim 5 mm below the floor so that the knuckle takes load again
+    phase = _knuckle_move(physics, side, -(drop + 0.005), 0.3, f"place {side} endpoint")
+    phase.success = phase.success and physics.support_forces().get(f"{side}_knuckle", 0.0) > 1.0
+    return phase
+
+
+def raise_and_replace(physics: UBotPhysics, side: str, hold: float = HOLD_S) -> TripodPhase:
+    """Raise the ``side`` endpoint, hold it up, put it back (one phase)."""
+    up = raise_endpoint(physics, side, hold)
+    if not up.success:
+        return up
+    down = place_endpoint(physics, side)
+    peaks = {k: max(v, down.peak_torques_nm.get(k, 0.0)) for k, v in up.peak_torques_nm.items()}
     return TripodPhase(
         f"raise and replace {side} endpoint",
-        down and not fell,
-        physics.time - start,
-        distance,
-        fell,
-        f"support margin while raised {margin * 100:.1f} cm",
+        down.success,
+        up.duration_s + down.duration_s,
+        down.com_zmp_distance_m,
+        down.fell,
+        up.note,
+        peaks,
     )

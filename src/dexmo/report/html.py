@@ -158,6 +158,16 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
     )
     tour = results.get("tour", {"phases": [], "skipped": []})
     skipped = ", ".join(tour["skipped"])
+    rate = results.get("tour_success_rate")
+    rate_html = (
+        (
+            f'<p id="tour-rate">The whole tour succeeded from {sum(rate["success"])} of '
+            f"{len(rate['seeds'])} seeded initial conditions (seeds {rate['seeds'][0]}–{rate['seeds'][-1]}); "
+            f"the table shows seed {results['seed']}.</p>"
+        )
+        if rate
+        else ""
+    )
     skipped_html = f"<p>Not executed in physics yet: {html.escape(skipped)}.</p>" if skipped else ""
     tour_rows = "".join(
         f"<tr><td>{html.escape(p['name'])}</td><td>{_yes_no(p['success'])}</td>"
@@ -189,6 +199,7 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
 {video_html}
 <table id="tour"><thead><tr><th>phase</th><th>success</th><th>duration [s]</th><th>θ1 error [rad]</th><th>worst |θ4 − π/2| [rad]</th><th>peak joint torque [N m]</th><th>fell</th><th>note</th></tr></thead>
 <tbody>{tour_rows}</tbody></table>
+{rate_html}
 {skipped_html}
 
 <h2>Learned policies</h2>
