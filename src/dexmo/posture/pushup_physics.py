@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from dexmo.posture.pushup import pushup_controller
+from dexmo.posture.wheels import WheelServo
 from dexmo.ubot.physics import UBotPhysics, wrap_angle
 from dexmo.ubot.sagittal import SagittalPose, arm_angles_for, closed_chain
 
@@ -26,8 +27,6 @@ CONTROL_PERIOD_STEPS = 10
 MAX_JOINT_RATE = 0.8
 """Largest arm reference rate (rad/s); the update is scaled down uniformly to respect it."""
 
-WHEEL_KP, WHEEL_KD = 40.0, 2.0
-"""Wheel position servo (N m / rad, N m s / rad) that tracks the l4-consistent wheel references."""
 
 SIDES = ("left", "right")
 BRACE_SIDES = ("left", "right")
@@ -68,12 +67,8 @@ class _Servos:
         self.physics = physics
         self.shoulder = float(np.mean([physics.joint_angle(f"{s}_shoulder_pitch") for s in SIDES]))
         self.elbow = float(np.mean([physics.joint_angle(f"{s}_elbow") for s in SIDES]))
-        self.wheel = {w: physics.joint_angle(f"{w}_wheel") for w in SIDES}
-        m = physics.model
-        self._wheel_qpos = {w: int(m.jnt_qposadr[m.joint(f"{w}_wheel").id]) for w in SIDES}
-        self._wheel_dof = {w: int(m.jnt_dofadr[m.joint(f"{w}_wheel").id]) for w in SIDES}
-        self._wheel_act = {w: m.actuator(f"{w}_wheel").id for w in SIDES}
-        self._limit = physics.params.torques.wheel
+        self.wheels = WheelServo(physics)
+        self.wheel = self.wheels.ref
 
     def command_arms(self) -> None:
         for s in SIDES:
@@ -81,11 +76,7 @@ class _Servos:
             self.physics.set_control(f"{s}_elbow", self.elbow)
 
     def wheel_pd(self) -> None:
-        d = self.physics.data
-        for w in SIDES:
-            torque = WHEEL_KP * (self.wheel[w] - d.qpos[self._wheel_qpos[w]])
-            torque -= WHEEL_KD * d.qvel[self._wheel_dof[w]]
-            d.ctrl[self._wheel_act[w]] = min(self._limit, max(-self._limit, torque))
+        self.wheels.apply()
 
 
 def _body_contact(physics: UBotPhysics) -> bool:

@@ -25,6 +25,7 @@ from dexmo.basis import (
     SensorResource,
 )
 from dexmo.knuckle.geometry import stability_margin
+from dexmo.posture.wheels import WheelServo
 from dexmo.ubot.mjcf import ARM_JOINTS
 from dexmo.ubot.physics import UBotPhysics
 
@@ -33,7 +34,6 @@ CONTROL_PERIOD_STEPS = 10
 MAX_BASE_SPEED = 0.05
 """Largest commanded base speed (m/s) and, in rad/s, turning rate of the stabilizer."""
 MAX_TURN_RATE = 0.25
-WHEEL_KP, WHEEL_KD = 40.0, 2.0
 STABILIZER_TOLERANCE = 0.015
 """A stabilizer in physics has converged when |COM - ZMP| is below this (m)."""
 IK_ITERATIONS = 20
@@ -69,7 +69,7 @@ class _BaseTracker:
         self.scratch = mujoco.MjData(m)
         self.r = physics.params.wheel_radius
         self.track = physics.params.track_width
-        self.wheel_ref = {w: physics.joint_angle(f"{w}_wheel") for w in SIDES}
+        self.wheels = WheelServo(physics)
         self.arm_q = {
             s: np.array([physics.joint_angle(f"{s}_{j}") for j in ARM_JOINTS]) for s in SIDES
         }
@@ -91,8 +91,8 @@ class _BaseTracker:
     def move_base(self, forward: float, turn: float) -> None:
         """Roll the desired base ``forward`` metres and turn it ``turn`` rad (ccw)."""
         half = self.track / 2.0
-        self.wheel_ref["left"] += (forward - turn * half) / self.r
-        self.wheel_ref["right"] += (forward + turn * half) / self.r
+        self.wheels.ref["left"] += (forward - turn * half) / self.r
+        self.wheels.ref["right"] += (forward + turn * half) / self.r
         h = self.desired[2]
         self.desired += np.array([forward * math.cos(h), forward * math.sin(h), turn])
         self._solve_arms()
@@ -134,16 +134,7 @@ class _BaseTracker:
                 p.set_control(f"{side}_{joint}", float(value))
 
     def wheel_pd(self) -> None:
-        p = self.physics
-        m, d = p.model, p.data
-        limit = p.params.torques.wheel
-        for w in SIDES:
-            dof = m.jnt_dofadr[m.joint(f"{w}_wheel").id]
-            torque = (
-                WHEEL_KP * (self.wheel_ref[w] - p.joint_angle(f"{w}_wheel"))
-                - WHEEL_KD * d.qvel[dof]
-            )
-            p.set_control(f"{w}_wheel", float(np.clip(torque, -limit, limit)))
+        self.wheels.apply()
 
     def run(self, seconds: float) -> None:
         self.command()
