@@ -159,20 +159,17 @@ class _Episode:
         self.slid = 0.0
 
     # --- frames ----------------------------------------------------------------------------
-    def _axes(self, heading: float | None = None) -> tuple[np.ndarray, np.ndarray]:
-        h = self.pose[2] if heading is None else heading
-        return np.array([math.cos(h), math.sin(h)]), np.array([-math.sin(h), math.cos(h)])
-
+    # Frames: the base's right axis is (cos h, sin h) and its forward axis (-sin h, cos h) in the
+    # start-of-action frame; written out in scalars because this is the plant's hot path.
     def to_base(self, q: np.ndarray, pose: np.ndarray | None = None) -> np.ndarray:
         pose = self.pose if pose is None else pose
-        right, forward = self._axes(pose[2])
-        d = q - pose[:2]
-        return np.array([d @ right, d @ forward])
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        dx, dy = q[0] - pose[0], q[1] - pose[1]
+        return np.array([dx * c + dy * s, dy * c - dx * s])
 
     def to_start(self, b: np.ndarray) -> np.ndarray:
-        right, forward = self._axes()
-        result: np.ndarray = self.pose[:2] + b[0] * right + b[1] * forward
-        return result
+        c, s = math.cos(self.pose[2]), math.sin(self.pose[2])
+        return np.array([self.pose[0] + b[0] * c - b[1] * s, self.pose[1] + b[0] * s + b[1] * c])
 
     # --- physics ---------------------------------------------------------------------------
     def contacts_base(
@@ -205,6 +202,8 @@ class _Episode:
         letting go: put every floor knuckle back inside, and count the sliding."""
         for side, p in self.down.items():
             here = self.to_base(p)
+            if self.geo.in_workspace(side, here):
+                continue
             inside = self.geo.clamp_to_workspace(side, here)
             moved = float(np.hypot(*(inside - here)))
             if moved > 0.0:
@@ -222,11 +221,10 @@ class _Episode:
 
     def moved(self, forward: float, turn: float) -> np.ndarray:
         """Pose after rolling ``forward`` along the heading and turning ``turn`` (ccw)."""
-        _, fwd = self._axes()
-        new = self.pose.copy()
-        new[:2] += forward * fwd
-        new[2] += turn
-        return new
+        h = self.pose[2]
+        return np.array(
+            [self.pose[0] - forward * math.sin(h), self.pose[1] + forward * math.cos(h), h + turn]
+        )
 
     def fault(self, what: str) -> PlantFault:
         return PlantFault(f"{what} (base pose in action frame {np.round(self.pose, 4).tolist()})")
