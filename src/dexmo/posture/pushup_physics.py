@@ -83,25 +83,35 @@ def _body_contact(physics: UBotPhysics) -> bool:
     return physics.body_on_floor()
 
 
-def arms_to_pushup(physics: UBotPhysics, duration: float = 1.5) -> None:
-    """From prone, swing both arms up and over into the push-up configuration: forelimbs
-    vertical with the knuckles on the floor beside the shoulders."""
-    servos = _Servos(physics)
+def pushup_arm_targets(physics: UBotPhysics) -> tuple[float, float]:
+    """Shoulder-pitch and elbow angles of the push-up configuration at the current body tilt:
+    forelimbs vertical, knuckles on the floor. The shoulder angle q = pi - theta2 is wrapped to
+    (-pi, pi]: from prone the shoulder turns backwards, over the top."""
     theta2, theta3 = arm_angles_for(physics.body_tilt(), math.pi / 2, physics.params)
-    # q = pi - theta2 wrapped to (-pi, pi]: from prone the shoulder turns backwards, over the top
-    target_shoulder = wrap_angle(math.pi - theta2)
+    return wrap_angle(math.pi - theta2), theta3
+
+
+def arms_to_pushup(
+    physics: UBotPhysics, duration: float = 1.5, offsets: tuple[float, float] = (0.0, 0.0)
+) -> dict[str, float]:
+    """From prone, swing both arms up and over into the push-up configuration (plus
+    ``offsets`` on the shoulder and elbow targets), then settle 0.3 s. Returns peak torques."""
+    servos = _Servos(physics)
+    target_shoulder, target_elbow = pushup_arm_targets(physics)
+    target_shoulder += offsets[0]
+    target_elbow += offsets[1]
     start_s, start_e = servos.shoulder, servos.elbow
     steps = int(duration / physics.timestep)
-    for k in range(steps):
+    peak = np.zeros(physics.model.nu)
+    for k in range(steps + int(0.3 / physics.timestep)):
         a = 0.5 - 0.5 * math.cos(math.pi * min(1.0, (k + 1) / steps))
         servos.shoulder = start_s + a * (target_shoulder - start_s)
-        servos.elbow = start_e + a * (theta3 - start_e)
+        servos.elbow = start_e + a * (target_elbow - start_e)
         servos.command_arms()
         servos.wheel_pd()
         physics.step()
-    for _ in range(int(0.3 / physics.timestep)):
-        servos.wheel_pd()
-        physics.step()
+        np.maximum(peak, np.abs(physics.data.actuator_force), out=peak)
+    return {physics.model.actuator(i).name: float(v) for i, v in enumerate(peak)}
 
 
 def run_pushup(

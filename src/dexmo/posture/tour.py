@@ -14,7 +14,7 @@ import numpy as np
 
 from dexmo.posture.balance import DOCUMENTED_PUSH_N, BalanceController
 from dexmo.posture.pushup import QUADRUPED_TILT, SET_DOWN_TILT, VERTICAL_TILT
-from dexmo.posture.pushup_physics import SIDES, _Servos, run_pushup
+from dexmo.posture.pushup_physics import SIDES, _Servos, arms_to_pushup, run_pushup
 from dexmo.posture.tripod_physics import TripodPhase, place_endpoint, raise_endpoint, stabilize
 from dexmo.ubot.physics import UBotPhysics, wrap_angle
 from dexmo.ubot.posing import PRONE_ARMS, UPRIGHT_ARMS, pose
@@ -121,11 +121,8 @@ def _pushup_phase(name: str, physics: UBotPhysics, ref: float) -> Phase:
 
 def _prone_to_quadruped(physics: UBotPhysics, rng: np.random.Generator) -> list[Phase]:
     t0 = physics.time
-    peaks = _move_arms(physics, *_prone_to_pushup_targets(physics, rng), 1.5, lambda: None)
-    settle = _Servos(physics)
-    for _ in range(150):
-        settle.wheel_pd()
-        physics.step()
+    noise = rng.normal(0.0, INITIAL_TILT_NOISE, size=2)
+    peaks = arms_to_pushup(physics, offsets=(float(noise[0]), float(noise[1])))
     arms = Phase(
         "arms to push-up configuration",
         not _body_lifted_badly(physics),
@@ -264,12 +261,6 @@ def run_tour(
 
         physics.step = stepping  # type: ignore[method-assign]
     return run_route(physics, TOUR_ROUTE, rng, push_newton)
-
-
-def _prone_to_pushup_targets(physics: UBotPhysics, rng: np.random.Generator) -> tuple[float, float]:
-    theta2, theta3 = arm_angles_for(physics.body_tilt(), math.pi / 2, physics.params)
-    noise = rng.normal(0.0, INITIAL_TILT_NOISE, size=2)
-    return wrap_angle(math.pi - theta2) + noise[0], theta3 + noise[1]
 
 
 def _rest_targets(physics: UBotPhysics) -> tuple[float, float]:

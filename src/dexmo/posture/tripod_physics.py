@@ -305,21 +305,3 @@ def place_endpoint(physics: UBotPhysics, side: str) -> TripodPhase:
     phase = _knuckle_move(physics, side, -(drop + 0.005), 0.3, f"place {side} endpoint")
     phase.success = phase.success and physics.support_forces().get(f"{side}_knuckle", 0.0) > 1.0
     return phase
-
-
-def raise_and_replace(physics: UBotPhysics, side: str, hold: float = HOLD_S) -> TripodPhase:
-    """Raise the ``side`` endpoint, hold it up, put it back (one phase)."""
-    up = raise_endpoint(physics, side, hold)
-    if not up.success:
-        return up
-    down = place_endpoint(physics, side)
-    peaks = {k: max(v, down.peak_torques_nm.get(k, 0.0)) for k, v in up.peak_torques_nm.items()}
-    return TripodPhase(
-        f"raise and replace {side} endpoint",
-        down.success,
-        up.duration_s + down.duration_s,
-        down.com_zmp_distance_m,
-        down.fell,
-        up.note,
-        peaks,
-    )
