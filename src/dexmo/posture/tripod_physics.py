@@ -3,7 +3,14 @@ replace it, and stabilize the quadruped again, on the MuJoCo uBot-5.
 
 The stabilizer is the paper's: :math:`\phi_T = |\sigma_{com} - \sigma_{zmp}|^2` over
 :math:`\tau = (y_z, \alpha)` with the Jacobian :math:`J_3`, the ZMP registered when the stabilizer
-starts and held world-fixed (the paper's assumption), the COM measured. Its output moves a
+starts and held world-fixed (the paper's assumption), the COM measured.
+
+**Which ZMP.** The stance's ZMP is taken with equal load shares over its support contacts (the
+centroid of the measured contact points), as in the quasi-static plant. Using the measured-force
+ZMP of the tripod's contacts as the reference instead (re-measured every control step) was tried:
+with MuJoCo's rigid contacts the load split of a four-point stance is erratic and no tour
+succeeded (0 of 10 seeds). The measured-force ZMP is still what the tour reports
+(:meth:`dexmo.ubot.physics.UBotPhysics.zmp`). Its output moves a
 *desired base pose*; the wheels track it (differential drive), and the arms hold the knuckles at
 their world contacts by inverse kinematics of the desired pose ("a change in y_z can be translated
 into position changes in each wheel and corresponding changes in each endpoint position").
