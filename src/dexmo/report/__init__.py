@@ -1,1 +1,1 @@
-"""Figures of the reproduction: policy graphs (Fig. 6, 7) and gait comparison (Fig. 8)."""
+"""The reproduction report: figures (Fig. 2, 6, 7, 8), media and the self-contained HTML."""

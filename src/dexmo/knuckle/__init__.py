@@ -1,0 +1,46 @@
+"""Knuckle walking as an MDP (Sec. IV): Tables I-III, allowable actions, validity, reachability,
+the transition model, and plants (quasi-static here; the MuJoCo robot implements the same
+:class:`Plant`). No MuJoCo imports in this package."""
+
+from dexmo.knuckle.actions import Action, State, allowable_actions
+from dexmo.knuckle.exceptions import (
+    InvalidActionError,
+    KnuckleError,
+    PlantFault,
+    TableError,
+    UnknownControllerError,
+)
+from dexmo.knuckle.geometry import StanceGeometry
+from dexmo.knuckle.plant import Plant, StepResult
+from dexmo.knuckle.quasistatic import QuasiStaticConfig, QuasiStaticPlant
+from dexmo.knuckle.reachability import KnuckleMDP, Transition
+from dexmo.knuckle.tables import CONTROLLERS, DESCRIPTIONS, KnuckleTables, controller_id
+from dexmo.knuckle.transitions import DEFAULT_RULES, STABLE_QUADRUPED, TransitionRules
+from dexmo.knuckle.validity import is_valid, why_invalid
+
+__all__ = [
+    "CONTROLLERS",
+    "DEFAULT_RULES",
+    "DESCRIPTIONS",
+    "STABLE_QUADRUPED",
+    "Action",
+    "InvalidActionError",
+    "KnuckleError",
+    "KnuckleMDP",
+    "KnuckleTables",
+    "Plant",
+    "PlantFault",
+    "QuasiStaticConfig",
+    "QuasiStaticPlant",
+    "StanceGeometry",
+    "State",
+    "StepResult",
+    "TableError",
+    "Transition",
+    "TransitionRules",
+    "UnknownControllerError",
+    "allowable_actions",
+    "controller_id",
+    "is_valid",
+    "why_invalid",
+]
