@@ -56,6 +56,26 @@ def knuckle_learning(runs: int, seed: int) -> dict[str, Any]:
     return out
 
 
+LONG_LEARNING_STEPS = 10_000
+"""Steps of the long-learning variant (not the paper's stopping rule): the paper's rule fixes
+the greedy policy within a few hundred steps on a loop that does not walk."""
+
+LONG_EPISODE = 50
+"""Episode length of the long-learning variant (the robot restarts from the quadruped)."""
+
+
+def knuckle_learning_long(runs: int, seed: int, steps: int) -> dict[str, Any]:
+    """The same learner for a fixed number of steps in episodes, with and without concurrency."""
+    out: dict[str, Any] = {}
+    for task in ("forward", "rotate"):
+        for concurrency in (True, False):
+            key = f"{task}_{'concurrent' if concurrency else 'single'}"
+            out[key] = run_experiments(
+                task, runs, seed, concurrency=concurrency, steps=steps, episode_length=LONG_EPISODE
+            ).to_dict()
+    return out
+
+
 def run_reproduction(
     out: Path, *, quick: bool = False, seed: int = 0, progress: Callable[[str], None] | None = None
 ) -> dict[str, Any]:
@@ -83,6 +103,9 @@ def run_reproduction(
     results["knuckle_states"] = knuckle_states()
     step("Q-learning, 4 configurations")
     results["knuckle_learning"] = knuckle_learning(runs, seed)
+    results["knuckle_learning_long"] = knuckle_learning_long(
+        runs, seed, 2_000 if quick else LONG_LEARNING_STEPS
+    )
     step("figures 6-8")
     results["figures"] = write_figures(out, seed)
     step("postural tour in physics")

@@ -4,7 +4,7 @@ import pytest
 from dexmo.knuckle.quasistatic import QuasiStaticPlant
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.knuckle.validity import is_valid
-from dexmo.learn.experiment import learn
+from dexmo.learn.experiment import learn, learning_loop
 from dexmo.learn.qlearning import QLearner
 from dexmo.learn.tasks import get_task
 
@@ -45,3 +45,38 @@ def test_no_invalid_action_is_ever_executed():
 def test_unknown_task():
     with pytest.raises(ValueError, match="unknown task 'fly'"):
         get_task("fly")
+
+
+class CountingSession:
+    """A two-state stand-in that records resets and steps."""
+
+    def __init__(self):
+        self.resets = 0
+        self.steps = 0
+
+    def reset(self):
+        self.resets += 1
+        return (1,) + (0,) * 10, (0, 1)
+
+    def step(self, k):
+        self.steps += 1
+        return (1.0 if k == 1 else -1.0), (1,) + (0,) * 10, (0, 1)
+
+
+def test_fixed_steps_and_episodes():
+    session = CountingSession()
+    converged, first = learning_loop(session, QLearner(2, seed=0), steps=120, episode_length=50)
+    assert session.steps == 120
+    assert session.resets == 1 + 2  # the start, then after steps 50 and 100
+    assert converged and first < 120
+
+
+def test_paper_protocol_stops_at_convergence():
+    session = CountingSession()
+    converged, first = learning_loop(session, QLearner(2, seed=0))
+    assert converged and session.steps == first
+
+
+def test_bad_episode_length():
+    with pytest.raises(ValueError, match="episode_length"):
+        learning_loop(CountingSession(), QLearner(2), episode_length=0)

@@ -47,6 +47,8 @@ def learn_cmd(
     runs: int = typer.Option(10, min=1, help="Independent experiments."),
     seed: int = typer.Option(0, help="Seed of the first experiment (then seed+1, ...)."),
     no_concurrency: bool = typer.Option(False, "--no-concurrency", help="Single controllers only."),
+    steps: int = typer.Option(0, min=0, help="Learn exactly N steps (0: stop at convergence)."),
+    episode_length: int = typer.Option(0, min=0, help="Restart from the quadruped every N steps."),
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ) -> None:
     """On-line Q-learning on the quasi-static plant (Sec. IV-C)."""
@@ -55,7 +57,14 @@ def learn_cmd(
         raise typer.Exit(2)
     with Progress(transient=True, disable=as_json) as progress:
         progress.add_task(f"learning {task}", total=None)
-        summary = run_experiments(task, runs, seed, concurrency=not no_concurrency)
+        summary = run_experiments(
+            task,
+            runs,
+            seed,
+            concurrency=not no_concurrency,
+            steps=steps or None,
+            episode_length=episode_length or None,
+        )
     data = summary.to_dict()
     if as_json:
         typer.echo(json.dumps(data))

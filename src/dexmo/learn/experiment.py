@@ -125,12 +125,24 @@ def learning_loop(
     *,
     max_steps: int = MAX_STEPS,
     on_step: Callable[[int], None] | None = None,
+    steps: int | None = None,
+    episode_length: int | None = None,
 ) -> tuple[bool, int]:
-    """On-line Q-learning in one continuing trial until the greedy policy has been unchanged for
-    :data:`STABLE_STEPS` steps. Returns (converged, steps)."""
+    """On-line Q-learning from the stable quadruped. Returns (converged, convergence step).
+
+    By default (the paper's protocol, Sec. IV-C) one continuing trial runs until the greedy
+    policy has been unchanged for :data:`STABLE_STEPS` steps. With ``steps`` the learner runs
+    exactly that many steps and reports the first step at which the criterion held; with
+    ``episode_length`` the robot is put back in the stable quadruped every that many steps
+    (the paper: "the robot begins each episode in the stable quadruped state").
+    """
+    if episode_length is not None and episode_length < 1:
+        raise ValueError(f"episode_length must be >= 1, got {episode_length}")
     state, valid = session.reset()
     unchanged = 0
-    for step in range(1, max_steps + 1):
+    first_converged: int | None = None
+    total = steps if steps is not None else max_steps
+    for step in range(1, total + 1):
         k = learner.select(state, valid)
         reward, nxt, next_valid = session.step(k)
         learner.update(state, k, reward, nxt, next_valid)
@@ -138,10 +150,16 @@ def learning_loop(
         unchanged = 0 if changed else unchanged + 1
         if on_step is not None:
             on_step(step)
-        if unchanged >= STABLE_STEPS:
-            return True, step
+        if unchanged >= STABLE_STEPS and first_converged is None:
+            first_converged = step
+            if steps is None:
+                return True, step
         state, valid = nxt, next_valid
-    return False, max_steps
+        if episode_length is not None and step % episode_length == 0:
+            state, valid = session.reset()
+    if first_converged is not None:
+        return True, first_converged
+    return False, total
 
 
 def learn(
@@ -156,15 +174,23 @@ def learn(
     mdp: KnuckleMDP | None = None,
     max_steps: int = MAX_STEPS,
     on_step: Callable[[int], None] | None = None,
+    steps: int | None = None,
+    episode_length: int | None = None,
 ) -> ExperimentResult:
-    """Learn on-line on ``plant`` until the greedy policy is fixed, then evaluate it."""
+    """Learn on-line on ``plant`` (see :func:`learning_loop` for ``steps`` and
+    ``episode_length``), then evaluate the greedy policy from the stable quadruped."""
     mdp = mdp or KnuckleMDP(concurrency=concurrency)
     learner = QLearner(len(mdp.actions), alpha, gamma, epsilon, seed=seed)
-    converged, steps = learning_loop(
-        PlantSession(plant, mdp, task), learner, max_steps=max_steps, on_step=on_step
+    converged, convergence = learning_loop(
+        PlantSession(plant, mdp, task),
+        learner,
+        max_steps=max_steps,
+        on_step=on_step,
+        steps=steps,
+        episode_length=episode_length,
     )
     result = ExperimentResult(
-        task, seed, concurrency, converged, steps, learner.policy(), mdp.actions, learner.q
+        task, seed, concurrency, converged, convergence, learner.policy(), mdp.actions, learner.q
     )
 
     def greedy(s: State, valid: tuple[int, ...]) -> int:

@@ -19,12 +19,18 @@ class Summary:
     task: str
     concurrency: bool
     results: list[ExperimentResult]
+    steps: int | None = None
+    """Fixed number of learning steps, or None for the paper's stop-at-convergence protocol."""
+    episode_length: int | None = None
 
     def to_dict(self) -> dict[str, Any]:
         steps = [r.convergence_steps for r in self.results]
         return {
             "task": self.task,
             "concurrency": self.concurrency,
+            "protocol": "paper: one trial, stop when the greedy policy is fixed"
+            if self.steps is None
+            else f"{self.steps} steps, episodes of {self.episode_length or 'unbounded'} actions",
             "seeds": [r.seed for r in self.results],
             "converged": [r.converged for r in self.results],
             "convergence_steps": steps,
@@ -36,15 +42,32 @@ class Summary:
         }
 
 
-def run_experiments(task: str, runs: int, seed: int = 0, *, concurrency: bool = True) -> Summary:
+def run_experiments(
+    task: str,
+    runs: int,
+    seed: int = 0,
+    *,
+    concurrency: bool = True,
+    steps: int | None = None,
+    episode_length: int | None = None,
+) -> Summary:
     """``runs`` independent trials with seeds ``seed, seed + 1, ...`` on one quasi-static plant
     (its transition memo is shared; results do not depend on it)."""
     plant = QuasiStaticPlant()
     mdp = KnuckleMDP(concurrency=concurrency)
     results = [
-        learn(plant, task, seed=seed + k, concurrency=concurrency, mdp=mdp) for k in range(runs)
+        learn(
+            plant,
+            task,
+            seed=seed + k,
+            concurrency=concurrency,
+            mdp=mdp,
+            steps=steps,
+            episode_length=episode_length,
+        )
+        for k in range(runs)
     ]
-    return Summary(task, concurrency, results)
+    return Summary(task, concurrency, results, steps, episode_length)
 
 
 def random_policy_traces(

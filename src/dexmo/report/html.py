@@ -88,6 +88,30 @@ def _row(quantity: str, paper: str, ours: str, reproduced: bool | None, note: st
     )
 
 
+def _long_learning_rows(results: dict[str, Any]) -> list[str]:
+    long = results.get("knuckle_learning_long")
+    if not long:
+        return []
+    rows = []
+    for task, key, unit in (
+        ("forward", "greedy_translation_m", "m"),
+        ("rotate", "greedy_rotation_rad", "rad"),
+    ):
+        conc, single = long[f"{task}_concurrent"], long[f"{task}_single"]
+        mean_c = sum(conc[key]) / len(conc[key])
+        mean_s = sum(single[key]) / len(single[key])
+        rows.append(
+            _row(
+                f"{task}: greedy policy after learning longer ({conc['protocol']})",
+                "concurrent > single (Fig. 8)",
+                f"concurrent {mean_c:+.2f} {unit}, single {mean_s:+.2f} {unit} in 50 actions",
+                mean_c > mean_s if task == "forward" else None,
+                "not the paper's protocol: the paper stops at the first 50-step fixed policy",
+            )
+        )
+    return rows
+
+
 def _learning_rows(results: dict[str, Any]) -> list[str]:
     rows = []
     for key, paper in (("forward_concurrent", 282.1), ("rotate_concurrent", 292.2)):
@@ -130,6 +154,7 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
         ),
         _row("valid state-action pairs", "not given", str(states["transitions"]), None),
         *_learning_rows(results),
+        *_long_learning_rows(results),
         _row(
             "Fig. 8a: forward after 50 actions, concurrent vs single vs random",
             "concurrent > single > random",
