@@ -9,7 +9,7 @@ from typing import Any
 
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.knuckle.transitions import TransitionRules
-from dexmo.learn.runner import run_experiments
+from dexmo.learn.runner import learn_all, summary_key
 from dexmo.posture.pushup import QUADRUPED_TILT, run_kinematic_pushup
 from dexmo.ubot.sagittal import arm_angles_for
 
@@ -46,34 +46,12 @@ def knuckle_states() -> dict[str, Any]:
     }
 
 
-def knuckle_learning(runs: int, seed: int) -> dict[str, Any]:
-    """Sec. IV-C on the quasi-static plant, each task with and without concurrent actions."""
-    out: dict[str, Any] = {}
-    for task in ("forward", "rotate"):
-        for concurrency in (True, False):
-            key = f"{task}_{'concurrent' if concurrency else 'single'}"
-            out[key] = run_experiments(task, runs, seed, concurrency=concurrency).to_dict()
-    return out
-
-
 LONG_LEARNING_STEPS = 10_000
 """Steps of the long-learning variant (not the paper's stopping rule): the paper's rule fixes
 the greedy policy within a few hundred steps on a loop that does not walk."""
 
 LONG_EPISODE = 50
 """Episode length of the long-learning variant (the robot restarts from the quadruped)."""
-
-
-def knuckle_learning_long(runs: int, seed: int, steps: int) -> dict[str, Any]:
-    """The same learner for a fixed number of steps in episodes, with and without concurrency."""
-    out: dict[str, Any] = {}
-    for task in ("forward", "rotate"):
-        for concurrency in (True, False):
-            key = f"{task}_{'concurrent' if concurrency else 'single'}"
-            out[key] = run_experiments(
-                task, runs, seed, concurrency=concurrency, steps=steps, episode_length=LONG_EPISODE
-            ).to_dict()
-    return out
 
 
 def run_reproduction(
@@ -102,12 +80,14 @@ def run_reproduction(
     step("reachable states")
     results["knuckle_states"] = knuckle_states()
     step("Q-learning, 4 configurations")
-    results["knuckle_learning"] = knuckle_learning(runs, seed)
-    results["knuckle_learning_long"] = knuckle_learning_long(
-        runs, seed, 2_000 if quick else LONG_LEARNING_STEPS
+    learned = learn_all(runs, seed)
+    results["knuckle_learning"] = {summary_key(*k): s.to_dict() for k, s in learned.items()}
+    longer = learn_all(
+        runs, seed, steps=1_000 if quick else LONG_LEARNING_STEPS, episode_length=LONG_EPISODE
     )
+    results["knuckle_learning_long"] = {summary_key(*k): s.to_dict() for k, s in longer.items()}
     step("figures 6-8")
-    results["figures"] = write_figures(out, seed)
+    results["figures"] = write_figures(out, learned, seed)
     step("postural tour in physics")
     media: dict[str, Path] = {"fig2": draw_transition_graph(out / "fig2_transition_graph.svg")}
     try:

@@ -87,9 +87,10 @@ def figures(
     seed: int = typer.Option(0, help="Seed."),
 ) -> None:
     """Write the Fig. 6, 7 and 8 reproductions."""
-    from dexmo.report.figures import write_figures
+    from dexmo.report.figures import write_figures_for_seed
 
-    result = write_figures(out, seed)
+    out.mkdir(parents=True, exist_ok=True)
+    result = write_figures_for_seed(out, seed)
     for name, path in result["files"].items():
         typer.echo(f"{name}: {out / path}")
 

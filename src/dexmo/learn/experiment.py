@@ -52,15 +52,16 @@ class ExperimentResult:
     policy: dict[State, int]
     actions: tuple[Action, ...]
     q: dict[State, np.ndarray] = field(repr=False)
-    greedy_trace: Trace | None = None
+    greedy_trace: Trace = field(repr=False)
+    """The converged greedy policy executed for :data:`EVALUATION_ACTIONS` from the quadruped."""
 
     @property
     def greedy_translation_m(self) -> float:
-        return self.greedy_trace.forward[-1] if self.greedy_trace else 0.0
+        return self.greedy_trace.forward[-1]
 
     @property
     def greedy_rotation_rad(self) -> float:
-        return self.greedy_trace.rotation[-1] if self.greedy_trace else 0.0
+        return self.greedy_trace.rotation[-1]
 
 
 def run_policy(
@@ -189,12 +190,19 @@ def learn(
         steps=steps,
         episode_length=episode_length,
     )
-    result = ExperimentResult(
-        task, seed, concurrency, converged, convergence, learner.policy(), mdp.actions, learner.q
-    )
 
     def greedy(s: State, valid: tuple[int, ...]) -> int:
         return learner.best(s, valid)
 
-    result.greedy_trace = run_policy(plant, mdp, greedy, EVALUATION_ACTIONS)
-    return result
+    trace = run_policy(plant, mdp, greedy, EVALUATION_ACTIONS)
+    return ExperimentResult(
+        task,
+        seed,
+        concurrency,
+        converged,
+        convergence,
+        learner.policy(),
+        mdp.actions,
+        learner.q,
+        trace,
+    )

@@ -70,6 +70,23 @@ def run_experiments(
     return Summary(task, concurrency, results, steps, episode_length)
 
 
+def learn_all(
+    runs: int, seed: int = 0, *, steps: int | None = None, episode_length: int | None = None
+) -> dict[tuple[str, bool], Summary]:
+    """The forward and rotate tasks, each with and without concurrent actions (Fig. 8)."""
+    return {
+        (task, concurrency): run_experiments(
+            task, runs, seed, concurrency=concurrency, steps=steps, episode_length=episode_length
+        )
+        for task in ("forward", "rotate")
+        for concurrency in (True, False)
+    }
+
+
+def summary_key(task: str, concurrency: bool) -> str:
+    return f"{task}_{'concurrent' if concurrency else 'single'}"
+
+
 def random_policy_traces(
     n_trials: int = 10, seed: int = 0, n_actions: int = EVALUATION_ACTIONS
 ) -> list[Trace]:

@@ -5,42 +5,41 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from dexmo.learn.runner import random_policy_traces, run_experiments
+from dexmo.learn.runner import Summary, learn_all, random_policy_traces
 from dexmo.report.gait_comparison import draw_gait_comparison, mean_curve
 from dexmo.report.policy_graph import draw_policy_graph
 
 
-def write_figures(out: Path, seed: int = 0, runs: int = 1) -> dict[str, Any]:
-    """Learn each task with and without concurrency (``runs`` seeds, the first is drawn)."""
-    learned = {}
-    for task in ("forward", "rotate"):
-        for concurrency in (True, False):
-            summary = run_experiments(task, runs, seed, concurrency=concurrency)
-            learned[(task, concurrency)] = summary.results[0]
+def write_figures(
+    out: Path, learned: dict[tuple[str, bool], Summary], seed: int = 0
+) -> dict[str, Any]:
+    """Draw Fig. 6 and 7 from the first run of each concurrent summary, and Fig. 8 from the
+    first runs with and without concurrency beside a random policy (mean of 10 trials)."""
+    first = {key: summary.results[0].greedy_trace for key, summary in learned.items()}
     files = {
         "fig6": draw_policy_graph(
-            learned[("forward", True)].greedy_trace,  # type: ignore[arg-type]
+            first[("forward", True)],
             "Fig. 6 reproduction: learned forward policy",
             out / "fig6_forward_policy.svg",
         ),
         "fig7": draw_policy_graph(
-            learned[("rotate", True)].greedy_trace,  # type: ignore[arg-type]
+            first[("rotate", True)],
             "Fig. 7 reproduction: learned rotate policy",
             out / "fig7_rotate_policy.svg",
         ),
     }
     randoms = random_policy_traces(10, seed)
     forward = {
-        "learned, concurrent": learned[("forward", True)].greedy_trace.forward,  # type: ignore[union-attr]
-        "learned, single controllers": learned[("forward", False)].greedy_trace.forward,  # type: ignore[union-attr]
-        "random (mean of 10)": mean_curve(randoms, "forward"),
+        "learned, concurrent": first[("forward", True)].forward,
+        "learned, single controllers": first[("forward", False)].forward,
+        "random (mean of 10)": list(mean_curve(randoms, "forward")),
     }
     rotation = {
-        "learned, concurrent": learned[("rotate", True)].greedy_trace.rotation,  # type: ignore[union-attr]
-        "learned, single controllers": learned[("rotate", False)].greedy_trace.rotation,  # type: ignore[union-attr]
-        "random (mean of 10)": mean_curve(randoms, "rotation"),
+        "learned, concurrent": first[("rotate", True)].rotation,
+        "learned, single controllers": first[("rotate", False)].rotation,
+        "random (mean of 10)": list(mean_curve(randoms, "rotation")),
     }
-    files["fig8"] = draw_gait_comparison(forward, rotation, out / "fig8_gait_comparison.png")  # type: ignore[arg-type]
+    files["fig8"] = draw_gait_comparison(forward, rotation, out / "fig8_gait_comparison.png")
     return {
         "files": {k: v.name for k, v in files.items()},
         "fig8_end_values": {
@@ -48,3 +47,8 @@ def write_figures(out: Path, seed: int = 0, runs: int = 1) -> dict[str, Any]:
             "rotation_rad": {k: float(v[-1]) for k, v in rotation.items()},
         },
     }
+
+
+def write_figures_for_seed(out: Path, seed: int = 0) -> dict[str, Any]:
+    """Learn each configuration once with ``seed`` and draw the figures."""
+    return write_figures(out, learn_all(1, seed), seed)

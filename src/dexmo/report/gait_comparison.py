@@ -20,7 +20,7 @@ def mean_curve(traces: list[Trace], which: str) -> np.ndarray:
 
 
 def draw_gait_comparison(
-    forward: dict[str, np.ndarray], rotation: dict[str, np.ndarray], path: Path
+    forward: dict[str, list[float]], rotation: dict[str, list[float]], path: Path
 ) -> Path:
     """``forward``/``rotation`` map a curve name to its cumulative values per action."""
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
