@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import base64
 import html
+import math
 import platform
 from pathlib import Path
 from typing import Any
@@ -88,6 +89,16 @@ def _row(quantity: str, paper: str, ours: str, reproduced: bool | None, note: st
     )
 
 
+def _working(task: str, *summaries: dict[str, Any]) -> str:
+    counts = []
+    for d in summaries:
+        pairs = list(zip(d["greedy_translation_m"], d["greedy_rotation_rad"], strict=True))
+        ok = sum(walks(t, r) if task == "forward" else turns(r) for t, r in pairs)
+        counts.append(f"{ok}/{len(pairs)}")
+    verb = "walk" if task == "forward" else "turn"
+    return f"policies that {verb}: concurrent {counts[0]}, single {counts[1]}"
+
+
 def _long_learning_rows(results: dict[str, Any]) -> list[str]:
     long = results.get("knuckle_learning_long")
     if not long:
@@ -106,28 +117,52 @@ def _long_learning_rows(results: dict[str, Any]) -> list[str]:
                 "concurrent > single (Fig. 8)",
                 f"concurrent {mean_c:+.2f} {unit}, single {mean_s:+.2f} {unit} in 50 actions",
                 mean_c > mean_s if task == "forward" else None,
-                "not the paper's protocol: the paper stops at the first 50-step fixed policy",
+                "not the paper's protocol: the paper stops at the first 50-step fixed policy; "
+                + _working(task, conc, single),
             )
         )
     return rows
+
+
+WALK_MIN_FORWARD_M = 0.3
+"""A converged forward policy "walks" if its 50 greedy actions make at least this much forward
+progress (a third of the hand-written gait's ~0.95 m) ..."""
+
+WALK_MAX_TURN_RAD = 1.0
+"""... without turning more than this (a shuffle-turn is not a forward gait)."""
+
+TURN_MIN_RAD = math.pi
+"""A converged rotate policy "turns" if its 50 greedy actions rotate clockwise at least half a turn."""
+
+
+def walks(translation: float, rotation: float) -> bool:
+    return translation >= WALK_MIN_FORWARD_M and abs(rotation) <= WALK_MAX_TURN_RAD
+
+
+def turns(rotation: float) -> bool:
+    return rotation >= TURN_MIN_RAD
 
 
 def _learning_rows(results: dict[str, Any]) -> list[str]:
     rows = []
     for key, paper in (("forward_concurrent", 282.1), ("rotate_concurrent", 292.2)):
         d = results["knuckle_learning"][key]
-        walk_key = "greedy_translation_m" if key.startswith("forward") else "greedy_rotation_rad"
-        unit = "m" if key.startswith("forward") else "rad"
-        moved = d[walk_key]
-        working = sum(1 for v in moved if v > (0.05 if unit == "m" else 0.2))
+        pairs = list(zip(d["greedy_translation_m"], d["greedy_rotation_rad"], strict=True))
+        if key.startswith("forward"):
+            working = sum(walks(t, r) for t, r in pairs)
+            verb, mean = "walk", f"{sum(t for t, _ in pairs) / len(pairs):+.2f} m"
+        else:
+            working = sum(turns(r) for _, r in pairs)
+            verb, mean = "turn", f"{sum(r for _, r in pairs) / len(pairs):+.2f} rad"
         rows.append(
             _row(
                 f"{d['task']}: steps to a fixed greedy policy (Sec. IV-C)",
                 f"{paper}",
-                f"{d['mean']:.1f} ± {d['std']:.1f} ({len(d['convergence_steps'])} runs)",
-                working == len(moved),
-                f"{working}/{len(moved)} converged policies actually {'walk' if unit == 'm' else 'turn'}"
-                f" (50 greedy actions: mean {sum(moved) / len(moved):+.2f} {unit})",
+                f"{d['mean']:.1f} ± {d['std']:.1f} ({len(pairs)} runs)",
+                working == len(pairs),
+                f"{working}/{len(pairs)} converged policies actually {verb} (50 greedy actions: "
+                f"mean {mean}; walk = at least {WALK_MIN_FORWARD_M} m forward turning at most "
+                f"{WALK_MAX_TURN_RAD} rad, turn = at least {TURN_MIN_RAD:.2f} rad clockwise)",
             )
         )
     return rows
