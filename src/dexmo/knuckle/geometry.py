@@ -1,5 +1,7 @@
 """Ground-plane geometry of Fig. 4, derived from the one uBot-5 parameter set.
 
+Support polygons and stability margins live in :mod:`dexmo.ubot.support` (re-exported here).
+
 Base frame (the paper's Fig. 4 axes): origin at the axle midpoint, ``x`` to the robot's right,
 ``y`` forward. Headings are counter-clockwise from the world ``X`` axis.
 """
@@ -13,6 +15,9 @@ import numpy as np
 
 from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
 from dexmo.ubot.sagittal import arm_angles_for, closed_chain, open_chain
+from dexmo.ubot.support import convex_hull, stability_margin
+
+__all__ = ["StanceGeometry", "convex_hull", "stability_margin"]
 
 QUADRUPED_TILT = math.pi / 6
 """Body tilt of the knuckle-walking quadruped (Sec. III-C)."""
@@ -104,38 +109,3 @@ class StanceGeometry:
         if dist > self.reach_max:
             p = shoulder + offset * (self.reach_max / dist)
         return p
-
-
-def convex_hull(points: list[np.ndarray]) -> list[np.ndarray]:
-    """Counter-clockwise convex hull of a few 2-D points (monotone chain)."""
-    pts = sorted({(float(p[0]), float(p[1])) for p in points})
-    if len(pts) < 3:
-        return [np.array(p) for p in pts]
-
-    def cross(o: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
-        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-
-    lower: list[tuple[float, float]] = []
-    for p in pts:
-        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
-            lower.pop()
-        lower.append(p)
-    upper: list[tuple[float, float]] = []
-    for p in reversed(pts):
-        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
-            upper.pop()
-        upper.append(p)
-    return [np.array(p) for p in lower[:-1] + upper[:-1]]
-
-
-def stability_margin(point: np.ndarray, support: list[np.ndarray]) -> float:
-    """Signed distance from ``point`` to the edge of the support polygon (positive inside)."""
-    hull = convex_hull(support)
-    if len(hull) < 3:
-        return -math.inf
-    margin = math.inf
-    for a, b in zip(hull, hull[1:] + hull[:1], strict=True):
-        edge = b - a
-        normal = np.array([-edge[1], edge[0]]) / math.hypot(edge[0], edge[1])
-        margin = min(margin, float(normal @ (point - a)))
-    return margin

@@ -12,9 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dexmo.knuckle.geometry import stability_margin
 from dexmo.posture.pushup_physics import _Servos
 from dexmo.ubot.physics import UBotPhysics
+from dexmo.ubot.support import stability_margin
 
 RAISE_SECONDS = 0.8
 WATCH_SECONDS = 2.0

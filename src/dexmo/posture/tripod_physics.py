@@ -31,10 +31,10 @@ from dexmo.basis import (
     QuadraticPotential,
     SensorResource,
 )
-from dexmo.knuckle.geometry import stability_margin
 from dexmo.posture.wheels import WheelServo
 from dexmo.ubot.mjcf import ARM_JOINTS
 from dexmo.ubot.physics import UBotPhysics
+from dexmo.ubot.support import stability_margin
 
 SIDES = ("left", "right")
 CONTROL_PERIOD_STEPS = 10
