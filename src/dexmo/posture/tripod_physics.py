@@ -143,6 +143,12 @@ class _BaseTracker:
     def wheel_pd(self) -> None:
         self.wheels.apply()
 
+    def advance(self, peaks: np.ndarray) -> None:
+        """One physics step with the wheel servo, recording peak actuator torques."""
+        self.wheel_pd()
+        self.physics.step()
+        _track_peaks(self.physics, peaks)
+
     def run(self, seconds: float) -> None:
         self.command()
         for _ in range(int(seconds / self.physics.timestep)):
@@ -210,9 +216,7 @@ def stabilize(physics: UBotPhysics, stance: str, max_time: float = 12.0) -> Trip
         tracker.move_base(-dy / scale, -dalpha / scale)
         tracker.command()
         for _ in range(CONTROL_PERIOD_STEPS):
-            tracker.wheel_pd()
-            physics.step()
-            _track_peaks(physics, peaks)
+            tracker.advance(peaks)
         if physics.body_on_floor():
             fell = True
             break
@@ -266,9 +270,7 @@ def _knuckle_move(
             )
             tracker.move_base(0.0, 0.0)
             tracker.command()
-        tracker.wheel_pd()
-        physics.step()
-        _track_peaks(physics, peaks)
+        tracker.advance(peaks)
         if physics.body_on_floor():
             fell = True
             break
