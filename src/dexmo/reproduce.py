@@ -7,7 +7,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from dexmo.knuckle.reachability import KnuckleMDP
+from dexmo.knuckle.reachability import PAPER_ALLOWABLE_ACTIONS, PAPER_REACHABLE_STATES, KnuckleMDP
 from dexmo.knuckle.transitions import TransitionRules
 from dexmo.learn.runner import learn_all, summary_key
 from dexmo.posture.pushup import QUADRUPED_TILT, run_kinematic_pushup
@@ -38,8 +38,8 @@ def knuckle_states() -> dict[str, Any]:
     variant = KnuckleMDP(rules=TransitionRules(stabilizers_reset_motion=False))
     return {
         **mdp.summary(),
-        "paper_allowable_actions": 25,
-        "paper_reachable_states": 144,
+        "paper_allowable_actions": PAPER_ALLOWABLE_ACTIONS,
+        "paper_reachable_states": PAPER_REACHABLE_STATES,
         "forward_cycle": mdp.has_cycle_with(4),
         "clockwise_cycle": mdp.has_cycle_with(6),
         "reachable_states_without_motion_reset": len(variant.states),

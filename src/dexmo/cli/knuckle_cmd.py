@@ -8,7 +8,7 @@ from pathlib import Path
 import typer
 from rich.progress import Progress
 
-from dexmo.knuckle.reachability import KnuckleMDP
+from dexmo.knuckle.reachability import PAPER_ALLOWABLE_ACTIONS, PAPER_REACHABLE_STATES, KnuckleMDP
 from dexmo.knuckle.transitions import TransitionRules
 from dexmo.learn.runner import run_experiments
 from dexmo.learn.tasks import TASKS
@@ -25,7 +25,10 @@ def states(
     )
     data = {
         **mdp.summary(),
-        "paper": {"allowable_actions": 25, "reachable_states": 144},
+        "paper": {
+            "allowable_actions": PAPER_ALLOWABLE_ACTIONS,
+            "reachable_states": PAPER_REACHABLE_STATES,
+        },
         "forward_cycle": mdp.has_cycle_with(4),
         "clockwise_cycle": mdp.has_cycle_with(6),
         "without_motion_reset": {

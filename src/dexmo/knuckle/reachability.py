@@ -11,6 +11,12 @@ from dexmo.knuckle.tables import KnuckleTables
 from dexmo.knuckle.transitions import DEFAULT_RULES, STABLE_QUADRUPED, TransitionRules
 from dexmo.knuckle.validity import check_state, is_stable, is_valid
 
+PAPER_ALLOWABLE_ACTIONS = 25
+"""Sec. IV-B: allowable actions of up to three controllers under Table II."""
+
+PAPER_REACHABLE_STATES = 144
+"""Sec. IV-B: states the paper's depth-first search discovered."""
+
 
 @dataclass(frozen=True)
 class Transition:

@@ -145,8 +145,9 @@ def turns(rotation: float) -> bool:
 
 def _learning_rows(results: dict[str, Any]) -> list[str]:
     rows = []
-    for key, paper in (("forward_concurrent", 282.1), ("rotate_concurrent", 292.2)):
+    for key in ("forward_concurrent", "rotate_concurrent"):
         d = results["knuckle_learning"][key]
+        paper = d["paper_mean"]
         pairs = list(zip(d["greedy_translation_m"], d["greedy_rotation_rad"], strict=True))
         if key.startswith("forward"):
             working = sum(walks(t, r) for t, r in pairs)
@@ -175,34 +176,33 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
     table = [
         _row(
             "allowable actions (Sec. IV-B)",
-            "25",
+            str(states["paper_allowable_actions"]),
             str(states["allowable_actions"]),
-            states["allowable_actions"] == 25,
+            states["allowable_actions"] == states["paper_allowable_actions"],
         ),
         _row(
             "reachable states",
-            "144",
+            str(states["paper_reachable_states"]),
             str(states["reachable_states"]),
-            states["reachable_states"] == 144,
+            states["reachable_states"] == states["paper_reachable_states"],
             f"documented rules; {states['reachable_states_without_motion_reset']} if nothing "
             "clears a motion bit, but then no gait is possible",
         ),
         _row("valid state-action pairs", "not given", str(states["transitions"]), None),
         *_learning_rows(results),
         *_long_learning_rows(results),
-        _row(
-            "Fig. 8a: forward after 50 actions, concurrent vs single vs random",
-            "concurrent > single > random",
-            " / ".join(f"{v:+.2f} m" for v in fig8["forward_m"].values()),
-            None,
-            ", ".join(fig8["forward_m"]),
-        ),
-        _row(
-            "Fig. 8b: rotation after 50 actions, concurrent vs single vs random",
-            "concurrent > single > random",
-            " / ".join(f"{v:+.2f} rad" for v in fig8["rotation_rad"].values()),
-            None,
-            ", ".join(fig8["rotation_rad"]),
+        *(
+            _row(
+                f"Fig. 8{panel}: {what} after 50 actions, concurrent vs single vs random",
+                "concurrent > single > random",
+                " / ".join(f"{v:+.2f} {unit}" for v in fig8[key].values()),
+                None,
+                ", ".join(fig8[key]),
+            )
+            for panel, what, key, unit in (
+                ("a", "forward", "forward_m", "m"),
+                ("b", "rotation", "rotation_rad", "rad"),
+            )
         ),
     ]
     push = results["pushup_kinematic"]
