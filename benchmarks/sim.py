@@ -1,12 +1,23 @@
 """mj_step throughput of the uBot-5 scene, bare and with every accessor read each step.
 
-Issue 4 target: reading every accessor costs at most 50 % over the bare step. Both loops run in
-one process, alternated, and the best of several repeats is kept. Run: ``python benchmarks/sim.py``.
+Issue 4 target: reading every accessor costs at most 50 % over the bare step. The paper's
+variables are MuJoCo sensors (computed in C inside mj_step, so they are part of the bare step
+too); what is measured here is the Python side of reading them, two ways:
+
+* **individual accessors**: theta1, theta2, theta3, theta4 of both arms, l4, the COM ground
+  projection and the ZMP of the quadruped and of the left tripod, one call each per step;
+* **one snapshot**: :meth:`UBotPhysics.paper_variables`, all of the above plus the right
+  tripod's ZMP and the per-part normal forces in one call.
+
+The three loops run in one process, interleaved, many short repeats; the best (least
+disturbed) repeat of each is kept, because this machine is noisy.
+Run: ``python benchmarks/sim.py``.
 """
 
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 
 import mujoco
 
@@ -14,44 +25,53 @@ from dexmo.ubot.physics import LEFT_TRIPOD_SUPPORT, QUADRUPED_SUPPORT, UBotPhysi
 from dexmo.ubot.posing import pose
 
 
-def bare(physics: UBotPhysics, n: int) -> float:
+def individual_accessors(physics: UBotPhysics) -> None:
+    physics.body_tilt()
+    physics.shoulder_angle("left")
+    physics.elbow_angle("left")
+    physics.forelimb_attitude("left")
+    physics.forelimb_attitude("right")
+    physics.endpoint_axle_distance("left")
+    physics.com_ground()
+    physics.zmp(QUADRUPED_SUPPORT)
+    physics.zmp(LEFT_TRIPOD_SUPPORT)
+
+
+def snapshot(physics: UBotPhysics) -> None:
+    physics.paper_variables()
+
+
+def nothing(physics: UBotPhysics) -> None:
+    return None
+
+
+def timed(physics: UBotPhysics, read: Callable[[UBotPhysics], None], n: int) -> float:
+    """Seconds per step of n steps, each followed by ``read``."""
     m, d = physics.model, physics.data
     start = time.perf_counter()
     for _ in range(n):
         mujoco.mj_step(m, d)
-    return time.perf_counter() - start
+        read(physics)
+    return (time.perf_counter() - start) / n
 
 
-def with_accessors(physics: UBotPhysics, n: int) -> float:
-    m, d = physics.model, physics.data
-    start = time.perf_counter()
-    for _ in range(n):
-        mujoco.mj_step(m, d)
-        physics.body_tilt()
-        physics.shoulder_angle("left")
-        physics.elbow_angle("left")
-        physics.forelimb_attitude("left")
-        physics.forelimb_attitude("right")
-        physics.endpoint_axle_distance("left")
-        physics.com_ground()
-        physics.zmp(QUADRUPED_SUPPORT)
-        physics.zmp(LEFT_TRIPOD_SUPPORT)
-    return time.perf_counter() - start
-
-
-def main() -> None:
-    n = 2000
+def main(repeats: int = 30, n: int = 1000) -> None:
     physics = UBotPhysics()
-    best_bare = best_acc = float("inf")
-    for _ in range(5):
-        pose(physics, "quadruped")
-        best_bare = min(best_bare, bare(physics, n))
-        pose(physics, "quadruped")
-        best_acc = min(best_acc, with_accessors(physics, n))
-    print(f"bare mj_step          : {n / best_bare:10,.0f} steps/s ({best_bare / n * 1e6:.1f} us)")
-    print(f"step + all accessors  : {n / best_acc:10,.0f} steps/s ({best_acc / n * 1e6:.1f} us)")
-    print(f"accessor overhead     : {100 * (best_acc / best_bare - 1):.0f} % (target <= 50 %)")
-    print(f"real-time factor bare : {n * physics.timestep / best_bare:.0f}x")
+    loops = {"bare": nothing, "individual": individual_accessors, "snapshot": snapshot}
+    best = dict.fromkeys(loops, float("inf"))
+    for _ in range(repeats):
+        for name, read in loops.items():
+            pose(physics, "quadruped")
+            best[name] = min(best[name], timed(physics, read, n))
+    bare = best["bare"]
+    print(f"bare mj_step               : {1 / bare:10,.0f} steps/s ({bare * 1e6:.1f} us)")
+    for name, label in (("individual", "individual accessors"), ("snapshot", "paper_variables()")):
+        t = best[name]
+        print(
+            f"step + {label:20s}: {1 / t:10,.0f} steps/s ({t * 1e6:.1f} us), "
+            f"overhead {100 * (t / bare - 1):.0f} % (target <= 50 %)"
+        )
+    print(f"real-time factor bare      : {physics.timestep / bare:.0f}x")
 
 
 if __name__ == "__main__":

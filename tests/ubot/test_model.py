@@ -96,6 +96,8 @@ def test_zmp_of_a_symmetric_quadruped_lies_between_the_contacts(physics):
     # at rest the ZMP of every contact is the COM projection
     assert np.linalg.norm(zmp - physics.com_ground()) < 0.01
     assert physics.zmp(("left_knuckle",)) is not None and physics.zmp(("nothing",)) is None
+    # at rest the sensor ZMP is the per-contact formula to a few micrometres
+    np.testing.assert_allclose(zmp, _reference_zmp(physics, QUADRUPED_SUPPORT), atol=1e-5)
 
 
 def test_com_accessor_agrees_with_body_masses(physics):
@@ -113,3 +115,108 @@ def test_vectorised_contact_forces_equal_mj_contact_force(physics):
     forces = physics.support_forces()
     weight = physics.total_mass() * 9.81
     assert sum(forces.values()) == pytest.approx(weight, rel=0.05)
+
+
+def _perturbed_states(seed: int, n: int = 6):
+    """Physics stepped under random controls from the quadruped: unequal contact loads, a
+    tilting body, knuckles sometimes in the air, the body sometimes on the floor."""
+    physics = UBotPhysics()
+    pose(physics, "quadruped")
+    rng = np.random.default_rng(seed)
+    lo, hi = physics.model.actuator_ctrlrange.T
+    for _ in range(n):
+        physics.data.ctrl[:] = rng.uniform(lo, hi)
+        physics.step(40)
+        yield physics
+
+
+def _reference_zmp(physics: UBotPhysics, support: tuple[str, ...]) -> np.ndarray | None:
+    """Sec. III-B from the per-contact arrays (mj_contactForce-checked), not the sensors."""
+    parts, positions, forces = physics.contact_arrays()
+    from dexmo.ubot.physics import PARTS
+
+    mask = np.array([PARTS[k] in support for k in parts], dtype=bool)
+    total = forces[mask].sum() if mask.size else 0.0
+    if total <= 1e-9:
+        return None
+    return (forces[mask, None] * positions[mask, :2]).sum(axis=0) / total
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_sensor_zmp_and_forces_equal_the_per_contact_computation(seed):
+    from dexmo.ubot.physics import LEFT_TRIPOD_SUPPORT, PARTS, RIGHT_TRIPOD_SUPPORT
+
+    checked = 0
+    for physics in _perturbed_states(seed):
+        for support in (QUADRUPED_SUPPORT, LEFT_TRIPOD_SUPPORT, RIGHT_TRIPOD_SUPPORT, PARTS):
+            fast, slow = physics.zmp(support), _reference_zmp(physics, support)
+            assert (fast is None) == (slow is None)
+            if fast is not None:
+                # equal up to contact depth x friction ratio (UBotPhysics._wrenches)
+                np.testing.assert_allclose(fast, slow, atol=1e-3)
+                checked += 1
+        parts, _, forces = physics.contact_arrays()
+        reference = {PARTS[k]: float(forces[parts == k].sum()) for k in np.unique(parts)}
+        sensed = physics.support_forces()
+        assert sensed.keys() == reference.keys()
+        for part, force in reference.items():
+            assert sensed[part] == pytest.approx(force, abs=1e-6)
+        assert physics.body_on_floor() == ("body" in reference)
+    assert checked >= 6
+
+
+def test_sensor_accessors_equal_their_definitions_on_mujoco_state():
+    for physics in _perturbed_states(3):
+        physics.forward()  # sensors and qpos describe the same state
+        d = physics.data
+        r = d.xmat[physics.model.body("lower_body").id]
+        h = math.atan2(r[3], r[0]) if abs(r[8]) > 0.5 else math.atan2(r[5], r[2])
+        tilt = math.atan2(r[2] * math.cos(h) + r[5] * math.sin(h), r[8])
+        assert physics.heading() == pytest.approx(h, abs=1e-12)
+        assert physics.body_tilt() == pytest.approx(tilt, abs=1e-12)
+        for side in ("left", "right"):
+            theta2 = math.remainder(
+                math.pi - physics.joint_angle(f"{side}_shoulder_pitch"), math.tau
+            )
+            theta3 = physics.joint_angle(f"{side}_elbow")
+            assert physics.shoulder_angle(side) == pytest.approx(theta2, abs=1e-12)
+            assert physics.elbow_angle(side) == pytest.approx(theta3, abs=1e-12)
+            assert physics.forelimb_attitude(side) == pytest.approx(
+                1.5 * math.pi - tilt - theta2 - theta3, abs=1e-12
+            )
+            site = d.site_xpos[physics.model.site(f"{side}_knuckle").id]
+            np.testing.assert_allclose(physics.knuckle_position(side), site, atol=1e-12)
+        np.testing.assert_allclose(physics.com(), d.subtree_com[1], atol=1e-12)
+
+
+def test_paper_variables_snapshot_equals_the_individual_accessors():
+    from dexmo.ubot.physics import LEFT_TRIPOD_SUPPORT, RIGHT_TRIPOD_SUPPORT
+
+    for physics in _perturbed_states(4):
+        v = physics.paper_variables()
+        assert v.theta1 == physics.body_tilt()
+        for i, side in enumerate(("left", "right")):
+            assert v.theta2[i] == pytest.approx(physics.shoulder_angle(side), abs=1e-15)
+            assert v.theta3[i] == physics.elbow_angle(side)
+            assert v.theta4[i] == pytest.approx(physics.forelimb_attitude(side), abs=1e-12)
+            assert v.l4[i] == pytest.approx(physics.endpoint_axle_distance(side), abs=1e-12)
+        np.testing.assert_array_equal(v.com, physics.com())
+        forces = physics.support_forces()
+        for part, force in zip(QUADRUPED_SUPPORT, v.support_forces, strict=True):
+            assert force == pytest.approx(forces.get(part, 0.0), abs=1e-9)
+        for got, support in (
+            (v.zmp_quadruped, QUADRUPED_SUPPORT),
+            (v.zmp_left_tripod, LEFT_TRIPOD_SUPPORT),
+            (v.zmp_right_tripod, RIGHT_TRIPOD_SUPPORT),
+        ):
+            want = physics.zmp(support)
+            assert (got is None) == (want is None)
+            if want is not None:
+                np.testing.assert_allclose(got, want, atol=1e-12)
+
+
+def test_accessors_follow_a_changed_state(physics):
+    pose(physics, "quadruped")
+    before = physics.body_tilt()
+    set_sagittal(physics, 0.4, math.pi - 2.0, 1.2)
+    assert physics.body_tilt() == pytest.approx(0.4, abs=1e-9) != before

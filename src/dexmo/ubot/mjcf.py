@@ -102,6 +102,18 @@ def robot_xml(p: UBotParameters = DEFAULT_PARAMETERS) -> str:
         '    <gyro name="imu_gyro" site="imu"/>',
         '    <accelerometer name="imu_accelerometer" site="imu"/>',
     ]
+    # The paper's variables, computed by MuJoCo in the sensor stage, in one contiguous block
+    # (body axes through the knuckle sites) that dexmo.ubot.physics reads at once
+    sensors += [
+        '    <framexaxis name="body_x_axis" objtype="xbody" objname="lower_body"/>',
+        '    <framezaxis name="body_z_axis" objtype="xbody" objname="lower_body"/>',
+        '    <subtreecom name="com" body="lower_body"/>',
+        '    <framepos name="axle_pos" objtype="site" objname="axle"/>',
+    ]
+    sensors += [
+        f'    <framepos name="{side}_knuckle_pos" objtype="site" objname="{side}_knuckle"/>'
+        for side in SIDES
+    ]
     sensors += [f'    <jointpos name="{j}_pos" joint="{j}"/>' for j in ACTUATED_JOINTS]
     return f"""<!-- uBot-5 (Kuindersma et al., ICAR 2009). Written by dexmo.ubot.mjcf from
      dexmo.ubot.params; edit the parameters, not this file. Parameters: src/dexmo/ubot/README.md -->
@@ -184,6 +196,15 @@ SCENE = """<!-- The uBot-5 on a floor, with a light and cameras. -->
     <camera name="front" pos="2.0 0.0 0.6" xyaxes="0 1 0 -0.25 0 1"/>
     <camera name="track" mode="trackcom" pos="0.4 -1.8 0.7" xyaxes="1 0 0 0 0.3 1"/>
   </worldbody>
+  <sensor>
+    <!-- floor contacts per support part and for the whole robot: count, net force and torque
+         (world frame) about a reference point; the ZMP of Sec. III-B is computed from these -->
+    <contact name="left_wheel_contact" geom1="floor" geom2="left_wheel" data="found force torque pos" reduce="netforce"/>
+    <contact name="right_wheel_contact" geom1="floor" geom2="right_wheel" data="found force torque pos" reduce="netforce"/>
+    <contact name="left_knuckle_contact" geom1="floor" geom2="left_knuckle" data="found force torque pos" reduce="netforce"/>
+    <contact name="right_knuckle_contact" geom1="floor" geom2="right_knuckle" data="found force torque pos" reduce="netforce"/>
+    <contact name="robot_contact" geom1="floor" subtree2="lower_body" data="found force torque pos" reduce="netforce"/>
+  </sensor>
 </mujoco>
 """
 

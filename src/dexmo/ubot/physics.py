@@ -3,12 +3,20 @@
 :class:`UBotPhysics` owns the ``MjModel``/``MjData`` pair and every MuJoCo call the rest of dexmo
 needs: ``physics.body_tilt()`` is theta_1 of Fig. 3, ``physics.zmp(...)`` the ZMP of Sec. III-B.
 Call :meth:`UBotPhysics.forward` (or step) before reading accessors after changing ``qpos``.
+
+The paper's variables are MuJoCo sensors (``ubot5.xml``, ``scene.xml``): the body axes, the
+COM, the axle and knuckle sites, and per support part the net floor-contact wrench. MuJoCo
+fills them in C in its sensor stage; an accessor reads ``sensordata`` (one ``tolist()`` per
+simulation state, shared by every accessor) and does a few scalar operations. Like MuJoCo's
+``xmat``, ``subtree_com`` and contacts, they describe the state at which the last step computed
+its forces; joint angles come from ``qpos`` as before.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
@@ -27,9 +35,14 @@ PARTS = (*QUADRUPED_SUPPORT, "body")
 trunk, head or an arm link) is ``"body"``."""
 
 
+_TAU = 2.0 * math.pi
+_NONE = (0.0, 0.0, 0.0)
+"""The wrench of a part with no floor contact."""
+
+
 def wrap_angle(angle: float) -> float:
     """``angle`` wrapped to (-pi, pi]."""
-    wrapped = math.remainder(angle, 2.0 * math.pi)
+    wrapped = math.remainder(angle, _TAU)
     return math.pi if wrapped == -math.pi else wrapped
 
 
@@ -49,6 +62,33 @@ class Contact:
 def load_model(params: UBotParameters = DEFAULT_PARAMETERS) -> mujoco.MjModel:
     """Compile ``scene.xml`` with the robot written from ``params``."""
     return mujoco.MjModel.from_xml_string(SCENE, assets={"ubot5.xml": robot_xml(params).encode()})
+
+
+Point2 = tuple[float, float]
+
+
+class PaperVariables(NamedTuple):
+    """Every variable of Fig. 3 and Sec. III-B at one simulation state, as plain floats
+    (:meth:`UBotPhysics.paper_variables`). Per-side values are ``(left, right)``."""
+
+    theta1: float
+    """Body tilt from vertical, positive leaning forward."""
+    theta2: Point2
+    """Shoulder angle (body axis to upper arm)."""
+    theta3: Point2
+    """Elbow angle (upper arm to forelimb)."""
+    theta4: Point2
+    """Forelimb attitude, pi/2 vertical."""
+    l4: Point2
+    """Horizontal axle-to-knuckle distance along the heading (m)."""
+    com: tuple[float, float, float]
+    """Whole-robot centre of mass (world, m); its ground projection is ``com[:2]``."""
+    support_forces: tuple[float, float, float, float]
+    """Normal force on each part of :data:`QUADRUPED_SUPPORT` (N)."""
+    zmp_quadruped: Point2 | None
+    """ZMP of the four-point stance (world x, y); None when unloaded."""
+    zmp_left_tripod: Point2 | None
+    zmp_right_tripod: Point2 | None
 
 
 class UBotPhysics:
@@ -79,7 +119,48 @@ class UBotPhysics:
         )
         self._support_lut: dict[tuple[str, ...], np.ndarray] = {}
         self._knuckle_site = {side: m.site(f"{side}_knuckle").id for side in SIDES}
+        self._init_sensors()
         mujoco.mj_forward(m, self.data)
+
+    def _init_sensors(self) -> None:
+        m = self.model
+
+        def adr(name: str) -> int:
+            return int(m.sensor(name).adr[0])
+
+        # Two contiguous blocks of sensordata, each read with one tolist() per simulation
+        # state: the paper's variables (ubot5.xml) and the floor contacts (scene.xml).
+        # Addresses below are relative to their block.
+        sd = self.data.sensordata  # views stay valid as long as self.data lives
+        lo = adr("body_x_axis")
+        hi = adr(f"{SIDES[-1]}_knuckle_pos") + 3
+        self._paper_view = sd[lo:hi]
+        self._qpos = self.data.qpos
+        self._x_axis = adr("body_x_axis") - lo
+        self._z_axis = adr("body_z_axis") - lo
+        self._com_adr = adr("com") - lo
+        self._axle_adr = adr("axle_pos") - lo
+        self._knuckle_adr = {side: adr(f"{side}_knuckle_pos") - lo for side in SIDES}
+        # joint angles are read from qpos, the state now, as the encoders give it (a
+        # jointpos sensor holds the value at the last force computation, one step earlier)
+        self._shoulder_q = {side: self._qadr[f"{side}_shoulder_pitch"] for side in SIDES}
+        self._elbow_q = {side: self._qadr[f"{side}_elbow"] for side in SIDES}
+        # contact sensors "found force(3) torque(3) pos(3)": one per support part, then the
+        # whole robot; the "body" part is the robot minus the support parts
+        clo = adr(f"{QUADRUPED_SUPPORT[0]}_contact")
+        robot = m.sensor("robot_contact")
+        self._contact_view = sd[clo : int(robot.adr[0]) + int(robot.dim[0])]
+        self._contact_adr = [adr(f"{part}_contact") - clo for part in QUADRUPED_SUPPORT]
+        self._robot_adr = int(robot.adr[0]) - clo
+        self._read_time = math.nan
+        self._read_stamp = -1
+        self._readings: list[float] = []
+        self._heading = self._tilt = 0.0
+        self._contact_time = math.nan
+        self._contact_stamp = -1
+        self._contacts: list[float] = []
+        self._wrench: list[tuple[float, float, float]] = []
+        self._zmp_parts: dict[tuple[str, ...], tuple[int, ...]] = {}
 
     # --- stepping -------------------------------------------------------------------------
     def forward(self) -> None:
@@ -127,59 +208,81 @@ class UBotPhysics:
     def set_control(self, actuator: str, value: float) -> None:
         self.data.ctrl[self._act[actuator]] = value
 
-    # --- the paper's variables (Fig. 3) ---------------------------------------------------
-    def _root_rotation(self) -> np.ndarray:
-        return self.data.xmat[self._root].reshape(3, 3)
+    # --- sensor readings -------------------------------------------------------------------
+    def _fresh(self) -> list[float]:
+        """``sensordata`` as floats, read once per simulation state (time and forward count)."""
+        if self.data.time != self._read_time or self._stamp != self._read_stamp:
+            self._read_time = self.data.time
+            self._read_stamp = self._stamp
+            s = self._readings = self._paper_view.tolist()
+            x, z = self._x_axis, self._z_axis
+            # heading: yaw of the body's forward axis on the floor (the body axis itself when
+            # the body lies flat); tilt: theta_1 of Fig. 3
+            flat = abs(s[z + 2]) > 0.5
+            h = math.atan2(s[x + 1], s[x]) if flat else math.atan2(s[z + 1], s[z])
+            self._heading = h
+            self._tilt = math.atan2(s[z] * math.cos(h) + s[z + 1] * math.sin(h), s[z + 2])
+        return self._readings
 
+    # --- the paper's variables (Fig. 3) ---------------------------------------------------
     def heading(self) -> float:
         """Yaw of the body's forward axis on the floor (rad, ccw from world x); when the body
         lies flat the body axis itself points forward."""
-        r = self.data.xmat[self._root]
-        # columns of the 3x3 row-major matrix: x axis = r[0], r[3], r[6]; z axis = r[2], r[5], r[8]
-        if abs(r[8]) > 0.5:
-            return math.atan2(r[3], r[0])
-        return math.atan2(r[5], r[2])
+        self._fresh()
+        return self._heading
 
     def body_tilt(self) -> float:
         """theta_1: attitude of the body axis relative to vertical, positive leaning forward."""
-        r = self.data.xmat[self._root]
-        h = self.heading()
-        return math.atan2(r[2] * math.cos(h) + r[5] * math.sin(h), r[8])
+        self._fresh()
+        return self._tilt
 
     def shoulder_angle(self, side: str = "left") -> float:
         """theta_2 of Fig. 3 (body axis to upper arm), wrapped to (-pi, pi]."""
-        return wrap_angle(math.pi - self.joint_angle(f"{side}_shoulder_pitch"))
+        w = math.remainder(math.pi - self._qpos[self._shoulder_q[side]], _TAU)
+        return math.pi if w == -math.pi else w
 
     def elbow_angle(self, side: str = "left") -> float:
         """theta_3 of Fig. 3 (upper arm to forelimb)."""
-        return self.joint_angle(f"{side}_elbow")
+        return float(self._qpos[self._elbow_q[side]])
 
     def forelimb_attitude(self, side: str = "left") -> float:
         """theta_4 = 3 pi / 2 - (theta_1 + theta_2 + theta_3): pi/2 is a vertical forelimb."""
-        return 1.5 * math.pi - (
-            self.body_tilt() + self.shoulder_angle(side) + self.elbow_angle(side)
-        )
-
-    def knuckle_position(self, side: str = "left") -> np.ndarray:
-        return self.data.site_xpos[self._knuckle_site[side]].copy()
-
-    def axle_position(self) -> np.ndarray:
-        return self.data.site_xpos[self._axle].copy()
+        self._fresh()
+        q = self._qpos
+        theta2 = math.remainder(math.pi - q[self._shoulder_q[side]], _TAU)
+        if theta2 == -math.pi:
+            theta2 = math.pi
+        return 1.5 * math.pi - (self._tilt + theta2 + float(q[self._elbow_q[side]]))
 
     def endpoint_axle_distance(self, side: str = "left") -> float:
         """l_4: horizontal distance along the heading from the axle to the knuckle contact."""
-        h = self.heading()
-        d = self.knuckle_position(side) - self.axle_position()
-        return float(d[0] * math.cos(h) + d[1] * math.sin(h))
+        s = self._fresh()
+        h = self._heading
+        k, a = self._knuckle_adr[side], self._axle_adr
+        return (s[k] - s[a]) * math.cos(h) + (s[k + 1] - s[a + 1]) * math.sin(h)
+
+    def knuckle_position(self, side: str = "left") -> np.ndarray:
+        a = self._knuckle_adr[side]
+        s = self._fresh()
+        return np.array((s[a], s[a + 1], s[a + 2]))
+
+    def axle_position(self) -> np.ndarray:
+        a = self._axle_adr
+        s = self._fresh()
+        return np.array((s[a], s[a + 1], s[a + 2]))
 
     # --- mass and contacts ----------------------------------------------------------------
     def com(self) -> np.ndarray:
         """Whole-robot centre of mass (world)."""
-        return self.data.subtree_com[self._root].copy()
+        a = self._com_adr
+        s = self._fresh()
+        return np.array((s[a], s[a + 1], s[a + 2]))
 
     def com_ground(self) -> np.ndarray:
         """COM projected on the floor (x, y)."""
-        return self.com()[:2]
+        a = self._com_adr
+        s = self._fresh()
+        return np.array((s[a], s[a + 1]))
 
     def total_mass(self) -> float:
         return float(self.model.body_subtreemass[self._root])
@@ -233,29 +336,119 @@ class UBotPhysics:
                 slow.append(abs(force[0]))
         return float(np.max(np.abs(fast - np.asarray(slow)))) if slow else 0.0
 
+    def _fresh_contacts(self) -> list[float]:
+        """The contact block of ``sensordata`` (as :meth:`_fresh`), with the support parts'
+        wrenches (:meth:`_wrenches`) derived from it."""
+        if self.data.time != self._contact_time or self._stamp != self._contact_stamp:
+            self._contact_time = self.data.time
+            self._contact_stamp = self._stamp
+            c = self._contacts = self._contact_view.tolist()
+            wrench = []
+            for a in self._contact_adr:
+                # layout: found, force (a+1..a+3), torque (a+4..a+6), pos (a+7..a+9)
+                fz = c[a + 3] if c[a] else 0.0
+                wrench.append((fz, c[a + 7] * fz - c[a + 5], c[a + 8] * fz + c[a + 4]))
+            self._wrench = wrench
+        return self._contacts
+
+    def _found(self) -> list[int]:
+        """Number of floor contacts per part of :data:`PARTS` (contact sensors)."""
+        c = self._fresh_contacts()
+        counts = [int(c[a]) for a in self._contact_adr]
+        counts.append(int(c[self._robot_adr]) - sum(counts))
+        return counts
+
     def body_on_floor(self) -> bool:
         """Is any robot part other than the wheels and knuckles touching the floor?"""
-        parts, _, _ = self.contact_arrays()
-        return bool((parts == len(PARTS) - 1).any())
+        return self._found()[-1] > 0
 
     def support_forces(self) -> dict[str, float]:
-        """Total normal force per contact part (N)."""
-        parts, _, forces = self.contact_arrays()
-        return {PARTS[k]: float(forces[parts == k].sum()) for k in np.unique(parts)}
+        """Total normal force per contact part (N), for the parts touching the floor."""
+        wrenches = [*self._wrenches(), self._body_wrench()]
+        return {PARTS[k]: max(wrenches[k][0], 0.0) for k, n in enumerate(self._found()) if n > 0}
+
+    def _wrenches(self) -> list[tuple[float, float, float]]:
+        """Per support part (:data:`QUADRUPED_SUPPORT`): (normal force, x * force, y * force)
+        of its floor contacts.
+
+        A contact sensor gives the net force F and torque T of a part's contacts about a point
+        P (their wrench-weighted centroid). The point of the floor plane through P about which
+        the horizontal torque vanishes is the centre of pressure,
+        ``x = P_x - T_y / F_z``, ``y = P_y + T_x / F_z``. It is ``sum p_i f_iz / sum f_iz``
+        exactly when the contacts lie in one plane; MuJoCo's contact points sit at their
+        penetration depths, which shifts it by ``sum (z_i - P_z) f_ix / F_z``: under 1 mm
+        even under random control (tested), against the stabilizers' 1.5 cm."""
+        self._fresh_contacts()
+        return self._wrench
+
+    def _body_wrench(self) -> tuple[float, float, float]:
+        """:meth:`_wrenches` of the "body" part: the whole robot minus the support parts."""
+        c = self._fresh_contacts()
+        a = self._robot_adr
+        if not c[a]:
+            return _NONE
+        fz = c[a + 3]
+        f, x, y = fz, c[a + 7] * fz - c[a + 5], c[a + 8] * fz + c[a + 4]
+        for pf, px, py in self._wrench:
+            f, x, y = f - pf, x - px, y - py
+        return (f, x, y) if f > 1e-9 else _NONE
 
     def zmp(self, support: tuple[str, ...] = QUADRUPED_SUPPORT) -> np.ndarray | None:
-        """Sec. III-B: sum p_i f_iz / sum f_iz over the contacts of ``support``; ``None`` if they
-        carry no load."""
-        parts, positions, forces = self.contact_arrays()
-        lut = self._support_lut.get(support)
-        if lut is None:
-            lut = self._support_lut[support] = np.array([p in support for p in PARTS])
-        weights = forces * lut[parts]
-        total = float(weights.sum())
-        if total <= 1e-9:
+        """Sec. III-B: sum p_i f_iz / sum f_iz over the floor contacts of the parts in
+        ``support`` (names from :data:`PARTS`); ``None`` if they carry no load."""
+        self._fresh_contacts()
+        plan = self._zmp_parts.get(support)
+        if plan is None:
+            plan = self._zmp_parts[support] = tuple(
+                k for k, part in enumerate(PARTS) if part in support
+            )
+        wrench = self._wrench
+        f = mx = my = 0.0
+        for k in plan:
+            fz, x, y = wrench[k] if k < 4 else self._body_wrench()
+            f += fz
+            mx += x
+            my += y
+        if f <= 1e-9:
             return None
-        result: np.ndarray = weights @ positions[:, :2] / total
-        return result
+        return np.array((mx / f, my / f))
+
+    def paper_variables(self) -> PaperVariables:
+        """All of Fig. 3 and the ZMPs of the paper's three stances in one read: what a
+        controller running at every physics step should call (see ``benchmarks/sim.py``)."""
+        s = self._fresh()
+        self._fresh_contacts()
+        tilt, h = self._tilt, self._heading
+        ch, sh = math.cos(h), math.sin(h)
+        a = self._axle_adr
+        q = self._qpos
+        per_side = []
+        for side in SIDES:
+            theta2 = math.remainder(math.pi - q[self._shoulder_q[side]], _TAU)
+            theta3 = float(q[self._elbow_q[side]])
+            k = self._knuckle_adr[side]
+            l4 = (s[k] - s[a]) * ch + (s[k + 1] - s[a + 1]) * sh
+            per_side.append((theta2, theta3, 1.5 * math.pi - (tilt + theta2 + theta3), l4))
+        (lw, lwx, lwy), (rw, rwx, rwy), (lk, lkx, lky), (rk, rkx, rky) = self._wrench
+        wheels, wx, wy = lw + rw, lwx + rwx, lwy + rwy
+
+        def ratio(f: float, x: float, y: float) -> Point2 | None:
+            return (x / f, y / f) if f > 1e-9 else None
+
+        left, right = per_side
+        c = self._com_adr
+        return PaperVariables(
+            tilt,
+            (left[0], right[0]),
+            (left[1], right[1]),
+            (left[2], right[2]),
+            (left[3], right[3]),
+            (s[c], s[c + 1], s[c + 2]),
+            (lw, rw, lk, rk),
+            ratio(wheels + lk + rk, wx + lkx + rkx, wy + lky + rky),
+            ratio(wheels + lk, wx + lkx, wy + lky),
+            ratio(wheels + rk, wx + rkx, wy + rky),
+        )
 
     def head_top_height(self) -> float:
         """Height of the top of the head above the floor (m): the robot's height when upright."""

@@ -19,4 +19,13 @@
     <camera name="front" pos="2.0 0.0 0.6" xyaxes="0 1 0 -0.25 0 1"/>
     <camera name="track" mode="trackcom" pos="0.4 -1.8 0.7" xyaxes="1 0 0 0 0.3 1"/>
   </worldbody>
+  <sensor>
+    <!-- floor contacts per support part and for the whole robot: count, net force and torque
+         (world frame) about a reference point; the ZMP of Sec. III-B is computed from these -->
+    <contact name="left_wheel_contact" geom1="floor" geom2="left_wheel" data="found force torque pos" reduce="netforce"/>
+    <contact name="right_wheel_contact" geom1="floor" geom2="right_wheel" data="found force torque pos" reduce="netforce"/>
+    <contact name="left_knuckle_contact" geom1="floor" geom2="left_knuckle" data="found force torque pos" reduce="netforce"/>
+    <contact name="right_knuckle_contact" geom1="floor" geom2="right_knuckle" data="found force torque pos" reduce="netforce"/>
+    <contact name="robot_contact" geom1="floor" subtree2="lower_body" data="found force torque pos" reduce="netforce"/>
+  </sensor>
 </mujoco>

@@ -93,6 +93,12 @@
     <framequat name="imu_orientation" objtype="site" objname="imu"/>
     <gyro name="imu_gyro" site="imu"/>
     <accelerometer name="imu_accelerometer" site="imu"/>
+    <framexaxis name="body_x_axis" objtype="xbody" objname="lower_body"/>
+    <framezaxis name="body_z_axis" objtype="xbody" objname="lower_body"/>
+    <subtreecom name="com" body="lower_body"/>
+    <framepos name="axle_pos" objtype="site" objname="axle"/>
+    <framepos name="left_knuckle_pos" objtype="site" objname="left_knuckle"/>
+    <framepos name="right_knuckle_pos" objtype="site" objname="right_knuckle"/>
     <jointpos name="left_wheel_pos" joint="left_wheel"/>
     <jointpos name="right_wheel_pos" joint="right_wheel"/>
     <jointpos name="trunk_rotation_pos" joint="trunk_rotation"/>
