@@ -2,7 +2,8 @@
 per second (issue 3 target: the 10 experiments under 2 s).
 
 Two timings side by side: a cold plant (empty transition memo, as a fresh process sees it) and
-a warm one (memo filled by the first pass), plus the learner alone on a replayed table.
+a warm one (memo filled by the first pass), plus the learner alone on a replayed table. The
+cold timing is repeated with fresh plants and the best kept, because this machine is noisy.
 Run: ``python benchmarks/learn.py``.
 """
 
@@ -40,13 +41,21 @@ def q_updates_per_second(n: int = 200_000) -> float:
     return n / (time.perf_counter() - start)
 
 
-def main() -> None:
+def main(repeats: int = 3) -> None:
     mdp = KnuckleMDP()
-    plant = QuasiStaticPlant()
-    cold, steps = ten_experiments(plant, mdp)
-    warm, _ = ten_experiments(plant, mdp)
-    print(f"10 forward experiments, cold plant : {cold:6.2f} s  ({steps} learning steps)")
-    print(f"10 forward experiments, warm plant : {warm:6.2f} s  (target < 2 s)")
+    colds, warms = [], []
+    for _ in range(repeats):  # a fresh plant each time: its memo starts empty
+        plant = QuasiStaticPlant()
+        cold, steps = ten_experiments(plant, mdp)
+        warm, _ = ten_experiments(plant, mdp)
+        colds.append(cold)
+        warms.append(warm)
+    runs = ", ".join(f"{t:.2f}" for t in colds)
+    print(
+        f"10 forward experiments, cold plant : {min(colds):6.2f} s best of {repeats} ({runs} s;"
+        f" {steps} learning steps; target < 2 s)"
+    )
+    print(f"10 forward experiments, warm plant : {min(warms):6.2f} s")
     print(f"Q-learning step (select+update+greedy) : {q_updates_per_second():,.0f} per s")
 
 

@@ -90,12 +90,14 @@ class StanceGeometry:
 
     def in_workspace(self, side: int, point: np.ndarray) -> bool:
         """Can the ``side`` arm hold its knuckle on the floor at ``point`` (base frame)?"""
-        shoulder = self.shoulder(side)
-        dist = float(np.hypot(*(point - shoulder)))
+        # scalar arithmetic: this is the plant's innermost test
+        dx = float(point[0]) - side * self.shoulder_offset
+        dy = float(point[1]) - self.shoulder_forward
+        dist = math.hypot(dx, dy)
         return (
             self.reach_min <= dist <= self.reach_max
-            and abs(point[0] - shoulder[0]) <= self.lateral_range
-            and point[1] >= shoulder[1] - self.front_clearance
+            and abs(dx) <= self.lateral_range
+            and dy >= -self.front_clearance
         )
 
     def clamp_to_workspace(self, side: int, point: np.ndarray) -> np.ndarray:

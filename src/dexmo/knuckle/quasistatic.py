@@ -157,19 +157,34 @@ class _Episode:
         self.placed = {LEFT: config.placed[0], RIGHT: config.placed[1]}
         self.zmp = None if config.zmp is None else np.array(config.zmp, dtype=float)
         self.slid = 0.0
+        self._frame_cache: tuple[float, float, float, tuple[float, float, float, float]] = (
+            math.nan,
+            math.nan,
+            math.nan,
+            (0.0, 0.0, 1.0, 0.0),
+        )
 
     # --- frames ----------------------------------------------------------------------------
     # Frames: the base's right axis is (cos h, sin h) and its forward axis (-sin h, cos h) in the
     # start-of-action frame; written out in scalars because this is the plant's hot path.
+    def _frame(self, pose: np.ndarray) -> tuple[float, float, float, float]:
+        """(x, y, cos h, sin h) of ``pose``, remembered for the last pose asked for."""
+        x, y, h = pose.tolist()
+        cached = self._frame_cache
+        if cached[0] == x and cached[1] == y and cached[2] == h:
+            return cached[3]
+        frame = (x, y, math.cos(h), math.sin(h))
+        self._frame_cache = (x, y, h, frame)
+        return frame
+
     def to_base(self, q: np.ndarray, pose: np.ndarray | None = None) -> np.ndarray:
-        pose = self.pose if pose is None else pose
-        c, s = math.cos(pose[2]), math.sin(pose[2])
-        dx, dy = q[0] - pose[0], q[1] - pose[1]
+        x, y, c, s = self._frame(self.pose if pose is None else pose)
+        dx, dy = q[0] - x, q[1] - y
         return np.array([dx * c + dy * s, dy * c - dx * s])
 
     def to_start(self, b: np.ndarray) -> np.ndarray:
-        c, s = math.cos(self.pose[2]), math.sin(self.pose[2])
-        return np.array([self.pose[0] + b[0] * c - b[1] * s, self.pose[1] + b[0] * s + b[1] * c])
+        x, y, c, s = self._frame(self.pose)
+        return np.array([x + b[0] * c - b[1] * s, y + b[0] * s + b[1] * c])
 
     # --- physics ---------------------------------------------------------------------------
     def contacts_base(
