@@ -38,7 +38,10 @@ def test_inferior_never_changes_the_superior_to_first_order(n, data):
     stack = inf << sup
     plan = stack.plan(tau)
     alone = sup.evaluate(tau)
-    tol = 1e-9 * max(1.0, float(np.abs(plan.delta_tau).max()))  # round-off of a huge update
+    # round-off: the projector is exact to machine precision, so what leaks scales with the
+    # largest update it is applied to, the inferior's own (huge when its Jacobian is tiny)
+    raw = inf.evaluate(tau).delta_tau
+    tol = 1e-9 * max(1.0, float(np.abs(plan.delta_tau).max()), float(np.abs(raw).max()))
     # the superior's potential changes exactly as if it ran alone ...
     np.testing.assert_allclose(
         alone.jacobian @ plan.delta_tau,
@@ -161,3 +164,17 @@ def test_core_matches_a_plain_numpy_eq2(n, data):
     total, _ = prioritized_update([d1, d2], [j1, j2])
     p1 = np.linalg.pinv(j1)
     np.testing.assert_allclose(total, d1 + (np.eye(n) - p1 @ j1) @ d2, atol=1e-9)
+
+
+def test_a_tiny_inferior_inside_the_superior_row_space_leaks_only_round_off():
+    # found by hypothesis: a converged rank-1 superior and an inferior whose Jacobian lies in
+    # its row space at 1e-9 scale, so the inferior's own update is ~1e7
+    q = control(2)
+    sup = linear_controller("c1", np.ones((2, 2)), np.zeros(2), np.zeros(2), q, gain=1.0)
+    tiny = np.full((1, 2), 3.51889031e-09)
+    inf = linear_controller("c2", tiny, np.zeros(1), np.ones(1), q, gain=1.0)
+    tau = np.zeros(2)
+    raw = inf.evaluate(tau).delta_tau
+    leak = sup.evaluate(tau).task_jacobian @ (inf << sup).plan(tau).delta_tau
+    assert np.abs(raw).max() > 1e6
+    assert np.abs(leak).max() <= 1e-9 * np.abs(raw).max()
