@@ -91,6 +91,11 @@ class PaperVariables(NamedTuple):
     zmp_right_tripod: Point2 | None
 
 
+def _centre(force: float, x_moment: float, y_moment: float) -> Point2 | None:
+    """Centre of pressure (x, y) from a normal force and its moments; None when unloaded."""
+    return (x_moment / force, y_moment / force) if force > 1e-9 else None
+
+
 class UBotPhysics:
     """MuJoCo model and data of the uBot-5 scene, with named accessors."""
 
@@ -421,20 +426,17 @@ class UBotPhysics:
         tilt, h = self._tilt, self._heading
         ch, sh = math.cos(h), math.sin(h)
         a = self._axle_adr
-        q = self._qpos
+        q = self._qpos.tolist()
         per_side = []
         for side in SIDES:
             theta2 = math.remainder(math.pi - q[self._shoulder_q[side]], _TAU)
-            theta3 = float(q[self._elbow_q[side]])
+            theta2 = math.pi if theta2 == -math.pi else theta2
+            theta3 = q[self._elbow_q[side]]
             k = self._knuckle_adr[side]
             l4 = (s[k] - s[a]) * ch + (s[k + 1] - s[a + 1]) * sh
             per_side.append((theta2, theta3, 1.5 * math.pi - (tilt + theta2 + theta3), l4))
         (lw, lwx, lwy), (rw, rwx, rwy), (lk, lkx, lky), (rk, rkx, rky) = self._wrench
         wheels, wx, wy = lw + rw, lwx + rwx, lwy + rwy
-
-        def ratio(f: float, x: float, y: float) -> Point2 | None:
-            return (x / f, y / f) if f > 1e-9 else None
-
         left, right = per_side
         c = self._com_adr
         return PaperVariables(
@@ -445,9 +447,9 @@ class UBotPhysics:
             (left[3], right[3]),
             (s[c], s[c + 1], s[c + 2]),
             (lw, rw, lk, rk),
-            ratio(wheels + lk + rk, wx + lkx + rkx, wy + lky + rky),
-            ratio(wheels + lk, wx + lkx, wy + lky),
-            ratio(wheels + rk, wx + rkx, wy + rky),
+            _centre(wheels + lk + rk, wx + lkx + rkx, wy + lky + rky),
+            _centre(wheels + lk, wx + lkx, wy + lky),
+            _centre(wheels + rk, wx + rkx, wy + rky),
         )
 
     def head_top_height(self) -> float:
