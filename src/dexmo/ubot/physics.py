@@ -113,7 +113,6 @@ class UBotPhysics:
         for code, name in enumerate(QUADRUPED_SUPPORT):
             self._geom_part[m.geom(name).id] = code
         self._geom_part[self._floor] = -1
-        self._axle = m.site("axle").id
         self._stamp = 0
         self._warnings_seen = 0
         self._contact_key: tuple[float, int, int, int] | None = None
@@ -122,8 +121,6 @@ class UBotPhysics:
             np.zeros((0, 3)),
             np.zeros(0),
         )
-        self._support_lut: dict[tuple[str, ...], np.ndarray] = {}
-        self._knuckle_site = {side: m.site(f"{side}_knuckle").id for side in SIDES}
         self._init_sensors()
         mujoco.mj_forward(m, self.data)
 
@@ -410,7 +407,7 @@ class UBotPhysics:
         wrench = self._wrench
         f = mx = my = 0.0
         for k in plan:
-            fz, x, y = wrench[k] if k < 4 else self._body_wrench()
+            fz, x, y = wrench[k] if k < len(wrench) else self._body_wrench()
             f += fz
             mx += x
             my += y
