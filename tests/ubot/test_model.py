@@ -8,7 +8,13 @@ from hypothesis import strategies as st
 
 from dexmo.ubot import ClosedChainError, arm_angles_for, closed_chain
 from dexmo.ubot.mjcf import ACTUATED_JOINTS, ROBOT_XML, SCENE, SCENE_XML, robot_xml
-from dexmo.ubot.physics import QUADRUPED_SUPPORT, UBotPhysics
+from dexmo.ubot.physics import (
+    LEFT_TRIPOD_SUPPORT,
+    PARTS,
+    QUADRUPED_SUPPORT,
+    RIGHT_TRIPOD_SUPPORT,
+    UBotPhysics,
+)
 from dexmo.ubot.posing import POSTURES, pose, set_sagittal
 from dexmo.ubot.smoke import random_control_rollout
 
@@ -133,8 +139,6 @@ def _perturbed_states(seed: int, n: int = 6):
 def _reference_zmp(physics: UBotPhysics, support: tuple[str, ...]) -> np.ndarray | None:
     """Sec. III-B from the per-contact arrays (mj_contactForce-checked), not the sensors."""
     parts, positions, forces = physics.contact_arrays()
-    from dexmo.ubot.physics import PARTS
-
     mask = np.array([PARTS[k] in support for k in parts], dtype=bool)
     total = forces[mask].sum() if mask.size else 0.0
     if total <= 1e-9:
@@ -144,8 +148,6 @@ def _reference_zmp(physics: UBotPhysics, support: tuple[str, ...]) -> np.ndarray
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_sensor_zmp_and_forces_equal_the_per_contact_computation(seed):
-    from dexmo.ubot.physics import LEFT_TRIPOD_SUPPORT, PARTS, RIGHT_TRIPOD_SUPPORT
-
     checked = 0
     for physics in _perturbed_states(seed):
         for support in (QUADRUPED_SUPPORT, LEFT_TRIPOD_SUPPORT, RIGHT_TRIPOD_SUPPORT, PARTS):
@@ -190,8 +192,6 @@ def test_sensor_accessors_equal_their_definitions_on_mujoco_state():
 
 
 def test_paper_variables_snapshot_equals_the_individual_accessors():
-    from dexmo.ubot.physics import LEFT_TRIPOD_SUPPORT, RIGHT_TRIPOD_SUPPORT
-
     for physics in _perturbed_states(4):
         v = physics.paper_variables()
         assert v.theta1 == physics.body_tilt()

@@ -240,8 +240,7 @@ class UBotPhysics:
 
     def shoulder_angle(self, side: str = "left") -> float:
         """theta_2 of Fig. 3 (body axis to upper arm), wrapped to (-pi, pi]."""
-        w = math.remainder(math.pi - self._qpos[self._shoulder_q[side]], _TAU)
-        return math.pi if w == -math.pi else w
+        return wrap_angle(math.pi - self._qpos[self._shoulder_q[side]])
 
     def elbow_angle(self, side: str = "left") -> float:
         """theta_3 of Fig. 3 (upper arm to forelimb)."""
@@ -251,9 +250,7 @@ class UBotPhysics:
         """theta_4 = 3 pi / 2 - (theta_1 + theta_2 + theta_3): pi/2 is a vertical forelimb."""
         self._fresh()
         q = self._qpos
-        theta2 = math.remainder(math.pi - q[self._shoulder_q[side]], _TAU)
-        if theta2 == -math.pi:
-            theta2 = math.pi
+        theta2 = wrap_angle(math.pi - q[self._shoulder_q[side]])
         return 1.5 * math.pi - (self._tilt + theta2 + float(q[self._elbow_q[side]]))
 
     def endpoint_axle_distance(self, side: str = "left") -> float:
@@ -426,8 +423,7 @@ class UBotPhysics:
         q = self._qpos.tolist()
         per_side = []
         for side in SIDES:
-            theta2 = math.remainder(math.pi - q[self._shoulder_q[side]], _TAU)
-            theta2 = math.pi if theta2 == -math.pi else theta2
+            theta2 = wrap_angle(math.pi - q[self._shoulder_q[side]])
             theta3 = q[self._elbow_q[side]]
             k = self._knuckle_adr[side]
             l4 = (s[k] - s[a]) * ch + (s[k + 1] - s[a + 1]) * sh
