@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from dexmo.knuckle.reachability import PAPER_ALLOWABLE_ACTIONS, PAPER_REACHABLE_STATES, KnuckleMDP
-from dexmo.knuckle.transitions import TransitionRules
+from dexmo.knuckle.transitions import PAPER_COUNT_RULES
 from dexmo.learn.runner import learn_all, summary_key
 from dexmo.posture.pushup import QUADRUPED_TILT, run_kinematic_pushup
 from dexmo.ubot.sagittal import arm_angles_for
@@ -35,14 +35,14 @@ def kinematic_pushup() -> dict[str, Any]:
 def knuckle_states() -> dict[str, Any]:
     """Sec. IV-B: allowable actions and reachable states, with the paper's numbers beside them."""
     mdp = KnuckleMDP()
-    variant = KnuckleMDP(rules=TransitionRules(stabilizers_reset_motion=False))
+    variant = KnuckleMDP(rules=PAPER_COUNT_RULES)
     return {
         **mdp.summary(),
         "paper_allowable_actions": PAPER_ALLOWABLE_ACTIONS,
         "paper_reachable_states": PAPER_REACHABLE_STATES,
         "forward_cycle": mdp.has_cycle_with(4),
         "clockwise_cycle": mdp.has_cycle_with(6),
-        "reachable_states_without_motion_reset": len(variant.states),
+        "reachable_states_paper_count_rules": len(variant.states),
     }
 
 

@@ -12,9 +12,9 @@ def test_states_json_contract():
     assert result.exit_code == 0
     data = json.loads(result.stdout)
     assert data["allowable_actions"] == 25
-    assert data["reachable_states"] == 84
-    assert data["transitions"] == 408
-    assert data["without_motion_reset"]["reachable_states"] == 144
+    assert data["reachable_states"] == 39
+    assert data["transitions"] == 193
+    assert data["paper_count_rules"]["reachable_states"] == 144
 
 
 def test_learn_json_contract():

@@ -3,7 +3,7 @@ import pytest
 from dexmo.knuckle.actions import Action, allowable_actions
 from dexmo.knuckle.exceptions import InvalidActionError
 from dexmo.knuckle.reachability import KnuckleMDP
-from dexmo.knuckle.transitions import STABLE_QUADRUPED, TransitionRules
+from dexmo.knuckle.transitions import PAPER_COUNT_RULES, STABLE_QUADRUPED, TransitionRules
 from dexmo.knuckle.validity import why_invalid
 
 
@@ -30,13 +30,21 @@ def test_validity_from_table_three_and_the_reason():
 
 def test_reachable_states_with_the_documented_rules():
     mdp = KnuckleMDP()
-    assert mdp.summary() == {"allowable_actions": 25, "reachable_states": 84, "transitions": 408}
+    assert mdp.summary() == {"allowable_actions": 25, "reachable_states": 39, "transitions": 193}
     assert all(any(s[:3]) for s in mdp.states)  # a stability controller is always converged
+    # a place bit is set only by placing, after which no stabilizer has run
+    assert all(s[0] == 0 for s in mdp.states if s[9] or s[10])
 
 
-def test_the_rules_without_motion_reset_give_the_papers_144_but_no_gait():
-    mdp = KnuckleMDP(rules=TransitionRules(stabilizers_reset_motion=False))
-    assert len(mdp.states) == 144
+def test_without_the_place_rules_there_are_84_states():
+    rules = TransitionRules(base_motion_clears_placement=False, place_requires_raised=False)
+    assert KnuckleMDP(rules=rules).summary()["reachable_states"] == 84
+
+
+def test_the_paper_count_rules_give_the_papers_144_but_no_gait():
+    mdp = KnuckleMDP(rules=PAPER_COUNT_RULES)
+    assert mdp.summary()["reachable_states"] == 144
+    assert mdp.summary()["transitions"] == 612
     assert not mdp.has_cycle_with(4)
 
 
@@ -55,4 +63,15 @@ def test_transition_model_examples():
     assert s == (0, 1, 0, 1, 0, 0, 0, 0, 1, 0, 0)
     s = rules.next_state(s, Action((11,)))
     assert s == (0, 1, 0, 1, 0, 0, 0, 0, 0, 0, 1)
-    assert rules.next_state(s, Action((3,))) == (0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 1)
+    # the right tripod stabilizer moves the base: the right endpoint is no longer where its
+    # place controller put it, so bit 11 clears with the motion bit
+    assert rules.next_state(s, Action((3,))) == (0, 0, 1) + (0,) * 8
+    kept = TransitionRules(base_motion_clears_placement=False)
+    assert kept.next_state(s, Action((3,))) == (0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 1)
+
+
+def test_placing_an_endpoint_that_is_down_changes_nothing():
+    rules = TransitionRules()
+    assert rules.next_state(STABLE_QUADRUPED, Action((10,))) == STABLE_QUADRUPED
+    reposition = TransitionRules(place_requires_raised=False)
+    assert reposition.next_state(STABLE_QUADRUPED, Action((10,)))[9] == 1

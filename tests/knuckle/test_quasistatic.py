@@ -4,7 +4,7 @@ import pytest
 from dexmo.knuckle.actions import Action
 from dexmo.knuckle.exceptions import PlantFault
 from dexmo.knuckle.geometry import stability_margin
-from dexmo.knuckle.quasistatic import QuasiStaticPlant
+from dexmo.knuckle.quasistatic import QuasiStaticConfig, QuasiStaticPlant
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.knuckle.transitions import STABLE_QUADRUPED
 
@@ -46,7 +46,7 @@ def test_clockwise_turns_clockwise(plant):
     assert result.rotation_cw > 0.05
 
 
-GAIT = ((2,), (4, 9), (11,), (3,), (4, 8), (10,), (1,))
+GAIT = ((2,), (4, 9), (11,), (3,), (4, 8), (10,))
 
 
 def test_a_hand_written_gait_walks_forward_as_a_fixed_bit_policy(plant):
@@ -60,7 +60,101 @@ def test_a_hand_written_gait_walks_forward_as_a_fixed_bit_policy(plant):
             total += result.forward
             state = result.state
         progress.append(total)
-    assert min(progress[1:]) > 0.10  # metres per 7-action cycle once in the gait
+    # two full 3 cm motions per 6-action cycle: the stepping keeps both arms in reach
+    assert min(progress) == pytest.approx(0.06, abs=1e-3)
+
+
+def run(plant, labels, repeats):
+    """Net forward translation and clockwise rotation of ``labels`` repeated from the reset."""
+    plant.reset()
+    forward = rotation = 0.0
+    for _ in range(repeats):
+        for ids in labels:
+            result = plant.execute(Action(ids))
+            forward += result.forward
+            rotation += result.rotation_cw
+    return forward, rotation
+
+
+def test_rerunning_a_converged_stabilizer_does_nothing(plant):
+    plant.reset()
+    before = plant.configuration
+    result = plant.execute(Action((1,)))
+    assert (result.forward, result.rotation_cw) == (0.0, 0.0)
+    assert plant.configuration == before
+
+
+@pytest.mark.parametrize("cycle", [((4,), (1,)), ((2,), (1,)), ((3,), (1,)), ((2,), (3,))])
+def test_without_stepping_the_robot_cannot_creep(plant, cycle):
+    # the stance ZMP stays world-fixed while the contacts do: rolling and re-stabilizing, or
+    # switching stances, always comes back (registering it afresh each time ratcheted the base
+    # 0.4 m and 5.6 rad in 50 actions)
+    forward, rotation = run(plant, cycle, 10)
+    assert abs(forward) < 2e-3
+    assert abs(rotation) < 1e-3
+
+
+def test_roll_then_restabilize_returns_to_the_start(plant):
+    plant.reset()
+    out = plant.execute(Action((4,)))
+    back = plant.execute(Action((1,)))
+    assert out.forward == pytest.approx(0.03, abs=2e-3)  # the 3 cm limit
+    assert back.forward == pytest.approx(-out.forward, abs=1e-3)
+
+
+def test_a_loaded_endpoint_cannot_be_placed(plant):
+    plant.reset()
+    before = plant.configuration
+    result = plant.execute(Action((10,)))  # the left knuckle is down and carries load
+    assert result.state == STABLE_QUADRUPED
+    assert plant.configuration == before
+
+
+def test_repositioning_variant_moves_a_loaded_endpoint():
+    plant = QuasiStaticPlant(config=QuasiStaticConfig(place_requires_raised=False))
+    plant.reset()
+    before = plant.configuration.left
+    result = plant.execute(Action((10,)))
+    assert result.state[9] == 1
+    assert plant.configuration.left != before
+
+
+def test_a_base_motion_clears_the_place_bits(plant):
+    plant.reset()
+    plant.execute(Action((2,)))
+    plant.execute(Action((9,)))
+    assert plant.execute(Action((11,))).state[10] == 1
+    assert plant.execute(Action((3,))).state[10] == 0
+
+
+def test_stabilized_stances_leave_the_com_safely_inside(plant):
+    cfg = plant.config
+    for stance in (2, 3):
+        plant.reset()
+        plant.execute(Action((stance,)))
+        ep_margin = stability_margin(plant.geometry.com, support_polygon(plant, stance))
+        assert ep_margin >= cfg.minimum_margin - cfg.stabilizer_tolerance
+
+
+def support_polygon(plant, stance):
+    config = plant.configuration
+    points = [plant.geometry.wheel(-1), plant.geometry.wheel(+1)]
+    sides = {1: ("left", "right"), 2: ("left",), 3: ("right",)}[stance]
+    points += [np.array(getattr(config, side)) for side in sides]
+    return points
+
+
+def test_the_centroid_zmp_variant_needs_a_rotation_to_stabilize_a_tripod():
+    # equal load shares put the tripod ZMP 6 cm to the side: the base must turn about 0.46 rad
+    plant = QuasiStaticPlant(config=QuasiStaticConfig(zmp_margin=None))
+    plant.reset()
+    assert abs(plant.execute(Action((2,))).rotation_cw) > 0.3
+    assert abs(QuasiStaticPlant().execute(Action((2,))).rotation_cw) < 1e-9
+
+
+def test_zmp_margin_below_the_motion_margin_is_refused():
+    with pytest.raises(ValueError, match="zmp_margin .* minimum_margin"):
+        QuasiStaticConfig(zmp_margin=0.005)
 
 
 def test_raising_the_supporting_endpoint_is_a_reported_fall(plant):

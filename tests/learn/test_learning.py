@@ -80,3 +80,41 @@ def test_paper_protocol_stops_at_convergence():
 def test_bad_episode_length():
     with pytest.raises(ValueError, match="episode_length"):
         learning_loop(CountingSession(), QLearner(2), episode_length=0)
+
+
+@pytest.fixture(scope="module")
+def shared_plant():
+    return QuasiStaticPlant()
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_the_converged_forward_policy_walks(shared_plant, seed):
+    # the reproduction's claim (Sec. IV-C, Fig. 6): the paper's stopping rule fixes a policy
+    # that knuckle-walks from the stable quadruped
+    result = learn(shared_plant, "forward", seed=seed)
+    assert result.converged and result.succeeded
+    assert result.greedy_translation_m > 0.4
+    labels = result.greedy_trace.actions
+    assert {"8", "9"} & {c for label in labels for c in label.split("+")}  # it steps
+
+
+def test_the_converged_rotate_policy_turns_in_place(shared_plant):
+    result = learn(shared_plant, "rotate", seed=0)
+    assert result.converged and result.succeeded
+    assert result.greedy_rotation_rad > 0.7
+    assert result.greedy_trace.displacement < 0.05
+
+
+def test_concurrent_actions_make_a_faster_gait(shared_plant):
+    # Fig. 8a: the learned concurrent policy covers more ground in 50 actions than the learned
+    # single-controller one
+    concurrent = learn(shared_plant, "forward", seed=0)
+    single = learn(shared_plant, "forward", seed=0, concurrency=False)
+    assert single.succeeded
+    assert concurrent.greedy_translation_m > single.greedy_translation_m + 0.05
+
+
+def test_one_continuing_episode_is_available():
+    session = CountingSession()
+    learning_loop(session, QLearner(2, seed=0), steps=120, episode_length=None)
+    assert session.resets == 1

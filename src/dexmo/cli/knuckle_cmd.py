@@ -9,7 +9,8 @@ import typer
 from rich.progress import Progress
 
 from dexmo.knuckle.reachability import PAPER_ALLOWABLE_ACTIONS, PAPER_REACHABLE_STATES, KnuckleMDP
-from dexmo.knuckle.transitions import TransitionRules
+from dexmo.knuckle.transitions import PAPER_COUNT_RULES
+from dexmo.learn.experiment import EPISODE_LENGTH
 from dexmo.learn.runner import run_experiments
 from dexmo.learn.tasks import TASKS
 
@@ -20,9 +21,7 @@ def states(
 ) -> None:
     """Allowable actions, reachable states and valid transitions (Sec. IV-B)."""
     mdp = KnuckleMDP(concurrency=not no_concurrency)
-    paper_variant = KnuckleMDP(
-        rules=TransitionRules(stabilizers_reset_motion=False), concurrency=not no_concurrency
-    )
+    paper_variant = KnuckleMDP(rules=PAPER_COUNT_RULES, concurrency=not no_concurrency)
     data = {
         **mdp.summary(),
         "paper": {
@@ -31,7 +30,7 @@ def states(
         },
         "forward_cycle": mdp.has_cycle_with(4),
         "clockwise_cycle": mdp.has_cycle_with(6),
-        "without_motion_reset": {
+        "paper_count_rules": {
             **paper_variant.summary(),
             "forward_cycle": paper_variant.has_cycle_with(4),
         },
@@ -51,7 +50,11 @@ def learn_cmd(
     seed: int = typer.Option(0, help="Seed of the first experiment (then seed+1, ...)."),
     no_concurrency: bool = typer.Option(False, "--no-concurrency", help="Single controllers only."),
     steps: int = typer.Option(0, min=0, help="Learn exactly N steps (0: stop at convergence)."),
-    episode_length: int = typer.Option(0, min=0, help="Restart from the quadruped every N steps."),
+    episode_length: int = typer.Option(
+        EPISODE_LENGTH,
+        min=0,
+        help="Restart from the stable quadruped every N steps (0: one continuing episode).",
+    ),
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ) -> None:
     """On-line Q-learning on the quasi-static plant (Sec. IV-C)."""
@@ -73,16 +76,19 @@ def learn_cmd(
         typer.echo(json.dumps(data))
         return
     typer.echo(
-        f"{task}: {data['mean']:.1f} ± {data['std']:.1f} steps (paper: {data['paper_mean']})"
+        f"{task}: {data['mean']:.1f} ± {data['std']:.1f} steps (paper: {data['paper_mean']}); "
+        f"{sum(data['succeeded'])}/{runs} policies succeed ({data['success_criterion']})"
     )
-    for s, n, t, r in zip(
+    for s, n, t, r, ok in zip(
         data["seeds"],
         data["convergence_steps"],
         data["greedy_translation_m"],
         data["greedy_rotation_rad"],
+        data["succeeded"],
         strict=True,
     ):
-        typer.echo(f"  seed {s}: {n:5d} steps, greedy policy: {t:+.3f} m, {r:+.3f} rad")
+        verdict = "succeeds" if ok else "FAILS"
+        typer.echo(f"  seed {s}: {n:5d} steps, greedy policy: {t:+.3f} m, {r:+.3f} rad, {verdict}")
 
 
 def figures(

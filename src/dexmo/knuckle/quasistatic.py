@@ -9,24 +9,43 @@ predicate converges:
 * **stabilizers 1-3** are :mod:`dexmo.basis` controllers with
   :math:`\phi_T = |\sigma_{com} - \sigma_{zmp}|^2` over :math:`\tau = (y_z, \alpha)` and the
   paper's Jacobian :math:`J_3`; :math:`\Delta y_z` rolls the base backwards,
-  :math:`\Delta\alpha` turns it clockwise. Converged at :attr:`stabilizer_tolerance`.
+  :math:`\Delta\alpha` turns it clockwise. Converged at :attr:`stabilizer_tolerance` with the COM
+  at least :attr:`minimum_margin` inside the stance's own support polygon.
 * **motions 4-7** roll or turn at a fixed reference velocity until the COM strays
   :attr:`allowable_distance` (3 cm) from the ZMP of the active stance, until a knuckle would
   leave its arm's floor workspace, or until the COM would come within :attr:`minimum_margin` of
   the edge of the stance's own support polygon; that stopping condition is their convergence.
 * **raise** lifts the endpoint to :attr:`raised_height` with a quadratic-potential controller on
   its height, only if the remaining support polygon contains the COM (else a reported fall).
-* **place** moves the raised endpoint along its shoulder line to where the resulting tripod's ZMP
-  has the COM's forward coordinate (the lateral part is left to the tripod stabilizer, whose
-  rotation :math:`\alpha` can supply it), then sets it down.
+* **place** moves the raised endpoint along its shoulder line to where the resulting tripod's
+  equal-load centroid has the COM's forward coordinate, then sets it down. A loaded knuckle is
+  held on the floor by friction, so placing an endpoint that is down does nothing
+  (:attr:`place_requires_raised`; ``False`` makes it lift, move and set down in one action, which
+  makes the raise controllers redundant).
 
 **ZMP.** The paper computes :math:`\sum p_i f_{iz} / \sum f_{iz}` from measured contact forces
 and assumes that, while a stabilizer moves the base, "the ZMP remains fixed in the world frame and
-the COM projection remains fixed in the robot base coordinate frame" (Sec. III-B). The plant makes
-that assumption exact: when a stabilizer starts it registers its support set's ZMP and holds it
-world-fixed until the next stabilizer. A quasi-static model has no measured forces, so the
-registered ZMP takes the set's contacts to share the load equally (the centroid of its contacts;
-:func:`support_zmp`). The MuJoCo model uses measured forces.
+the COM projection remains fixed in the robot base coordinate frame" (Sec. III-B). A quasi-static
+model has no measured forces, and for a rigid body at rest the measured ZMP of its whole support
+is the COM projection itself: what a stance can guarantee is that the COM is safely inside its
+support polygon. So a stance's ZMP is the point nearest the COM that lies :attr:`zmp_margin`
+(2 cm) inside the stance's polygon (:func:`~dexmo.ubot.support.nearest_safe_point`): the COM
+itself when it is already that safe, so that a stabilizer moves the base only as far as it must.
+It is registered when a stabilizer first runs on the stance's current contacts and held
+world-fixed, the paper's assumption made exact, until an endpoint of that support set is raised
+or placed, or until, at the end of an action, it is less than :attr:`minimum_margin` inside the
+polygon (the wheels have moved since); the active stance keeps its ZMP until the next
+stabilizer, since its bit and its motions are measured from it. Re-running a converged
+stabilizer is therefore a no-op, and rolling forward and re-stabilizing the same stance puts the
+base back where it was: the robot cannot creep forward without stepping. (Measured afresh at
+every stabilization, alternating stabilizers ratcheted the base 0.4 m and 5.6 rad in 50 actions,
+and the learner found that rather than a gait.) ``zmp_margin=None`` gives the equal-load
+centroid of the contacts (:func:`support_zmp`) instead. The MuJoCo model uses measured forces.
+
+**Place bits.** A place controller's objective is base-relative (the endpoint where its tripod
+has COM = ZMP), so a stabilizer or motion, which moves the base, leaves it unconverged: both
+place bits are cleared (:attr:`base_motion_clears_placement`), as in
+:class:`~dexmo.knuckle.transitions.TransitionRules`.
 
 **Arms.** A floor knuckle stays in its arm's workspace (:class:`StanceGeometry`); an endpoint
 outside the active stance's support set, which its stabilizer is unloading, is held in the base
@@ -41,6 +60,7 @@ always give bit-identical results, whichever process computes them.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field, replace
 
@@ -75,10 +95,15 @@ from dexmo.knuckle.tables import (
     STABILITY,
 )
 from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
+from dexmo.ubot.support import nearest_safe_point
 
 SNAP = 1e-4
 """Grid (m, rad) to which configurations are snapped after a transition: 0.1 mm, a tenth of
 the stabilizer tolerance, so equivalent configurations coincide and transitions are memoised."""
+
+STABILIZER_ROUNDS = 5
+"""Times a stabilizer may measure its ZMP afresh when knuckles that slid while it converged left
+the COM less than ``minimum_margin`` inside its stance's support polygon."""
 
 LEFT, RIGHT = -1, +1
 SIDE_OF = {RAISE_LEFT: LEFT, PLACE_LEFT: LEFT, RAISE_RIGHT: RIGHT, PLACE_RIGHT: RIGHT}
@@ -110,6 +135,21 @@ class QuasiStaticConfig:
     """Motions also stop before the COM comes this close to the edge of the active stance's
     support polygon (m), so that the stance's free endpoint can always be lifted."""
     max_iterations: int = 2000
+    zmp_margin: float | None = 0.02
+    """A stance's ZMP is the nearest point to the COM this far inside its support polygon (m);
+    twice :attr:`minimum_margin`, so a stabilized stance leaves its motions room. ``None``: the
+    equal-load centroid of the contacts (module docstring)."""
+    base_motion_clears_placement: bool = True
+    """Stabilizers and motions clear the place bits (module docstring)."""
+    place_requires_raised: bool = True
+    """Placing an endpoint that is on the floor does nothing (module docstring)."""
+
+    def __post_init__(self) -> None:
+        if self.zmp_margin is not None and self.zmp_margin < self.minimum_margin:
+            raise ValueError(
+                f"QuasiStaticConfig: zmp_margin ({self.zmp_margin} m) must be at least "
+                f"minimum_margin ({self.minimum_margin} m), or a stabilized stance could not move"
+            )
 
 
 @dataclass(frozen=True)
@@ -121,17 +161,27 @@ class Configuration:
     stance: int
     motions: frozenset[int] = frozenset()
     placed: tuple[bool, bool] = (False, False)
-    zmp: Point | None = None
-    """The active stance's ZMP, registered by its stabilizer and held world-fixed (base frame)."""
+    zmps: tuple[tuple[int, Point], ...] = ()
+    """The registered ZMP of each stance that has one, ``(stance, point)`` sorted by stance (base
+    frame): held world-fixed until an endpoint of that stance's support set is raised or placed."""
 
     def endpoint(self, side: int) -> Point | None:
         return self.left if side == LEFT else self.right
 
-    def snapped(self) -> Configuration:
-        def snap(p: Point | None) -> Point | None:
-            return None if p is None else (round(p[0] / SNAP) * SNAP, round(p[1] / SNAP) * SNAP)
+    @property
+    def zmp(self) -> Point | None:
+        """The active stance's registered ZMP (base frame), if any."""
+        return dict(self.zmps).get(self.stance)
 
-        return replace(self, left=snap(self.left), right=snap(self.right), zmp=snap(self.zmp))
+    def snapped(self) -> Configuration:
+        def snap(p: Point) -> Point:
+            return (round(p[0] / SNAP) * SNAP, round(p[1] / SNAP) * SNAP)
+
+        def maybe(p: Point | None) -> Point | None:
+            return None if p is None else snap(p)
+
+        zmps = tuple((k, snap(z)) for k, z in self.zmps)
+        return replace(self, left=maybe(self.left), right=maybe(self.right), zmps=zmps)
 
 
 def support_zmp(contacts: list[np.ndarray]) -> np.ndarray:
@@ -155,7 +205,7 @@ class _Episode:
         self.stance = config.stance
         self.motions = set(config.motions)
         self.placed = {LEFT: config.placed[0], RIGHT: config.placed[1]}
-        self.zmp = None if config.zmp is None else np.array(config.zmp, dtype=float)
+        self.zmps = {k: np.array(z, dtype=float) for k, z in config.zmps}
         self.slid = 0.0
         self._frame_cache: tuple[float, float, float, tuple[float, float, float, float]] = (
             math.nan,
@@ -196,9 +246,39 @@ class _Episode:
 
     def zmp_base(self, pose: np.ndarray | None = None) -> np.ndarray:
         """The registered (world-fixed) ZMP of the active stance, in the base frame."""
-        if self.zmp is None:
+        zmp = self.zmps.get(self.stance)
+        if zmp is None:
             raise self.fault("no stance ZMP has been registered by a stabilizer")
-        return self.to_base(self.zmp, pose)
+        return self.to_base(zmp, pose)
+
+    def stance_zmp(self, stance: int) -> np.ndarray:
+        """The ZMP of ``stance`` on its current contacts (base frame; module docstring)."""
+        contacts = self.contacts_base(SUPPORT_OF[stance])
+        margin = self.cfg.zmp_margin
+        if margin is None:
+            return support_zmp(contacts)
+        try:
+            return nearest_safe_point(self.geo.com, contacts, margin)
+        except ValueError as exc:
+            raise self.fault(f"{CONTROLLERS[stance - 1]}: {exc}") from None
+
+    def registered_zmp_valid(self, stance: int) -> bool:
+        """A registered ZMP is used again while it stays inside the stance's current support
+        polygon by :attr:`QuasiStaticConfig.minimum_margin` (the wheels have moved since)."""
+        zmp = self.zmps.get(stance)
+        if zmp is None:
+            return False
+        contacts = self.contacts_base(SUPPORT_OF[stance])
+        return stability_margin(self.to_base(zmp), contacts) >= self.cfg.minimum_margin
+
+    def contacts_changed(self, side: int) -> None:
+        """An endpoint was raised or placed: the stances it supports lose their registered ZMP;
+        the active stance, if it is one of them and still stands, measures its ZMP afresh."""
+        for stance, support in SUPPORT_OF.items():
+            if side in support:
+                self.zmps.pop(stance, None)
+        if self.stance not in self.zmps and self.supported(self.stance):
+            self.zmps[self.stance] = self.to_start(self.stance_zmp(self.stance))
 
     def com_error(self, pose: np.ndarray | None = None) -> float:
         return float(np.linalg.norm(self.geo.com - self.zmp_base(pose)))
@@ -249,32 +329,53 @@ class _Episode:
         name = CONTROLLERS[stance - 1]
         if not self.supported(stance):
             raise self.fault(f"{name}: its support endpoints are not all on the floor")
-        tol = self.cfg.stabilizer_tolerance
-        # Sec. III-B: the ZMP of the support set, taken fixed in the world while the base moves
-        self.zmp = self.to_start(support_zmp(self.contacts_base(SUPPORT_OF[stance])))
-        controller = _stabilizer(self, stance, tol)
+        self.stance = stance
+        # Sec. III-B: the ZMP is registered and held world-fixed (module docstring); measured
+        # afresh if knuckles slid while converging and left the COM too near the polygon's edge
+        accept = self.cfg.minimum_margin - self.cfg.stabilizer_tolerance
+        for round_ in range(STABILIZER_ROUNDS):
+            if round_ > 0 or not self.registered_zmp_valid(stance):
+                self.zmps[stance] = self.to_start(self.stance_zmp(stance))
+            self._converge(stance)
+            if self.stance_margin() >= accept:
+                break
+        else:
+            raise self.fault(
+                f"{name}: the COM stays within {self.cfg.minimum_margin * 100:.1f} cm of the edge "
+                f"of the stance's support polygon (margin {self.stance_margin() * 100:.2f} cm) "
+                f"after {STABILIZER_ROUNDS} rounds"
+            )
+        if self.margin() < 0.0:
+            raise self.fault(f"{name}: the COM left the support polygon (a fall)")
+        self.motions.clear()
+        self.base_moved()
+
+    def base_moved(self) -> None:
+        """A placement target is base-relative (the point where the endpoint's tripod has
+        COM = ZMP): a controller that moves the base leaves every place controller unconverged."""
+        if self.cfg.base_motion_clears_placement:
+            self.placed = {LEFT: False, RIGHT: False}
+
+    def _converge(self, stance: int) -> None:
+        """Run the stance's stabilizer (Sec. III-B, J3) to its registered ZMP."""
+        controller = _stabilizer(self, stance, self.cfg.stabilizer_tolerance)
         # An endpoint outside the stance's support set is being unloaded by this very
         # controller: its arm holds it in the base frame and it slides with the base.
         free = {s: self.to_base(p) for s, p in self.down.items() if s not in SUPPORT_OF[stance]}
         for _ in range(self.cfg.max_iterations):
             out = controller.step(self)
             if controller.predicate.converged:
-                break
+                return
             dy, dalpha = out.delta_tau
             scale = max(abs(dy) / self.cfg.max_base_step, abs(dalpha) / self.cfg.max_turn_step, 1.0)
             self.pose = self.moved(-dy / scale, -dalpha / scale)
             for side, held in free.items():
                 self.down[side] = self.to_start(held)
             self.slide_into_reach()
-        else:
-            raise self.fault(
-                f"{name} did not converge in {self.cfg.max_iterations} iterations "
-                f"(|COM - ZMP| = {self.com_error():.4f} m)"
-            )
-        if self.margin() < 0.0:
-            raise self.fault(f"{name}: the COM left the support polygon (a fall)")
-        self.stance = stance
-        self.motions.clear()
+        raise self.fault(
+            f"{CONTROLLERS[stance - 1]} did not converge in {self.cfg.max_iterations} "
+            f"iterations (|COM - ZMP| = {self.com_error():.4f} m)"
+        )
 
     def move(self, motions: tuple[int, ...]) -> None:
         forward = self.cfg.wheel_step * ((FORWARD in motions) - (REVERSE in motions))
@@ -291,6 +392,7 @@ class _Episode:
             names = "+".join(CONTROLLERS[m - 1] for m in motions)
             raise self.fault(f"{names} never reached its stopping condition")
         self.motions = set(motions)
+        self.base_moved()
 
     def raise_endpoint(self, side: int) -> None:
         name = CONTROLLERS[(RAISE_LEFT if side == LEFT else RAISE_RIGHT) - 1]
@@ -300,6 +402,7 @@ class _Episode:
         _drive_to(self, f"{name}.height", np.array([0.0]), np.array([self.cfg.raised_height]))
         del self.down[side]
         self.placed[side] = False
+        self.contacts_changed(side)
 
     def _check_remaining_support(self, side: int, name: str) -> None:
         remaining = tuple(s for s in (LEFT, RIGHT) if s != side)
@@ -313,6 +416,8 @@ class _Episode:
     def place_endpoint(self, side: int) -> None:
         name = CONTROLLERS[(PLACE_LEFT if side == LEFT else PLACE_RIGHT) - 1]
         start = self.geo.nominal_endpoint(side)
+        if side in self.down and self.cfg.place_requires_raised:
+            return  # a loaded knuckle is held by friction: the controller cannot move it
         if side in self.down:  # reposition: lift it off the floor first
             self._check_remaining_support(side, name)
             start = self.to_base(self.down.pop(side))
@@ -323,6 +428,7 @@ class _Episode:
         final = _drive_to(self, f"{name}.position", start, target)
         self.down[side] = self.to_start(final)
         self.placed[side] = True
+        self.contacts_changed(side)
 
     # --- result ----------------------------------------------------------------------------
     def configuration(self) -> Configuration:
@@ -332,17 +438,19 @@ class _Episode:
             b = self.to_base(self.down[side])
             return (float(b[0]), float(b[1]))
 
-        zmp = None
-        if self.zmp is not None:
-            z = self.to_base(self.zmp)
-            zmp = (float(z[0]), float(z[1]))
+        zmps = []
+        for stance in sorted(self.zmps):
+            if stance != self.stance and not self.registered_zmp_valid(stance):
+                continue  # it would be measured afresh anyway
+            z = self.to_base(self.zmps[stance])
+            zmps.append((stance, (float(z[0]), float(z[1]))))
         return Configuration(
             rel(LEFT),
             rel(RIGHT),
             self.stance,
             frozenset(self.motions),
             (self.placed[LEFT], self.placed[RIGHT]),
-            zmp,
+            tuple(zmps),
         ).snapped()
 
 
@@ -379,7 +487,21 @@ def _stabilizer(ep: _Episode, stance: int, tolerance: float) -> Controller:
 
 def _drive_to(ep: _Episode, name: str, start: np.ndarray, target: np.ndarray) -> np.ndarray:
     """Run a quadratic-potential controller on an endpoint coordinate until it converges."""
-    n = start.shape[0]
+    final = _converged_coordinate(
+        name, tuple(start.tolist()), tuple(target.tolist()), ep.cfg.max_iterations
+    )
+    if final is None:
+        raise ep.fault(f"{name} did not converge")
+    return np.array(final)
+
+
+@functools.lru_cache(maxsize=4096)
+def _converged_coordinate(
+    name: str, start: tuple[float, ...], target: tuple[float, ...], max_iterations: int
+) -> tuple[float, ...] | None:
+    """Where :func:`_drive_to`'s controller converges (None if it does not): a pure function of
+    its arguments, remembered because raising and placing repeat the same few moves."""
+    n = len(start)
     resource = ControlResource(name, tuple(f"{name}[{i}]" for i in range(n)))
     sensor = SensorResource(name, n, lambda x: x, {name: lambda x: np.eye(n)})
     controller = Controller(
@@ -387,17 +509,17 @@ def _drive_to(ep: _Episode, name: str, start: np.ndarray, target: np.ndarray) ->
         QuadraticPotential(),
         sensor,
         resource,
-        target,
+        np.array(target),
         gain=1.0,
         predicate=ConvergencePredicate(phi_tolerance=1e-12, rate_tolerance=0.0),
     )
-    x = start.astype(float)
-    for _ in range(ep.cfg.max_iterations):
+    x = np.array(start, dtype=float)
+    for _ in range(max_iterations):
         out = controller.step(x)
         if controller.predicate.converged:
-            return x
+            return tuple(x.tolist())
         x = x + out.delta_tau
-    raise ep.fault(f"{name} did not converge")
+    return None
 
 
 @dataclass
@@ -443,7 +565,7 @@ class QuasiStaticPlant:
         ep = _Episode(self, config)
         bits = [0] * N_CONTROLLERS
         stance = config.stance
-        if stance in STABILITY and ep.supported(stance) and ep.zmp is not None:
+        if stance in STABILITY and ep.supported(stance) and stance in ep.zmps:
             within = ep.com_error() <= self.config.allowable_distance + SNAP * 10
             bits[stance - 1] = int(within)
         for m in config.motions:

@@ -1,13 +1,17 @@
 """One on-line learning trial (Sec. IV-C) and its evaluation.
 
-The robot starts in the stable quadruped state and learns in one continuing trial. Convergence
-is the paper's: the greedy policy unchanged for :data:`STABLE_STEPS` consecutive steps. The
-converged greedy policy is then executed (without exploration) for :data:`EVALUATION_ACTIONS`
-actions from the quadruped to measure what it achieves.
+The robot learns on-line from the stable quadruped state. The paper says both that it learns "in
+a single trial" and that "the robot begins each episode in the stable quadruped state": dexmo
+reads this as one learning run in which the robot is put back in the stable quadruped every
+:data:`EPISODE_LENGTH` actions (``episode_length=None`` is one continuing episode instead).
+Convergence is the paper's: the greedy policy unchanged for :data:`STABLE_STEPS` consecutive
+steps. The converged greedy policy is then executed (without exploration) for
+:data:`EVALUATION_ACTIONS` actions from the quadruped to measure what it achieves.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Protocol
@@ -19,6 +23,7 @@ from dexmo.knuckle.plant import Plant
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.knuckle.validity import require_valid
 from dexmo.learn.qlearning import ALPHA, EPSILON, GAMMA, QLearner
+from dexmo.learn.success import succeeded
 from dexmo.learn.tasks import get_task
 
 STABLE_STEPS = 50
@@ -30,6 +35,12 @@ MAX_STEPS = 20_000
 EVALUATION_ACTIONS = 50
 """Actions of the converged greedy policy executed to measure translation and rotation."""
 
+EPISODE_LENGTH = 50
+"""Actions per episode: as many as the evaluation runs. The evaluation starts from the stable
+quadruped, and in one continuing episode the robot seldom returns to it once it walks, so its
+values there stay those of the first few steps: 16/20 forward and 14/20 rotate policies
+succeed that way, 20/20 and 20/20 with episodes (seeds 0-19)."""
+
 
 @dataclass(frozen=True)
 class Trace:
@@ -40,6 +51,8 @@ class Trace:
     rotation: list[float]
     states: list[State]
     actions: list[str]
+    displacement: float = 0.0
+    """Distance (m) from the axle's start to where it ends (the footprint of Fig. 7)."""
 
 
 @dataclass
@@ -63,12 +76,19 @@ class ExperimentResult:
     def greedy_rotation_rad(self) -> float:
         return self.greedy_trace.rotation[-1]
 
+    @property
+    def succeeded(self) -> bool:
+        """Does the converged greedy policy do the task (:mod:`dexmo.learn.success`)?"""
+        t = self.greedy_trace
+        return succeeded(self.task, t.forward[-1], t.rotation[-1], t.displacement)
+
 
 def run_policy(
     plant: Plant, mdp: KnuckleMDP, choose: Callable[[State, tuple[int, ...]], int], n: int
 ) -> Trace:
     """Execute ``n`` actions chosen by ``choose(state, valid)`` from the stable quadruped."""
     state = plant.reset()
+    x0, y0, _ = plant.pose
     forward, rotation, states, labels = [], [], [state], []
     total_f = total_r = 0.0
     for _ in range(n):
@@ -86,7 +106,8 @@ def run_policy(
         state = result.state
         states.append(state)
         labels.append(action.label)
-    return Trace(forward, rotation, states, labels)
+    x, y, _ = plant.pose
+    return Trace(forward, rotation, states, labels, math.hypot(x - x0, y - y0))
 
 
 class Session(Protocol):
@@ -127,15 +148,15 @@ def learning_loop(
     max_steps: int = MAX_STEPS,
     on_step: Callable[[int], None] | None = None,
     steps: int | None = None,
-    episode_length: int | None = None,
+    episode_length: int | None = EPISODE_LENGTH,
 ) -> tuple[bool, int]:
     """On-line Q-learning from the stable quadruped. Returns (converged, convergence step).
 
-    By default (the paper's protocol, Sec. IV-C) one continuing trial runs until the greedy
-    policy has been unchanged for :data:`STABLE_STEPS` steps. With ``steps`` the learner runs
-    exactly that many steps and reports the first step at which the criterion held; with
-    ``episode_length`` the robot is put back in the stable quadruped every that many steps
-    (the paper: "the robot begins each episode in the stable quadruped state").
+    By default (the paper's protocol, Sec. IV-C, as the module docstring reads it) the learner
+    runs until the greedy policy has been unchanged for :data:`STABLE_STEPS` steps, and the
+    robot is put back in the stable quadruped every ``episode_length`` steps (``None``: never).
+    With ``steps`` the learner runs exactly that many steps and reports the first step at which
+    the criterion held.
     """
     if episode_length is not None and episode_length < 1:
         raise ValueError(f"episode_length must be >= 1, got {episode_length}")
@@ -176,7 +197,7 @@ def learn(
     max_steps: int = MAX_STEPS,
     on_step: Callable[[int], None] | None = None,
     steps: int | None = None,
-    episode_length: int | None = None,
+    episode_length: int | None = EPISODE_LENGTH,
 ) -> ExperimentResult:
     """Learn on-line on ``plant`` (see :func:`learning_loop` for ``steps`` and
     ``episode_length``), then evaluate the greedy policy from the stable quadruped."""

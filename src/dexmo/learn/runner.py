@@ -8,7 +8,15 @@ from typing import Any
 
 from dexmo.knuckle.quasistatic import QuasiStaticPlant
 from dexmo.knuckle.reachability import KnuckleMDP
-from dexmo.learn.experiment import EVALUATION_ACTIONS, ExperimentResult, Trace, learn, run_policy
+from dexmo.learn.experiment import (
+    EPISODE_LENGTH,
+    EVALUATION_ACTIONS,
+    ExperimentResult,
+    Trace,
+    learn,
+    run_policy,
+)
+from dexmo.learn.success import criterion
 
 PAPER_CONVERGENCE_STEPS = {"forward": 282.1, "rotate": 292.2}
 """Sec. IV-C: mean steps to a fixed greedy policy over 10 experiments."""
@@ -21,16 +29,24 @@ class Summary:
     results: list[ExperimentResult]
     steps: int | None = None
     """Fixed number of learning steps, or None for the paper's stop-at-convergence protocol."""
-    episode_length: int | None = None
+    episode_length: int | None = EPISODE_LENGTH
 
     def to_dict(self) -> dict[str, Any]:
         steps = [r.convergence_steps for r in self.results]
         return {
             "task": self.task,
             "concurrency": self.concurrency,
-            "protocol": "paper: one trial, stop when the greedy policy is fixed"
-            if self.steps is None
-            else f"{self.steps} steps, episodes of {self.episode_length or 'unbounded'} actions",
+            "protocol": (
+                "paper: stop when the greedy policy is fixed"
+                if self.steps is None
+                else f"{self.steps} steps"
+            )
+            + (
+                f", episodes of {self.episode_length} actions"
+                if self.episode_length
+                else ", one continuing episode"
+            ),
+            "episode_length": self.episode_length,
             "seeds": [r.seed for r in self.results],
             "converged": [r.converged for r in self.results],
             "convergence_steps": steps,
@@ -39,6 +55,9 @@ class Summary:
             "paper_mean": PAPER_CONVERGENCE_STEPS.get(self.task),
             "greedy_translation_m": [r.greedy_translation_m for r in self.results],
             "greedy_rotation_rad": [r.greedy_rotation_rad for r in self.results],
+            "greedy_displacement_m": [r.greedy_trace.displacement for r in self.results],
+            "succeeded": [r.succeeded for r in self.results],
+            "success_criterion": criterion(self.task),
         }
 
 
@@ -49,7 +68,7 @@ def run_experiments(
     *,
     concurrency: bool = True,
     steps: int | None = None,
-    episode_length: int | None = None,
+    episode_length: int | None = EPISODE_LENGTH,
 ) -> Summary:
     """``runs`` independent trials with seeds ``seed, seed + 1, ...`` on one quasi-static plant
     (its transition memo is shared; results do not depend on it)."""
@@ -71,7 +90,11 @@ def run_experiments(
 
 
 def learn_all(
-    runs: int, seed: int = 0, *, steps: int | None = None, episode_length: int | None = None
+    runs: int,
+    seed: int = 0,
+    *,
+    steps: int | None = None,
+    episode_length: int | None = EPISODE_LENGTH,
 ) -> dict[tuple[str, bool], Summary]:
     """The forward and rotate tasks, each with and without concurrent actions (Fig. 8)."""
     return {

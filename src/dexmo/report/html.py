@@ -185,8 +185,8 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
             str(states["paper_reachable_states"]),
             str(states["reachable_states"]),
             states["reachable_states"] == states["paper_reachable_states"],
-            f"documented rules; {states['reachable_states_without_motion_reset']} if nothing "
-            "clears a motion bit, but then no gait is possible",
+            f"documented rules; {states['reachable_states_paper_count_rules']} if nothing "
+            "clears a motion or place bit, but then no gait is possible",
         ),
         _row("valid state-action pairs", "not given", str(states["transitions"]), None),
         *_learning_rows(results),

@@ -50,3 +50,47 @@ def stability_margin(point: np.ndarray, support: list[np.ndarray]) -> float:
         # inward normal (-ey, ex) of a counter-clockwise edge, normalised
         margin = min(margin, (-ey * (px - ax) + ex * (py - ay)) / math.hypot(ex, ey))
     return margin
+
+
+def nearest_safe_point(point: np.ndarray, support: list[np.ndarray], margin: float) -> np.ndarray:
+    """The point nearest ``point`` whose stability margin in ``support`` is at least ``margin``.
+
+    The polygon shrunk by ``margin`` is the intersection of its edges' inward half-planes moved
+    in by ``margin``; the nearest point of it is ``point`` itself, its projection on one moved
+    edge, or a vertex where two moved edges meet. Raises ``ValueError`` if the polygon is too
+    small to hold any point ``margin`` from its edges."""
+    hull = _hull(support)
+    if len(hull) < 3:
+        raise ValueError(f"nearest_safe_point: the support has {len(hull)} distinct points")
+    planes = []  # (nx, ny, c): inside when nx*x + ny*y >= c
+    for (ax, ay), (bx, by) in zip(hull, hull[1:] + hull[:1], strict=True):
+        ex, ey = bx - ax, by - ay
+        norm = math.hypot(ex, ey)
+        nx, ny = -ey / norm, ex / norm
+        planes.append((nx, ny, nx * ax + ny * ay + margin))
+
+    def feasible(x: float, y: float) -> bool:
+        return all(nx * x + ny * y >= c - 1e-12 for nx, ny, c in planes)
+
+    px, py = float(point[0]), float(point[1])
+    if feasible(px, py):
+        return np.array([px, py])
+    candidates = []
+    for nx, ny, c in planes:
+        d = c - (nx * px + ny * py)
+        candidates.append((px + d * nx, py + d * ny))
+    for i, (n1x, n1y, c1) in enumerate(planes):
+        for n2x, n2y, c2 in planes[i + 1 :]:
+            det = n1x * n2y - n1y * n2x
+            if abs(det) > 1e-12:
+                candidates.append(((c1 * n2y - c2 * n1y) / det, (n1x * c2 - n2x * c1) / det))
+    best = min(
+        (q for q in candidates if feasible(*q)),
+        key=lambda q: (q[0] - px) ** 2 + (q[1] - py) ** 2,
+        default=None,
+    )
+    if best is None:
+        raise ValueError(
+            f"nearest_safe_point: no point of the support is {margin} m from its edges"
+        )
+    return np.array(best)

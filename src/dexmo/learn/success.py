@@ -1,0 +1,51 @@
+"""When a learned policy does what its task asks (Sec. IV-C, Fig. 8), in one place.
+
+The paper reports steps to a fixed greedy policy; a policy that is fixed but does not walk (or
+turn) is not a reproduction, whatever its step count. Each criterion reads the converged greedy
+policy executed for 50 actions from the stable quadruped
+(:data:`dexmo.learn.experiment.EVALUATION_ACTIONS`). The thresholds are set against what the
+quasi-static plant allows, not against the paper, which gives no distances: its stance geometry
+lets a gait make about 0.4-0.5 m and a rotate-in-place policy about 0.7-0.9 rad in 50 actions.
+"""
+
+from __future__ import annotations
+
+WALK_MIN_FORWARD_M = 0.3
+"""A forward (reverse) policy walks if its 50 greedy actions make at least this much net
+progress along (against) the heading ..."""
+
+WALK_MAX_TURN_RAD = 1.0
+"""... turning no more than this either way (a shuffle-turn is not a gait)."""
+
+TURN_MIN_RAD = 0.5
+"""A rotate (ccw) policy turns if its 50 greedy actions rotate at least this much clockwise
+(counter-clockwise) ..."""
+
+TURN_MAX_DISPLACEMENT_M = 0.1
+"""... while the axle ends at most this far from where it started (in place, Fig. 7)."""
+
+
+def succeeded(task: str, forward_m: float, rotation_cw_rad: float, displacement_m: float) -> bool:
+    """Did a greedy trace (net forward translation, net clockwise rotation and net displacement
+    of the axle after 50 actions) do what ``task`` asks?"""
+    if task in ("forward", "reverse"):
+        sign = 1.0 if task == "forward" else -1.0
+        return sign * forward_m >= WALK_MIN_FORWARD_M and abs(rotation_cw_rad) <= WALK_MAX_TURN_RAD
+    if task in ("rotate", "ccw"):
+        sign = 1.0 if task == "rotate" else -1.0
+        return sign * rotation_cw_rad >= TURN_MIN_RAD and displacement_m <= TURN_MAX_DISPLACEMENT_M
+    raise ValueError(f"succeeded: unknown task {task!r}")
+
+
+def criterion(task: str) -> str:
+    """The criterion of ``task`` in words, for reports."""
+    if task in ("forward", "reverse"):
+        return (
+            f"at least {WALK_MIN_FORWARD_M} m {task} turning at most {WALK_MAX_TURN_RAD} rad "
+            "in 50 greedy actions"
+        )
+    direction = "clockwise" if task == "rotate" else "counter-clockwise"
+    return (
+        f"at least {TURN_MIN_RAD} rad {direction} ending within {TURN_MAX_DISPLACEMENT_M} m "
+        "of the start in 50 greedy actions"
+    )
