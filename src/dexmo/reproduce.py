@@ -46,14 +46,6 @@ def knuckle_states() -> dict[str, Any]:
     }
 
 
-LONG_LEARNING_STEPS = 10_000
-"""Steps of the long-learning variant (not the paper's stopping rule): the paper's rule fixes
-the greedy policy within a few hundred steps on a loop that does not walk."""
-
-LONG_EPISODE = 50
-"""Episode length of the long-learning variant (the robot restarts from the quadruped)."""
-
-
 def run_reproduction(
     out: Path, *, quick: bool = False, seed: int = 0, progress: Callable[[str], None] | None = None
 ) -> dict[str, Any]:
@@ -82,10 +74,10 @@ def run_reproduction(
     step("Q-learning, 4 configurations")
     learned = learn_all(runs, seed)
     results["knuckle_learning"] = {summary_key(*k): s.to_dict() for k, s in learned.items()}
-    longer = learn_all(
-        runs, seed, steps=1_000 if quick else LONG_LEARNING_STEPS, episode_length=LONG_EPISODE
-    )
-    results["knuckle_learning_long"] = {summary_key(*k): s.to_dict() for k, s in longer.items()}
+    continuing = learn_all(runs, seed, episode_length=None)
+    results["knuckle_learning_continuing"] = {
+        summary_key(*k): s.to_dict() for k, s in continuing.items()
+    }
     step("figures 6-8")
     results["figures"] = write_figures(out, learned, seed)
     step("postural tour in physics")

@@ -14,8 +14,11 @@ def write_figures(
     out: Path, learned: dict[tuple[str, bool], Summary], seed: int = 0
 ) -> dict[str, Any]:
     """Draw Fig. 6 and 7 from the first run of each concurrent summary, and Fig. 8 from the
-    first runs with and without concurrency beside a random policy (mean of 10 trials)."""
+    learned policies with and without concurrency (mean over the runs) beside a random policy
+    (mean of 10 trials, concurrent actions allowed, as in the paper)."""
     first = {key: summary.results[0].greedy_trace for key, summary in learned.items()}
+    runs = {key: [r.greedy_trace for r in summary.results] for key, summary in learned.items()}
+    n = len(runs[("forward", True)])
     files = {
         "fig6": draw_policy_graph(
             first[("forward", True)],
@@ -30,13 +33,17 @@ def write_figures(
     }
     randoms = random_policy_traces(10, seed)
     forward = {
-        "learned, concurrent": first[("forward", True)].forward,
-        "learned, single controllers": first[("forward", False)].forward,
+        f"learned, concurrent (mean of {n})": list(mean_curve(runs[("forward", True)], "forward")),
+        f"learned, single controllers (mean of {n})": list(
+            mean_curve(runs[("forward", False)], "forward")
+        ),
         "random (mean of 10)": list(mean_curve(randoms, "forward")),
     }
     rotation = {
-        "learned, concurrent": first[("rotate", True)].rotation,
-        "learned, single controllers": first[("rotate", False)].rotation,
+        f"learned, concurrent (mean of {n})": list(mean_curve(runs[("rotate", True)], "rotation")),
+        f"learned, single controllers (mean of {n})": list(
+            mean_curve(runs[("rotate", False)], "rotation")
+        ),
         "random (mean of 10)": list(mean_curve(randoms, "rotation")),
     }
     files["fig8"] = draw_gait_comparison(forward, rotation, out / "fig8_gait_comparison.png")

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import base64
 import html
-import math
 import platform
 from pathlib import Path
 from typing import Any
@@ -89,81 +88,66 @@ def _row(quantity: str, paper: str, ours: str, reproduced: bool | None, note: st
     )
 
 
-def _working(task: str, *summaries: dict[str, Any]) -> str:
-    counts = []
-    for d in summaries:
-        pairs = list(zip(d["greedy_translation_m"], d["greedy_rotation_rad"], strict=True))
-        ok = sum(walks(t, r) if task == "forward" else turns(r) for t, r in pairs)
-        counts.append(f"{ok}/{len(pairs)}")
-    verb = "walk" if task == "forward" else "turn"
-    return f"policies that {verb}: concurrent {counts[0]}, single {counts[1]}"
+def _strictly_decreasing(values: list[float]) -> bool:
+    return all(a > b for a, b in zip(values, values[1:], strict=False))
 
 
-def _long_learning_rows(results: dict[str, Any]) -> list[str]:
-    long = results.get("knuckle_learning_long")
-    if not long:
+def _successes(d: dict[str, Any]) -> str:
+    return f"{sum(d['succeeded'])}/{len(d['succeeded'])}"
+
+
+def _continuing_rows(results: dict[str, Any]) -> list[str]:
+    """The other reading of the protocol: one continuing episode (dexmo.learn.experiment)."""
+    continuing = results.get("knuckle_learning_continuing")
+    if not continuing:
         return []
     rows = []
-    for task, key, unit in (
-        ("forward", "greedy_translation_m", "m"),
-        ("rotate", "greedy_rotation_rad", "rad"),
-    ):
-        conc, single = long[f"{task}_concurrent"], long[f"{task}_single"]
-        mean_c = sum(conc[key]) / len(conc[key])
-        mean_s = sum(single[key]) / len(single[key])
+    for task in ("forward", "rotate"):
+        conc, single = continuing[f"{task}_concurrent"], continuing[f"{task}_single"]
         rows.append(
             _row(
-                f"{task}: greedy policy after learning longer ({conc['protocol']})",
-                "concurrent > single (Fig. 8)",
-                f"concurrent {mean_c:+.2f} {unit}, single {mean_s:+.2f} {unit} in 50 actions",
-                mean_c > mean_s if task == "forward" else None,
-                "not the paper's protocol: the paper stops at the first 50-step fixed policy; "
-                + _working(task, conc, single),
+                f"{task}: the same in one continuing episode",
+                "",
+                f"{conc['mean']:.1f} ± {conc['std']:.1f} steps",
+                None,
+                f"the other reading of the paper's 'single trial': the robot is never put back "
+                f"in the quadruped; policies that succeed: concurrent {_successes(conc)}, "
+                f"single {_successes(single)}",
             )
         )
     return rows
-
-
-WALK_MIN_FORWARD_M = 0.3
-"""A converged forward policy "walks" if its 50 greedy actions make at least this much forward
-progress (a third of the hand-written gait's ~0.95 m) ..."""
-
-WALK_MAX_TURN_RAD = 1.0
-"""... without turning more than this (a shuffle-turn is not a forward gait)."""
-
-TURN_MIN_RAD = math.pi
-"""A converged rotate policy "turns" if its 50 greedy actions rotate clockwise at least half a turn."""
-
-
-def walks(translation: float, rotation: float) -> bool:
-    return translation >= WALK_MIN_FORWARD_M and abs(rotation) <= WALK_MAX_TURN_RAD
-
-
-def turns(rotation: float) -> bool:
-    return rotation >= TURN_MIN_RAD
 
 
 def _learning_rows(results: dict[str, Any]) -> list[str]:
     rows = []
     for key in ("forward_concurrent", "rotate_concurrent"):
         d = results["knuckle_learning"][key]
-        paper = d["paper_mean"]
-        pairs = list(zip(d["greedy_translation_m"], d["greedy_rotation_rad"], strict=True))
+        single = results["knuckle_learning"][key.replace("concurrent", "single")]
+        n = len(d["succeeded"])
         if key.startswith("forward"):
-            working = sum(walks(t, r) for t, r in pairs)
-            verb, mean = "walk", f"{sum(t for t, _ in pairs) / len(pairs):+.2f} m"
+            verb, mean = "walk", f"{sum(d['greedy_translation_m']) / n:+.2f} m"
         else:
-            working = sum(turns(r) for _, r in pairs)
-            verb, mean = "turn", f"{sum(r for _, r in pairs) / len(pairs):+.2f} rad"
+            verb, mean = "turn in place", f"{sum(d['greedy_rotation_rad']) / n:+.2f} rad"
+        ratio = d["mean"] / d["paper_mean"]
         rows.append(
             _row(
-                f"{d['task']}: steps to a fixed greedy policy (Sec. IV-C)",
-                f"{paper}",
-                f"{d['mean']:.1f} ± {d['std']:.1f} ({len(pairs)} runs)",
-                working == len(pairs),
-                f"{working}/{len(pairs)} converged policies actually {verb} (50 greedy actions: "
-                f"mean {mean}; walk = at least {WALK_MIN_FORWARD_M} m forward turning at most "
-                f"{WALK_MAX_TURN_RAD} rad, turn = at least {TURN_MIN_RAD:.2f} rad clockwise)",
+                f"{d['task']}: steps to a fixed greedy policy (Sec. IV-C, {d['protocol']})",
+                f"{d['paper_mean']}",
+                f"{d['mean']:.1f} ± {d['std']:.1f} ({n} runs)",
+                0.5 <= ratio <= 2.0,
+                f"{ratio:.1f} times the paper's; single controllers only: "
+                f"{single['mean']:.0f} steps",
+            )
+        )
+        figure = "Fig. 6" if key.startswith("forward") else "Fig. 7"
+        rows.append(
+            _row(
+                f"{d['task']}: the converged greedy policy does the task ({figure})",
+                "yes",
+                f"{_successes(d)} {verb}, {mean} in 50 actions",
+                sum(d["succeeded"]) == n,
+                f"success = {d['success_criterion']}; single controllers only: "
+                f"{_successes(single)}",
             )
         )
     return rows
@@ -190,13 +174,13 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
         ),
         _row("valid state-action pairs", "not given", str(states["transitions"]), None),
         *_learning_rows(results),
-        *_long_learning_rows(results),
+        *_continuing_rows(results),
         *(
             _row(
                 f"Fig. 8{panel}: {what} after 50 actions, concurrent vs single vs random",
                 "concurrent > single > random",
                 " / ".join(f"{v:+.2f} {unit}" for v in fig8[key].values()),
-                None,
+                _strictly_decreasing(list(fig8[key].values())),
                 ", ".join(fig8[key]),
             )
             for panel, what, key, unit in (
