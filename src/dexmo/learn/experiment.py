@@ -37,9 +37,10 @@ EVALUATION_ACTIONS = 50
 
 EPISODE_LENGTH = 50
 """Actions per episode: as many as the evaluation runs. The evaluation starts from the stable
-quadruped, and in one continuing episode the robot seldom returns to it once it walks, so its
-values there stay those of the first few steps: 16/20 forward and 14/20 rotate policies
-succeed that way, 20/20 and 20/20 with episodes (seeds 0-19)."""
+quadruped, and in one continuing episode the robot seldom comes back to it once it walks, so
+its values there stay those of its first steps. Seeds 0-19, converged policies that succeed with
+episodes / in one continuing episode: forward 20/20 / 20/20 (single controllers 20/20 / 16/20),
+rotate 20/20 / 16/20 (single 20/20 / 16/20)."""
 
 
 @dataclass(frozen=True)

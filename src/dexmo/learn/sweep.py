@@ -32,6 +32,7 @@ ROW_FIELDS = (
     "convergence_steps",
     "greedy_translation_m",
     "greedy_rotation_rad",
+    "succeeded",
 )
 RAY_CONNECT_TIMEOUT_S = 5.0
 """How long a Ray address may take to accept a TCP connection before the sweep gives up."""
@@ -66,6 +67,7 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
         "convergence_steps": result.convergence_steps,
         "greedy_translation_m": round(result.greedy_translation_m, 9),
         "greedy_rotation_rad": round(result.greedy_rotation_rad, 9),
+        "succeeded": result.succeeded,
     }
 
 

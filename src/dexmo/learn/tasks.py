@@ -15,14 +15,15 @@ from dataclasses import dataclass
 from dexmo.knuckle.plant import StepResult
 
 ACTION_COST = 0.1
-"""The small negative reward of every action (all tasks). The paper gives no values; the three
-gains below are dexmo's choices, measured on the quasi-static plant with episodes of 50 (seeds
-0-19, forward / rotate). At 0.1, a third of the reward of one full 3 cm motion, every converged
-policy succeeds (:mod:`dexmo.learn.success`) after 1285 / 1338 steps on average, and concurrent
-actions beat single ones (0.50 vs 0.39 m, 0.92 vs 0.75 rad in 50 actions, Fig. 8). At 0.075
-they all succeed too, sooner (748 / 943 steps), but the forward gaits no longer gain from
-concurrency (0.39 vs 0.39 m); at 0.05, 18/20 and 17/20 succeed (674 / 718 steps); at 0.01,
-0/20 and 10/20: the cost is what drives a Q-table that starts at 0 to try untried actions."""
+"""The small negative reward of every action (all tasks). The paper gives no values; this and
+the three gains below are dexmo's choices, measured on the quasi-static plant with the default
+protocol (seeds 0-19; forward / rotate, concurrent actions). At 0.1, a third of the reward of
+one full 3 cm motion, every converged policy succeeds (:mod:`dexmo.learn.success`), after
+1221 / 1398 steps on average, and concurrent actions beat single ones (0.50 vs 0.39 m,
+0.91 vs 0.74 rad in 50 actions, Fig. 8). At 0.075 all succeed too, sooner (704 / 972 steps), but
+the forward gaits no longer gain from concurrency (0.40 vs 0.39 m); at 0.05, 18/20 and 17/20
+succeed (676 / 712 steps); at 0.01, 0/20 and 11/20: the cost is what drives a Q-table that starts
+at 0 to try the actions it has not tried."""
 
 TRANSLATION_GAIN = 10.0
 """Reward per metre of net translation (forward/reverse): 0.3 for a full 3 cm motion."""
