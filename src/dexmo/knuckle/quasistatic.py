@@ -137,8 +137,12 @@ class QuasiStaticConfig:
     max_iterations: int = 2000
     zmp_margin: float | None = 0.02
     """A stance's ZMP is the nearest point to the COM this far inside its support polygon (m);
-    twice :attr:`minimum_margin`, so a stabilized stance leaves its motions room. ``None``: the
-    equal-load centroid of the contacts (module docstring)."""
+    twice :attr:`minimum_margin`, so a stabilized stance leaves its motions room. 1.5 cm and 3 cm
+    give the same outcome (every converged policy of seeds 0-9 succeeds, in all four learning
+    configurations); the deeper stance makes the forward gait shorter (0.45 m in 50 actions
+    instead of 0.50). ``None``: the equal-load centroid of the contacts (module docstring): its
+    tripod stabilizers swing the heading about 0.46 rad each way, and then 5/10 forward and 0/10
+    rotate policies succeed."""
     base_motion_clears_placement: bool = True
     """Stabilizers and motions clear the place bits (module docstring)."""
     place_requires_raised: bool = True
