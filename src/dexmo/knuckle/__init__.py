@@ -15,13 +15,19 @@ from dexmo.knuckle.plant import Plant, StepResult
 from dexmo.knuckle.quasistatic import QuasiStaticConfig, QuasiStaticPlant
 from dexmo.knuckle.reachability import KnuckleMDP, Transition
 from dexmo.knuckle.tables import CONTROLLERS, DESCRIPTIONS, KnuckleTables, controller_id
-from dexmo.knuckle.transitions import DEFAULT_RULES, STABLE_QUADRUPED, TransitionRules
+from dexmo.knuckle.transitions import (
+    DEFAULT_RULES,
+    PAPER_COUNT_RULES,
+    STABLE_QUADRUPED,
+    TransitionRules,
+)
 from dexmo.knuckle.validity import is_valid, why_invalid
 
 __all__ = [
     "CONTROLLERS",
     "DEFAULT_RULES",
     "DESCRIPTIONS",
+    "PAPER_COUNT_RULES",
     "STABLE_QUADRUPED",
     "Action",
     "InvalidActionError",
