@@ -8,6 +8,7 @@ Base frame (the paper's Fig. 4 axes): origin at the axle midpoint, ``x`` to the 
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -74,13 +75,18 @@ class StanceGeometry:
             reach_min=0.05,
         )
 
-    @property
+    @functools.cached_property
     def com(self) -> np.ndarray:
-        return np.array([0.0, self.com_forward])
+        """COM projection in the base frame (read-only: the plant asks for it constantly)."""
+        return _frozen([0.0, self.com_forward])
 
     def wheel(self, side: int) -> np.ndarray:
-        """Wheel contact; ``side`` -1 left, +1 right."""
-        return np.array([side * self.track_width / 2.0, 0.0])
+        """Wheel contact; ``side`` -1 left, +1 right (read-only)."""
+        return self._wheels[side]
+
+    @functools.cached_property
+    def _wheels(self) -> dict[int, np.ndarray]:
+        return {side: _frozen([side * self.track_width / 2.0, 0.0]) for side in (-1, 1)}
 
     def shoulder(self, side: int) -> np.ndarray:
         return np.array([side * self.shoulder_offset, self.shoulder_forward])
@@ -111,3 +117,9 @@ class StanceGeometry:
         if dist > self.reach_max:
             p = shoulder + offset * (self.reach_max / dist)
         return p
+
+
+def _frozen(values: list[float]) -> np.ndarray:
+    array = np.array(values)
+    array.setflags(write=False)
+    return array

@@ -285,7 +285,8 @@ class _Episode:
             self.zmps[self.stance] = self.to_start(self.stance_zmp(self.stance))
 
     def com_error(self, pose: np.ndarray | None = None) -> float:
-        return float(np.linalg.norm(self.geo.com - self.zmp_base(pose)))
+        z = self.zmp_base(pose)
+        return math.hypot(float(z[0]), float(z[1]) - self.geo.com_forward)
 
     def supported(self, stance: int) -> bool:
         return all(s in self.down for s in SUPPORT_OF[stance])
