@@ -13,6 +13,7 @@ from dexmo.learn.qlearning import QLearner
 
 def test_registered_and_passes_the_env_checker():
     env = gym.make("dexmo/KnuckleWalk-v0")
+    assert env.spec is not None and env.spec.max_episode_steps == 50
     assert env.action_space == gym.spaces.Discrete(25)
     assert env.observation_space == gym.spaces.MultiBinary(11)
     check_env(env.unwrapped, skip_render_check=True)
@@ -48,3 +49,14 @@ def test_learning_through_the_env_equals_learning_directly():
     assert learner.q.keys() == direct.q.keys()
     for s in direct.q:
         np.testing.assert_array_equal(learner.q[s], direct.q[s])
+
+
+def test_made_environment_truncates_after_an_episode_of_50():
+    env = gym.make("dexmo/KnuckleWalk-v0")
+    _, info = env.reset(seed=1)
+    rng = np.random.default_rng(1)
+    for step in range(1, 51):
+        action = int(rng.choice(np.flatnonzero(info["action_mask"])))
+        _, _, terminated, truncated, info = env.step(action)
+        assert not terminated
+        assert truncated == (step == 50)

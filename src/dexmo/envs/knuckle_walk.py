@@ -7,8 +7,9 @@
   action raises :class:`~dexmo.knuckle.exceptions.InvalidActionError` naming the table entries
   that forbid it: it is never silently ignored;
 * reward: the task's (``forward``, ``rotate``, ``reverse``, ``ccw``; :mod:`dexmo.learn.tasks`);
-* the task is continuing (the paper learns in a single trial): ``terminated`` is always False;
-  pass ``max_episode_steps`` to ``gymnasium.make`` to truncate.
+* the task never terminates (``terminated`` is always False); ``gymnasium.make`` truncates it
+  every 50 steps, as dexmo's learning protocol puts the robot back in the stable quadruped
+  (:data:`~dexmo.learn.experiment.EPISODE_LENGTH`).
 
 The plant is a constructor option: ``plant="quasistatic"`` (default) or any zero-argument callable
 returning a :class:`~dexmo.knuckle.plant.Plant` (the physics plant slots in here).
