@@ -135,7 +135,8 @@ def _learning_rows(results: dict[str, Any]) -> list[str]:
                 f"{d['paper_mean']}",
                 f"{d['mean']:.1f} ± {d['std']:.1f} ({n} runs)",
                 0.5 <= ratio <= 2.0,
-                f"{ratio:.1f} times the paper's; single controllers only: "
+                f"{ratio:.1f} times the paper's (within a factor of 2 counts as reproduced); "
+                f"single controllers only: "
                 f"{single['mean']:.0f} steps",
             )
         )

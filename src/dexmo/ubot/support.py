@@ -38,18 +38,25 @@ def convex_hull(points: list[np.ndarray]) -> list[np.ndarray]:
     return [np.array(p) for p in _hull(points)]
 
 
+def _inward_half_planes(hull: list[Point]) -> list[tuple[float, float, float]]:
+    """Each edge of a counter-clockwise hull as ``(nx, ny, c)``: the unit inward normal and the
+    offset with which a point's distance inside that edge is ``nx * x + ny * y - c``."""
+    planes = []
+    for (ax, ay), (bx, by) in zip(hull, hull[1:] + hull[:1], strict=True):
+        ex, ey = bx - ax, by - ay
+        norm = math.hypot(ex, ey)
+        nx, ny = -ey / norm, ex / norm
+        planes.append((nx, ny, nx * ax + ny * ay))
+    return planes
+
+
 def stability_margin(point: np.ndarray, support: list[np.ndarray]) -> float:
     """Signed distance from ``point`` to the edge of the support polygon (positive inside)."""
     hull = _hull(support)
     if len(hull) < 3:
         return -math.inf
     px, py = float(point[0]), float(point[1])
-    margin = math.inf
-    for (ax, ay), (bx, by) in zip(hull, hull[1:] + hull[:1], strict=True):
-        ex, ey = bx - ax, by - ay
-        # inward normal (-ey, ex) of a counter-clockwise edge, normalised
-        margin = min(margin, (-ey * (px - ax) + ex * (py - ay)) / math.hypot(ex, ey))
-    return margin
+    return min(nx * px + ny * py - c for nx, ny, c in _inward_half_planes(hull))
 
 
 def nearest_safe_point(point: np.ndarray, support: list[np.ndarray], margin: float) -> np.ndarray:
@@ -62,12 +69,8 @@ def nearest_safe_point(point: np.ndarray, support: list[np.ndarray], margin: flo
     hull = _hull(support)
     if len(hull) < 3:
         raise ValueError(f"nearest_safe_point: the support has {len(hull)} distinct points")
-    planes = []  # (nx, ny, c): inside when nx*x + ny*y >= c
-    for (ax, ay), (bx, by) in zip(hull, hull[1:] + hull[:1], strict=True):
-        ex, ey = bx - ax, by - ay
-        norm = math.hypot(ex, ey)
-        nx, ny = -ey / norm, ex / norm
-        planes.append((nx, ny, nx * ax + ny * ay + margin))
+    # the moved edges: a point is safe when nx * x + ny * y >= c for every one
+    planes = [(nx, ny, c + margin) for nx, ny, c in _inward_half_planes(hull)]
 
     def feasible(x: float, y: float) -> bool:
         return all(nx * x + ny * y >= c - 1e-12 for nx, ny, c in planes)
