@@ -170,3 +170,15 @@ def test_stability_margin_sign():
     square = [np.array(p) for p in ((0, 0), (1, 0), (1, 1), (0, 1))]
     assert stability_margin(np.array([0.5, 0.5]), square) == pytest.approx(0.5)
     assert stability_margin(np.array([1.5, 0.5]), square) == pytest.approx(-0.5)
+
+
+def test_placing_an_endpoint_makes_its_tripod_satisfy_com_equals_zmp(plant):
+    # Sec. IV-B: "place left endpoint repositions the left endpoint on the ground plane so that
+    # the resulting left tripod satisfies COM = ZMP"
+    for stance, raise_, place, side in ((2, 9, 11, "right"), (3, 8, 10, "left")):
+        plant.reset()
+        for ids in ((stance,), (raise_,), (place,)):
+            plant.execute(Action(ids))
+        tripod = {"right": 3, "left": 2}[side]
+        margin = stability_margin(plant.geometry.com, support_polygon(plant, tripod))
+        assert margin >= plant.config.zmp_margin  # the tripod's ZMP is the COM itself

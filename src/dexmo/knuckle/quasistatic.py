@@ -18,7 +18,9 @@ predicate converges:
 * **raise** lifts the endpoint to :attr:`raised_height` with a quadratic-potential controller on
   its height, only if the remaining support polygon contains the COM (else a reported fall).
 * **place** moves the raised endpoint along its shoulder line to where the resulting tripod's
-  equal-load centroid has the COM's forward coordinate, then sets it down. A loaded knuckle is
+  equal-load centroid has the COM's forward coordinate, then sets it down; there the COM is more
+  than :attr:`zmp_margin` inside that tripod, so its ZMP is the COM: COM = ZMP, as the paper's
+  place controller requires (tested). A loaded knuckle is
   held on the floor by friction, so placing an endpoint that is down does nothing
   (:attr:`place_requires_raised`; ``False`` makes it lift, move and set down in one action, which
   makes the raise controllers redundant).
