@@ -243,11 +243,10 @@ class _Episode:
         return np.array([x + b[0] * c - b[1] * s, y + b[0] * s + b[1] * c])
 
     # --- physics ---------------------------------------------------------------------------
-    def contacts_base(
-        self, sides: tuple[int, ...], pose: np.ndarray | None = None
-    ) -> list[np.ndarray]:
+    def contacts_base(self, sides: tuple[int, ...]) -> list[np.ndarray]:
+        """The wheels and the floor knuckles of ``sides``, in the base frame."""
         pts = [self.geo.wheel(LEFT), self.geo.wheel(RIGHT)]
-        pts += [self.to_base(self.down[s], pose) for s in sides if s in self.down]
+        pts += [self.to_base(self.down[s]) for s in sides if s in self.down]
         return pts
 
     def zmp_base(self, pose: np.ndarray | None = None) -> np.ndarray:
@@ -293,12 +292,6 @@ class _Episode:
     def supported(self, stance: int) -> bool:
         return all(s in self.down for s in SUPPORT_OF[stance])
 
-    def reach_ok(self, pose: np.ndarray | None = None) -> bool:
-        """Every floor knuckle inside its arm's workspace (:class:`StanceGeometry`)."""
-        return all(
-            self.geo.in_workspace(side, self.to_base(p, pose)) for side, p in self.down.items()
-        )
-
     def slide_into_reach(self) -> None:
         """An arm at the edge of its workspace drags its knuckle along the floor instead of
         letting go: put every floor knuckle back inside, and count the sliding."""
@@ -312,14 +305,14 @@ class _Episode:
                 self.down[side] = self.to_start(inside)
                 self.slid += moved
 
-    def margin(self, pose: np.ndarray | None = None) -> float:
+    def margin(self) -> float:
         """Stability margin of the COM in the support polygon of every floor contact."""
-        return stability_margin(self.geo.com, self.contacts_base((LEFT, RIGHT), pose))
+        return stability_margin(self.geo.com, self.contacts_base((LEFT, RIGHT)))
 
-    def stance_margin(self, pose: np.ndarray | None = None) -> float:
+    def stance_margin(self) -> float:
         """Margin in the active stance's own support polygon: a tripod must stay able to lift
         its free endpoint."""
-        return stability_margin(self.geo.com, self.contacts_base(SUPPORT_OF[self.stance], pose))
+        return stability_margin(self.geo.com, self.contacts_base(SUPPORT_OF[self.stance]))
 
     def moved(self, forward: float, turn: float) -> np.ndarray:
         """Pose after rolling ``forward`` along the heading and turning ``turn`` (ccw)."""
@@ -388,11 +381,18 @@ class _Episode:
         forward = self.cfg.wheel_step * ((FORWARD in motions) - (REVERSE in motions))
         turn = self.cfg.turn_step * ((COUNTERCLOCKWISE in motions) - (CLOCKWISE in motions))
         limit = self.cfg.allowable_distance
+        support = SUPPORT_OF[self.stance]
+        wheels = [self.geo.wheel(LEFT), self.geo.wheel(RIGHT)]
         for _ in range(self.cfg.max_iterations):
             new = self.moved(forward, turn)
-            if self.com_error(new) > limit or not self.reach_ok(new):
+            if self.com_error(new) > limit:
                 break
-            if self.stance_margin(new) < self.cfg.minimum_margin:
+            # each floor knuckle in the new base frame once, for the reach and margin tests
+            local = {side: self.to_base(p, new) for side, p in self.down.items()}
+            if not all(self.geo.in_workspace(side, b) for side, b in local.items()):
+                break
+            polygon = wheels + [local[side] for side in support if side in local]
+            if stability_margin(self.geo.com, polygon) < self.cfg.minimum_margin:
                 break
             self.pose = new
         else:
