@@ -539,6 +539,7 @@ class QuasiStaticPlant:
     def __post_init__(self) -> None:
         self.geometry = StanceGeometry.from_parameters(self.params)
         self._cache: dict[tuple[Configuration, Action], tuple[Configuration, np.ndarray]] = {}
+        self._bits_cache: dict[Configuration, State] = {}
         self._world = np.zeros(3)
         self._configuration = self._initial_configuration()
 
@@ -568,7 +569,13 @@ class QuasiStaticPlant:
         return self.bits(self._configuration)
 
     def bits(self, config: Configuration) -> State:
-        """Read every controller's predicate on a configuration (Sec. IV-B state)."""
+        """Read every controller's predicate on a configuration (Sec. IV-B state). Memoised."""
+        hit = self._bits_cache.get(config)
+        if hit is None:
+            hit = self._bits_cache[config] = self._read_predicates(config)
+        return hit
+
+    def _read_predicates(self, config: Configuration) -> State:
         ep = _Episode(self, config)
         bits = [0] * N_CONTROLLERS
         stance = config.stance
