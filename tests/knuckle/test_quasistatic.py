@@ -132,8 +132,8 @@ def test_stabilized_stances_leave_the_com_safely_inside(plant):
     for stance in (2, 3):
         plant.reset()
         plant.execute(Action((stance,)))
-        ep_margin = stability_margin(plant.geometry.com, support_polygon(plant, stance))
-        assert ep_margin >= cfg.minimum_margin - cfg.stabilizer_tolerance
+        margin = stability_margin(plant.geometry.com, support_polygon(plant, stance))
+        assert margin >= cfg.minimum_margin - cfg.stabilizer_tolerance
 
 
 def support_polygon(plant, stance):
