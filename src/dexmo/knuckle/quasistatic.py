@@ -174,11 +174,6 @@ class Configuration:
     def endpoint(self, side: int) -> Point | None:
         return self.left if side == LEFT else self.right
 
-    @property
-    def zmp(self) -> Point | None:
-        """The active stance's registered ZMP (base frame), if any."""
-        return dict(self.zmps).get(self.stance)
-
     def snapped(self) -> Configuration:
         def snap(p: Point) -> Point:
             return (round(p[0] / SNAP) * SNAP, round(p[1] / SNAP) * SNAP)
