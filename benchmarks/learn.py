@@ -1,5 +1,6 @@
 """Wall time of the 10-experiment forward reproduction on the quasi-static plant, and Q-updates
-per second (issue 3 target: the 10 experiments under 2 s).
+per second (target: the 10 experiments under 2 s), beside the model-based learners' runs and the
+whole ``dexmo learn --runs 10`` command (process start and imports included).
 
 Two timings side by side: a cold plant (empty transition memo, as a fresh process sees it) and
 a warm one (memo filled by the first pass), plus the learner alone on a replayed table. The
@@ -9,20 +10,40 @@ Run: ``python benchmarks/learn.py``.
 
 from __future__ import annotations
 
+import subprocess
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
 from dexmo.knuckle.quasistatic import QuasiStaticPlant
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.learn.experiment import learn
+from dexmo.learn.model_based import LEARNERS
 from dexmo.learn.qlearning import QLearner
 
+DEXMO = Path(sys.executable).with_name("dexmo")
 
-def ten_experiments(plant: QuasiStaticPlant, mdp: KnuckleMDP) -> tuple[float, int]:
+
+def ten_experiments(
+    plant: QuasiStaticPlant, mdp: KnuckleMDP, learner: str = "q"
+) -> tuple[float, int]:
     start = time.perf_counter()
-    steps = sum(learn(plant, "forward", seed=k, mdp=mdp).convergence_steps for k in range(10))
+    steps = sum(
+        learn(plant, "forward", seed=k, mdp=mdp, learner=learner).convergence_steps
+        for k in range(10)
+    )
     return time.perf_counter() - start, steps
+
+
+def whole_command(learner: str) -> float:
+    """Wall time of ``dexmo learn --task forward --runs 10 --seed 0 --json``."""
+    start = time.perf_counter()
+    cmd = [str(DEXMO), "learn", "--task", "forward", "--runs", "10", "--seed", "0", "--json"]
+    cmd += ["--learner", learner]
+    subprocess.run(cmd, check=True, capture_output=True)
+    return time.perf_counter() - start
 
 
 def q_updates_per_second(n: int = 200_000) -> float:
@@ -57,6 +78,13 @@ def main(repeats: int = 3) -> None:
     )
     print(f"10 forward experiments, warm plant : {min(warms):6.2f} s")
     print(f"Q-learning step (select+update+greedy) : {q_updates_per_second():,.0f} per s")
+    for learner in LEARNERS:
+        elapsed, steps = ten_experiments(QuasiStaticPlant(), mdp, learner)
+        print(
+            f"10 forward experiments, {learner:<11}: {elapsed:6.2f} s cold, {steps / 10:.1f} "
+            f"steps each; whole command `dexmo learn --runs 10 --learner {learner}`: "
+            f"{whole_command(learner):.2f} s"
+        )
 
 
 if __name__ == "__main__":

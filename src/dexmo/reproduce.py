@@ -8,8 +8,9 @@ from pathlib import Path
 from typing import Any
 
 from dexmo.knuckle.reachability import PAPER_ALLOWABLE_ACTIONS, PAPER_REACHABLE_STATES, KnuckleMDP
-from dexmo.knuckle.transitions import PAPER_COUNT_RULES
-from dexmo.learn.runner import learn_all, summary_key
+from dexmo.knuckle.transitions import BASE_RELATIVE_RULES, PAPER_COUNT_RULES
+from dexmo.learn.model_based import LEARNERS
+from dexmo.learn.runner import learn_all, run_experiments, summary_key
 from dexmo.posture.pushup import QUADRUPED_TILT, run_kinematic_pushup
 from dexmo.ubot.sagittal import arm_angles_for
 
@@ -36,8 +37,11 @@ def knuckle_states() -> dict[str, Any]:
     """Sec. IV-B: allowable actions and reachable states, with the paper's numbers beside them."""
     mdp = KnuckleMDP()
     variant = KnuckleMDP(rules=PAPER_COUNT_RULES)
+    base_relative = KnuckleMDP(rules=BASE_RELATIVE_RULES)
     return {
         **mdp.summary(),
+        "valid_pairs": len(mdp.transitions),
+        "reachable_states_base_relative_rules": len(base_relative.states),
         "paper_allowable_actions": PAPER_ALLOWABLE_ACTIONS,
         "paper_reachable_states": PAPER_REACHABLE_STATES,
         "forward_cycle": mdp.has_cycle_with(4),
@@ -77,6 +81,13 @@ def run_reproduction(
     continuing = learn_all(runs, seed, episode_length=None)
     results["knuckle_learning_continuing"] = {
         summary_key(*k): s.to_dict() for k, s in continuing.items()
+    }
+    step("model-based learners")
+    results["knuckle_learners"] = {
+        f"{learner}_{task}": run_experiments(task, runs, seed, learner=learner).to_dict()
+        for learner in LEARNERS
+        if learner != "q"
+        for task in ("forward", "rotate")
     }
     step("figures 6-8")
     results["figures"] = write_figures(out, learned, seed)

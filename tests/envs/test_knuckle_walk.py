@@ -7,13 +7,13 @@ import dexmo.envs  # noqa: F401  (registers the environment)
 from dexmo.envs.knuckle_walk import GymSession, KnuckleWalkEnv
 from dexmo.knuckle.exceptions import InvalidActionError
 from dexmo.knuckle.quasistatic import QuasiStaticPlant
-from dexmo.learn.experiment import learn, learning_loop
+from dexmo.learn.experiment import EPISODE_LENGTH, learn, learning_loop
 from dexmo.learn.qlearning import QLearner
 
 
 def test_registered_and_passes_the_env_checker():
     env = gym.make("dexmo/KnuckleWalk-v0")
-    assert env.spec is not None and env.spec.max_episode_steps == 50
+    assert env.spec is not None and env.spec.max_episode_steps == EPISODE_LENGTH == 25
     assert env.action_space == gym.spaces.Discrete(25)
     assert env.observation_space == gym.spaces.MultiBinary(11)
     check_env(env.unwrapped, skip_render_check=True)
@@ -51,12 +51,12 @@ def test_learning_through_the_env_equals_learning_directly():
         np.testing.assert_array_equal(learner.q[s], direct.q[s])
 
 
-def test_made_environment_truncates_after_an_episode_of_50():
+def test_made_environment_truncates_after_an_episode():
     env = gym.make("dexmo/KnuckleWalk-v0")
     _, info = env.reset(seed=1)
     rng = np.random.default_rng(1)
-    for step in range(1, 51):
+    for step in range(1, EPISODE_LENGTH + 1):
         action = int(rng.choice(np.flatnonzero(info["action_mask"])))
         _, _, terminated, truncated, info = env.step(action)
         assert not terminated
-        assert truncated == (step == 50)
+        assert truncated == (step == EPISODE_LENGTH)

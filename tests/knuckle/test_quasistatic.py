@@ -6,7 +6,12 @@ from dexmo.knuckle.exceptions import PlantFault
 from dexmo.knuckle.geometry import stability_margin
 from dexmo.knuckle.quasistatic import QuasiStaticConfig, QuasiStaticPlant
 from dexmo.knuckle.reachability import KnuckleMDP
-from dexmo.knuckle.transitions import STABLE_QUADRUPED
+from dexmo.knuckle.transitions import (
+    BASE_RELATIVE_RULES,
+    RULE_SETS,
+    STABLE_QUADRUPED,
+    TransitionRules,
+)
 
 
 @pytest.fixture(scope="module")
@@ -18,9 +23,12 @@ def test_reset_is_the_stable_quadruped(plant):
     assert plant.reset() == STABLE_QUADRUPED
 
 
+@pytest.mark.parametrize("rules", sorted(RULE_SETS))
 @pytest.mark.parametrize("seed", range(4))
-def test_plant_predicates_agree_with_the_transition_model(plant, seed):
-    mdp = KnuckleMDP()
+def test_plant_predicates_agree_with_the_transition_model(seed, rules):
+    # 4 x 250 = 1000 random valid actions per rule set
+    plant = QuasiStaticPlant(config=QuasiStaticConfig(rules=RULE_SETS[rules]))
+    mdp = KnuckleMDP(rules=RULE_SETS[rules])
     rng = np.random.default_rng(seed)
     state = plant.reset()
     for _ in range(250):
@@ -46,22 +54,53 @@ def test_clockwise_turns_clockwise(plant):
     assert result.rotation_cw > 0.05
 
 
-GAIT = ((2,), (4, 9), (11,), (3,), (4, 8), (10,))
-
-
-def test_a_hand_written_gait_walks_forward_as_a_fixed_bit_policy(plant):
+def walk_fixed_bit_policy(plant, prefix, gait, cycles):
+    """Run ``prefix`` then ``gait`` ``cycles`` times, checking that the gait is a fixed policy
+    over the bits (the same state always gets the same action); return progress per cycle."""
     state = plant.reset()
+    for ids in prefix:
+        state = plant.execute(Action(ids)).state
     policy, progress = {}, []
-    for _ in range(4):
+    for _ in range(cycles):
         total = 0.0
-        for ids in GAIT:
-            assert policy.setdefault(state, ids) == ids or state == STABLE_QUADRUPED
+        for ids in gait:
+            assert policy.setdefault(state, ids) == ids
             result = plant.execute(Action(ids))
             total += result.forward
             state = result.state
         progress.append(total)
+    return progress
+
+
+def test_the_four_action_gait_walks_forward_as_a_fixed_bit_policy(plant):
+    progress = walk_fixed_bit_policy(plant, ((3,),), ((4, 8), (10,), (4, 9), (11,)), 6)
+    # each step gains a full 3 cm motion: a place forms a new stance where the knuckle stands
+    assert min(progress) == pytest.approx(0.06, abs=1e-3)
+
+
+def test_the_base_relative_rules_need_a_six_action_gait():
+    plant = QuasiStaticPlant(config=QuasiStaticConfig(rules=BASE_RELATIVE_RULES))
+    gait = ((2,), (4, 9), (11,), (3,), (4, 8), (10,))
+    progress = walk_fixed_bit_policy(plant, (), gait, 4)
     # two full 3 cm motions per 6-action cycle: the stepping keeps both arms in reach
     assert min(progress) == pytest.approx(0.06, abs=1e-3)
+
+
+def test_placing_forms_the_tripod_at_the_com(plant):
+    plant.reset()
+    for ids in ((3,), (4, 8)):
+        plant.execute(Action(ids))
+    before = plant.pose
+    result = plant.execute(Action((10,)))
+    assert result.state == (0, 1, 0, 0, 0, 0, 0, 0, 0, 1, 0)  # left tripod, motion bit cleared
+    assert plant.pose == before  # placing does not move the base
+    config = plant.configuration
+    assert config.stance == 2
+    (stance, zmp), *_ = config.zmps
+    com = plant.geometry.com
+    assert stance == 2 and np.hypot(zmp[0] - com[0], zmp[1] - com[1]) < 1e-3  # COM = ZMP
+    # ... so the next motion has its whole 3 cm allowance again
+    assert plant.execute(Action((4, 9))).forward == pytest.approx(0.03, abs=2e-3)
 
 
 def run(plant, labels, repeats):
@@ -111,7 +150,8 @@ def test_a_loaded_endpoint_cannot_be_placed(plant):
 
 
 def test_repositioning_variant_moves_a_loaded_endpoint():
-    plant = QuasiStaticPlant(config=QuasiStaticConfig(place_requires_raised=False))
+    rules = TransitionRules(place_requires_raised=False)
+    plant = QuasiStaticPlant(config=QuasiStaticConfig(rules=rules))
     plant.reset()
     before = plant.configuration.left
     result = plant.execute(Action((10,)))
@@ -119,12 +159,14 @@ def test_repositioning_variant_moves_a_loaded_endpoint():
     assert plant.configuration.left != before
 
 
-def test_a_base_motion_clears_the_place_bits(plant):
-    plant.reset()
-    plant.execute(Action((2,)))
-    plant.execute(Action((9,)))
-    assert plant.execute(Action((11,))).state[10] == 1
-    assert plant.execute(Action((3,))).state[10] == 0
+def test_a_base_motion_clears_the_place_bits_only_under_base_relative_rules(plant):
+    old = QuasiStaticPlant(config=QuasiStaticConfig(rules=BASE_RELATIVE_RULES))
+    for p, kept in ((old, 0), (plant, 1)):
+        p.reset()
+        p.execute(Action((2,)))
+        p.execute(Action((9,)))
+        assert p.execute(Action((11,))).state[10] == 1
+        assert p.execute(Action((2,))).state[10] == kept
 
 
 def test_stabilized_stances_leave_the_com_safely_inside(plant):

@@ -107,11 +107,12 @@ def test_the_converged_rotate_policy_turns_in_place(shared_plant):
 
 def test_concurrent_actions_make_a_faster_gait(shared_plant):
     # Fig. 8a: the learned concurrent policy covers more ground in 50 actions than the learned
-    # single-controller one
-    concurrent = learn(shared_plant, "forward", seed=0)
-    single = learn(shared_plant, "forward", seed=0, concurrency=False)
-    assert single.succeeded
-    assert concurrent.greedy_translation_m > single.greedy_translation_m + 0.05
+    # single-controller one; R-max explores every pair it can reach and finds the 4+8, 10,
+    # 4+9, 11 gait (the paper's Q-learner settles on 4, 8, 10, ... under the default rewards)
+    concurrent = learn(shared_plant, "forward", seed=0, learner="rmax")
+    single = learn(shared_plant, "forward", seed=0, concurrency=False, learner="rmax")
+    assert single.succeeded and concurrent.succeeded
+    assert concurrent.greedy_translation_m > single.greedy_translation_m + 0.15
 
 
 def test_one_continuing_episode_is_available():

@@ -9,8 +9,9 @@ import typer
 from rich.progress import Progress
 
 from dexmo.knuckle.reachability import PAPER_ALLOWABLE_ACTIONS, PAPER_REACHABLE_STATES, KnuckleMDP
-from dexmo.knuckle.transitions import PAPER_COUNT_RULES
+from dexmo.knuckle.transitions import PAPER_COUNT_RULES, RULE_SETS, get_rules
 from dexmo.learn.experiment import EPISODE_LENGTH
+from dexmo.learn.model_based import LEARNERS
 from dexmo.learn.runner import run_experiments
 from dexmo.learn.tasks import TASKS
 
@@ -18,12 +19,22 @@ from dexmo.learn.tasks import TASKS
 def states(
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
     no_concurrency: bool = typer.Option(False, "--no-concurrency", help="Single controllers only."),
+    rules: str = typer.Option(
+        "stepping", help=f"Transition rules: {', '.join(RULE_SETS)} (dexmo.knuckle.transitions)."
+    ),
 ) -> None:
     """Allowable actions, reachable states and valid transitions (Sec. IV-B)."""
-    mdp = KnuckleMDP(concurrency=not no_concurrency)
+    try:
+        chosen = get_rules(rules)
+    except ValueError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        raise typer.Exit(2) from None
+    mdp = KnuckleMDP(rules=chosen, concurrency=not no_concurrency)
     paper_variant = KnuckleMDP(rules=PAPER_COUNT_RULES, concurrency=not no_concurrency)
     data = {
+        "rules": rules,
         **mdp.summary(),
+        "valid_pairs": len(mdp.transitions),
         "paper": {
             "allowable_actions": PAPER_ALLOWABLE_ACTIONS,
             "reachable_states": PAPER_REACHABLE_STATES,
@@ -39,7 +50,7 @@ def states(
     if as_json:
         typer.echo(json.dumps(data))
         return
-    for key in ("allowable_actions", "reachable_states", "transitions"):
+    for key in ("rules", "allowable_actions", "reachable_states", "valid_pairs"):
         typer.echo(f"{key:<18} {data[key]}")
     typer.echo(f"actions: {' '.join(data['actions'])}")  # type: ignore[arg-type]
 
@@ -55,14 +66,23 @@ def learn_cmd(
         min=0,
         help="Restart from the stable quadruped every N steps (0: one continuing episode).",
     ),
+    learner: str = typer.Option(
+        "q", help=f"Learner: {', '.join(LEARNERS)} (q: the paper's Q-learning)."
+    ),
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ) -> None:
-    """On-line Q-learning on the quasi-static plant (Sec. IV-C)."""
+    """On-line learning on the quasi-static plant (Sec. IV-C): the paper's Q-learning or a
+    model-based learner (dexmo.learn.model_based)."""
     if task not in TASKS:
         typer.echo(f"error: unknown task {task!r}; choose one of {', '.join(TASKS)}", err=True)
         raise typer.Exit(2)
+    if learner not in LEARNERS:
+        typer.echo(
+            f"error: unknown learner {learner!r}; choose one of {', '.join(LEARNERS)}", err=True
+        )
+        raise typer.Exit(2)
     with Progress(transient=True, disable=as_json) as progress:
-        progress.add_task(f"learning {task}", total=None)
+        progress.add_task(f"learning {task} ({learner})", total=None)
         summary = run_experiments(
             task,
             runs,
@@ -70,13 +90,15 @@ def learn_cmd(
             concurrency=not no_concurrency,
             steps=steps or None,
             episode_length=episode_length or None,
+            learner=learner,
         )
     data = summary.to_dict()
     if as_json:
         typer.echo(json.dumps(data))
         return
     typer.echo(
-        f"{task}: {data['mean']:.1f} ± {data['std']:.1f} steps (paper: {data['paper_mean']}); "
+        f"{task} ({learner}): {data['mean']:.1f} ± {data['std']:.1f} steps "
+        f"(paper: {data['paper_mean']}); "
         f"{sum(data['succeeded'])}/{runs} policies succeed ({data['success_criterion']})"
     )
     for s, n, t, r, ok in zip(

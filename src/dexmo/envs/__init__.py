@@ -1,5 +1,5 @@
 """Gymnasium environments. Importing this package registers ``dexmo/KnuckleWalk-v0``, truncated
-after :data:`~dexmo.learn.experiment.EPISODE_LENGTH` (50) steps like dexmo's learning protocol
+after :data:`~dexmo.learn.experiment.EPISODE_LENGTH` (25) steps like dexmo's learning protocol
 (``gymnasium.make(..., max_episode_steps=None)`` for one continuing episode)."""
 
 from gymnasium.envs.registration import register

@@ -8,7 +8,7 @@
   that forbid it: it is never silently ignored;
 * reward: the task's (``forward``, ``rotate``, ``reverse``, ``ccw``; :mod:`dexmo.learn.tasks`);
 * the task never terminates (``terminated`` is always False); ``gymnasium.make`` truncates it
-  every 50 steps, as dexmo's learning protocol puts the robot back in the stable quadruped
+  every 25 steps, as dexmo's learning protocol puts the robot back in the stable quadruped
   (:data:`~dexmo.learn.experiment.EPISODE_LENGTH`).
 
 The plant is a constructor option: ``plant="quasistatic"`` (default) or any zero-argument callable

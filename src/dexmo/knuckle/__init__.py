@@ -16,18 +16,23 @@ from dexmo.knuckle.quasistatic import QuasiStaticConfig, QuasiStaticPlant
 from dexmo.knuckle.reachability import KnuckleMDP, Transition
 from dexmo.knuckle.tables import CONTROLLERS, DESCRIPTIONS, KnuckleTables, controller_id
 from dexmo.knuckle.transitions import (
+    BASE_RELATIVE_RULES,
     DEFAULT_RULES,
     PAPER_COUNT_RULES,
+    RULE_SETS,
     STABLE_QUADRUPED,
     TransitionRules,
+    get_rules,
 )
 from dexmo.knuckle.validity import is_valid, why_invalid
 
 __all__ = [
+    "BASE_RELATIVE_RULES",
     "CONTROLLERS",
     "DEFAULT_RULES",
     "DESCRIPTIONS",
     "PAPER_COUNT_RULES",
+    "RULE_SETS",
     "STABLE_QUADRUPED",
     "Action",
     "InvalidActionError",
@@ -47,6 +52,7 @@ __all__ = [
     "UnknownControllerError",
     "allowable_actions",
     "controller_id",
+    "get_rules",
     "is_valid",
     "why_invalid",
 ]

@@ -22,8 +22,9 @@ predicate converges:
   than :attr:`zmp_margin` inside that tripod, so its ZMP is the COM: COM = ZMP, as the paper's
   place controller requires (tested). A loaded knuckle is
   held on the floor by friction, so placing an endpoint that is down does nothing
-  (:attr:`place_requires_raised`; ``False`` makes it lift, move and set down in one action, which
-  makes the raise controllers redundant).
+  (``rules.place_requires_raised``; ``False`` makes it lift, move and set down in one action,
+  which makes the raise controllers redundant). Under the default rules the placed endpoint's
+  tripod becomes the converged stance, its ZMP registered afresh.
 
 **ZMP.** The paper computes :math:`\sum p_i f_{iz} / \sum f_{iz}` from measured contact forces
 and assumes that, while a stabilizer moves the base, "the ZMP remains fixed in the world frame and
@@ -44,10 +45,14 @@ every stabilization, alternating stabilizers ratcheted the base 0.4 m and 5.6 ra
 and the learner found that rather than a gait.) ``zmp_margin=None`` gives the equal-load
 centroid of the contacts (:func:`support_zmp`) instead. The MuJoCo model uses measured forces.
 
-**Place bits.** A place controller's objective is base-relative (the endpoint where its tripod
-has COM = ZMP), so a stabilizer or motion, which moves the base, leaves it unconverged: both
-place bits are cleared (:attr:`base_motion_clears_placement`), as in
-:class:`~dexmo.knuckle.transitions.TransitionRules`.
+**Rules.** The plant implements the transition rules of its :attr:`QuasiStaticConfig.rules`
+(:mod:`dexmo.knuckle.transitions`). Under the default rules a place forms its side's tripod:
+the new stance's ZMP is registered where the knuckle now stands (where the COM is, COM = ZMP)
+and the motions are measured from there, so a step gains ground; a stabilizer keeps the motion
+bits (its stance's 3 cm allowance is spent); nothing but a raise clears a place bit. Under
+:data:`~dexmo.knuckle.transitions.BASE_RELATIVE_RULES` a place target is base-relative, so a
+stabilizer or motion, which moves the base, clears both place bits, and a stabilizer clears the
+motion bits.
 
 **Arms.** A floor knuckle stays in its arm's workspace (:class:`StanceGeometry`); an endpoint
 outside the active stance's support set, which its stabilizer is unloading, is held in the base
@@ -96,6 +101,7 @@ from dexmo.knuckle.tables import (
     RIGHT_TRIPOD,
     STABILITY,
 )
+from dexmo.knuckle.transitions import DEFAULT_RULES, TransitionRules
 from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
 from dexmo.ubot.support import nearest_safe_point
 
@@ -145,10 +151,9 @@ class QuasiStaticConfig:
     instead of 0.50). ``None``: the equal-load centroid of the contacts (module docstring): its
     tripod stabilizers swing the heading about 0.46 rad each way, and then 5/10 forward and 0/10
     rotate policies succeed."""
-    base_motion_clears_placement: bool = True
-    """Stabilizers and motions clear the place bits (module docstring)."""
-    place_requires_raised: bool = True
-    """Placing an endpoint that is on the floor does nothing (module docstring)."""
+    rules: TransitionRules = DEFAULT_RULES
+    """The transition rules this plant implements physically (module docstring and
+    :mod:`dexmo.knuckle.transitions`): the MDP that learns on it must use the same ones."""
 
     def __post_init__(self) -> None:
         if self.zmp_margin is not None and self.zmp_margin < self.minimum_margin:
@@ -342,13 +347,15 @@ class _Episode:
             )
         if self.margin() < 0.0:
             raise self.fault(f"{name}: the COM left the support polygon (a fall)")
-        self.motions.clear()
+        if self.cfg.rules.stabilizers_reset_motion:
+            self.motions.clear()
         self.base_moved()
 
     def base_moved(self) -> None:
-        """A placement target is base-relative (the point where the endpoint's tripod has
-        COM = ZMP): a controller that moves the base leaves every place controller unconverged."""
-        if self.cfg.base_motion_clears_placement:
+        """Under :data:`~dexmo.knuckle.transitions.BASE_RELATIVE_RULES` a placement target is
+        base-relative (the point where the endpoint's tripod has COM = ZMP): a controller that
+        moves the base then leaves every place controller unconverged."""
+        if self.cfg.rules.base_motion_clears_placement:
             self.placed = {LEFT: False, RIGHT: False}
 
     def _converge(self, stance: int) -> None:
@@ -418,7 +425,7 @@ class _Episode:
     def place_endpoint(self, side: int) -> None:
         name = CONTROLLERS[(PLACE_LEFT if side == LEFT else PLACE_RIGHT) - 1]
         start = self.geo.nominal_endpoint(side)
-        if side in self.down and self.cfg.place_requires_raised:
+        if side in self.down and self.cfg.rules.place_requires_raised:
             return  # a loaded knuckle is held by friction: the controller cannot move it
         if side in self.down:  # reposition: lift it off the floor first
             self._check_remaining_support(side, name)
@@ -430,6 +437,11 @@ class _Episode:
         final = _drive_to(self, f"{name}.position", start, target)
         self.down[side] = self.to_start(final)
         self.placed[side] = True
+        if self.cfg.rules.place_makes_stance:
+            # the resulting tripod satisfies COM = ZMP (Sec. IV-B): it is the converged stance,
+            # its ZMP registered afresh below, and the motions are measured from there
+            self.stance = LEFT_TRIPOD if side == LEFT else RIGHT_TRIPOD
+            self.motions.clear()
         self.contacts_changed(side)
 
     # --- result ----------------------------------------------------------------------------

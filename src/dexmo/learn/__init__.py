@@ -1,4 +1,5 @@
-"""On-line Q-learning over controller-convergence states (Sec. IV-A, IV-C)."""
+"""On-line learning over controller-convergence states (Sec. IV-A, IV-C): the paper's Q-learning
+and model-based learners that need fewer steps (:mod:`dexmo.learn.model_based`)."""
 
 from dexmo.learn.experiment import (
     EPISODE_LENGTH,
@@ -8,7 +9,14 @@ from dexmo.learn.experiment import (
     learn,
     learning_loop,
 )
-from dexmo.learn.qlearning import ALPHA, EPSILON, GAMMA, QLearner
+from dexmo.learn.model_based import (
+    LEARNERS,
+    ModelBasedLearner,
+    PrioritizedSweepingLearner,
+    RMaxLearner,
+    make_learner,
+)
+from dexmo.learn.qlearning import ALPHA, EPSILON, GAMMA, QLearner, TabularLearner
 from dexmo.learn.runner import PAPER_CONVERGENCE_STEPS, Summary, run_experiments
 from dexmo.learn.success import succeeded
 from dexmo.learn.sweep import SweepError, SweepInterrupted, sweep
@@ -19,19 +27,25 @@ __all__ = [
     "EPISODE_LENGTH",
     "EPSILON",
     "GAMMA",
+    "LEARNERS",
     "PAPER_CONVERGENCE_STEPS",
     "TASKS",
     "ExperimentResult",
+    "ModelBasedLearner",
     "PlantSession",
+    "PrioritizedSweepingLearner",
     "QLearner",
+    "RMaxLearner",
     "Session",
     "Summary",
     "SweepError",
     "SweepInterrupted",
+    "TabularLearner",
     "Task",
     "get_task",
     "learn",
     "learning_loop",
+    "make_learner",
     "run_experiments",
     "succeeded",
     "sweep",

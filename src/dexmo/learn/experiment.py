@@ -22,7 +22,8 @@ from dexmo.knuckle.actions import Action, State
 from dexmo.knuckle.plant import Plant
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.knuckle.validity import require_valid
-from dexmo.learn.qlearning import ALPHA, EPSILON, GAMMA, QLearner
+from dexmo.learn.model_based import make_learner
+from dexmo.learn.qlearning import ALPHA, EPSILON, GAMMA, TabularLearner
 from dexmo.learn.success import succeeded
 from dexmo.learn.tasks import get_task
 
@@ -35,12 +36,16 @@ MAX_STEPS = 20_000
 EVALUATION_ACTIONS = 50
 """Actions of the converged greedy policy executed to measure translation and rotation."""
 
-EPISODE_LENGTH = 50
-"""Actions per episode: as many as the evaluation runs. The evaluation starts from the stable
-quadruped, and in one continuing episode the robot seldom comes back to it once it walks, so
-its values there stay those of its first steps. Seeds 0-19, converged policies that succeed with
-episodes / in one continuing episode: forward 20/20 / 20/20 (single controllers 20/20 / 16/20),
-rotate 20/20 / 16/20 (single 20/20 / 16/20)."""
+EPISODE_LENGTH = 25
+"""Actions per episode: the robot is put back in the stable quadruped every 25 actions. Not in
+the paper; tuning (seeds 0-9, checked on 100-109; paper's Q-learner, default rules and rewards).
+Converged policies that succeed, forward / rotate, concurrent actions, on both seed sets:
+25: 10/10 and 10/10 (933-944 / 990-1053 steps); 20: 9-10/10 and 10/10 (745-776 / 986-1030);
+10: 6-7/10 and 3-5/10; 50 (dexmo's earlier value): 6-8/10 and 8/10 (1038-1176 / 1349-1391); one
+continuing episode (``None``): 0/10 everywhere, after 434-583 steps. In one continuing episode
+the robot seldom comes back to the quadruped once it walks, and the greedy policy is evaluated
+from there; in long episodes the early, exploratory part of each episode is what starts from
+the quadruped's neighbourhood."""
 
 
 @dataclass(frozen=True)
@@ -68,6 +73,8 @@ class ExperimentResult:
     q: dict[State, np.ndarray] = field(repr=False)
     greedy_trace: Trace = field(repr=False)
     """The converged greedy policy executed for :data:`EVALUATION_ACTIONS` from the quadruped."""
+    learner: str = "q"
+    """Which learner (:data:`~dexmo.learn.model_based.LEARNERS`); ``q`` is the paper's."""
 
     @property
     def greedy_translation_m(self) -> float:
@@ -144,7 +151,7 @@ class PlantSession:
 
 def learning_loop(
     session: Session,
-    learner: QLearner,
+    learner: TabularLearner,
     *,
     max_steps: int = MAX_STEPS,
     on_step: Callable[[int], None] | None = None,
@@ -168,8 +175,7 @@ def learning_loop(
     for step in range(1, total + 1):
         k = learner.select(state, valid)
         reward, nxt, next_valid = session.step(k)
-        learner.update(state, k, reward, nxt, next_valid)
-        changed = learner.refresh_greedy(state, valid)
+        changed = learner.observe(state, valid, k, reward, nxt, next_valid)
         unchanged = 0 if changed else unchanged + 1
         if on_step is not None:
             on_step(step)
@@ -199,14 +205,24 @@ def learn(
     on_step: Callable[[int], None] | None = None,
     steps: int | None = None,
     episode_length: int | None = EPISODE_LENGTH,
+    learner: str = "q",
+    initial_value: float = 0.0,
 ) -> ExperimentResult:
     """Learn on-line on ``plant`` (see :func:`learning_loop` for ``steps`` and
     ``episode_length``), then evaluate the greedy policy from the stable quadruped."""
     mdp = mdp or KnuckleMDP(concurrency=concurrency)
-    learner = QLearner(len(mdp.actions), alpha, gamma, epsilon, seed=seed)
+    agent = make_learner(
+        learner,
+        len(mdp.actions),
+        seed,
+        alpha=alpha,
+        gamma=gamma,
+        epsilon=epsilon,
+        initial_value=initial_value,
+    )
     converged, convergence = learning_loop(
         PlantSession(plant, mdp, task),
-        learner,
+        agent,
         max_steps=max_steps,
         on_step=on_step,
         steps=steps,
@@ -214,7 +230,7 @@ def learn(
     )
 
     def greedy(s: State, valid: tuple[int, ...]) -> int:
-        return learner.best(s, valid)
+        return agent.best(s, valid)
 
     trace = run_policy(plant, mdp, greedy, EVALUATION_ACTIONS)
     return ExperimentResult(
@@ -223,8 +239,9 @@ def learn(
         concurrency,
         converged,
         convergence,
-        learner.policy(),
+        agent.policy(),
         mdp.actions,
-        learner.q,
+        agent.q,
         trace,
+        learner,
     )

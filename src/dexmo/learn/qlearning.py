@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 
@@ -24,12 +25,16 @@ EPSILON = 0.1
 
 
 @dataclass
-class QLearner:
-    """Tabular Q over states discovered on-line; actions are indices into a fixed action list.
+class TabularLearner:
+    """What every dexmo learner shares: a Q table over states discovered on-line, actions as
+    indices into a fixed action list, epsilon-greedy selection over the valid actions, and the
+    greedy policy over every state seen, whose changes the convergence rule counts.
 
     ``initial_value`` is the Q of an unvisited pair. The paper does not give it; 0 (the usual
-    choice) is the default, and larger values explore more before the policy settles."""
+    choice) is the default, and larger values explore more before the policy settles. Subclasses
+    say what one observed step teaches (:meth:`learn_step`)."""
 
+    name: ClassVar[str] = ""
     n_actions: int
     alpha: float = ALPHA
     gamma: float = GAMMA
@@ -38,6 +43,8 @@ class QLearner:
     initial_value: float = 0.0
     q: dict[State, np.ndarray] = field(default_factory=dict)
     greedy: dict[State, int] = field(default_factory=dict)
+    valid_of: dict[State, tuple[int, ...]] = field(default_factory=dict)
+    """The valid actions of every state seen (as the session reported them)."""
 
     def __post_init__(self) -> None:
         for name, value in (
@@ -46,7 +53,7 @@ class QLearner:
             ("epsilon", self.epsilon),
         ):
             if not 0.0 <= value <= 1.0:
-                raise ValueError(f"QLearner: {name} must be in [0, 1], got {value}")
+                raise ValueError(f"{type(self).__name__}: {name} must be in [0, 1], got {value}")
         self.rng = np.random.default_rng(self.seed)
 
     def values(self, state: State) -> np.ndarray:
@@ -62,10 +69,62 @@ class QLearner:
     def select(self, state: State, valid: Sequence[int]) -> int:
         """epsilon-greedy over ``valid``."""
         if not valid:
-            raise ValueError(f"QLearner: no valid action in state {state}")
+            raise ValueError(f"{type(self).__name__}: no valid action in state {state}")
         if self.rng.random() < self.epsilon:
             return int(valid[int(self.rng.integers(len(valid)))])
         return self.best(state, valid)
+
+    def observe(
+        self,
+        state: State,
+        valid: Sequence[int],
+        action: int,
+        reward: float,
+        next_state: State,
+        next_valid: Sequence[int],
+    ) -> bool:
+        """Learn from one executed step; return whether the greedy policy changed anywhere."""
+        self.valid_of.setdefault(state, tuple(valid))
+        self.valid_of.setdefault(next_state, tuple(next_valid))
+        touched = self.learn_step(state, action, reward, next_state, next_valid)
+        touched.add(state)
+        return self.refresh(touched)
+
+    def learn_step(
+        self, state: State, action: int, reward: float, next_state: State, next_valid: Sequence[int]
+    ) -> set[State]:
+        """Update Q from one step; return the states whose Q rows may have changed."""
+        raise NotImplementedError
+
+    def refresh(self, states: set[State]) -> bool:
+        """Recompute the greedy action of ``states``; return whether any changed.
+
+        Before its first update a state's greedy action is the one an all-equal Q row gives (the
+        lowest valid index), so a first visit alone is no change."""
+        changed = False
+        for s in states:
+            valid = self.valid_of[s]
+            new = self.best(s, valid)
+            old = self.greedy.get(s, min(valid))
+            self.greedy[s] = new
+            changed = changed or old != new
+        return changed
+
+    def policy(self) -> dict[State, int]:
+        return dict(self.greedy)
+
+
+@dataclass
+class QLearner(TabularLearner):
+    """The paper's learner: one-step tabular Q-learning (module docstring)."""
+
+    name: ClassVar[str] = "q"
+
+    def learn_step(
+        self, state: State, action: int, reward: float, next_state: State, next_valid: Sequence[int]
+    ) -> set[State]:
+        self.update(state, action, reward, next_state, next_valid)
+        return {state}
 
     def update(
         self, state: State, action: int, reward: float, next_state: State, next_valid: Sequence[int]
@@ -77,14 +136,6 @@ class QLearner:
         row[action] = (1.0 - self.alpha) * row[action] + self.alpha * target
 
     def refresh_greedy(self, state: State, valid: Sequence[int]) -> bool:
-        """Recompute the greedy action of ``state``; return whether the greedy policy changed.
-
-        Before its first update a state's greedy action is the one an all-zero Q row gives (the
-        lowest valid index), so a first visit alone is no change."""
-        new = self.best(state, valid)
-        old = self.greedy.get(state, min(valid))
-        self.greedy[state] = new
-        return old != new
-
-    def policy(self) -> dict[State, int]:
-        return dict(self.greedy)
+        """Recompute the greedy action of ``state``; return whether the greedy policy changed."""
+        self.valid_of.setdefault(state, tuple(valid))
+        return self.refresh({state})

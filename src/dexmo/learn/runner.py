@@ -30,11 +30,13 @@ class Summary:
     steps: int | None = None
     """Fixed number of learning steps, or None for the paper's stop-at-convergence protocol."""
     episode_length: int | None = EPISODE_LENGTH
+    learner: str = "q"
 
     def to_dict(self) -> dict[str, Any]:
         steps = [r.convergence_steps for r in self.results]
         return {
             "task": self.task,
+            "learner": self.learner,
             "concurrency": self.concurrency,
             "protocol": (
                 "paper: stop when the greedy policy is fixed"
@@ -69,9 +71,11 @@ def run_experiments(
     concurrency: bool = True,
     steps: int | None = None,
     episode_length: int | None = EPISODE_LENGTH,
+    learner: str = "q",
 ) -> Summary:
     """``runs`` independent trials with seeds ``seed, seed + 1, ...`` on one quasi-static plant
-    (its transition memo is shared; results do not depend on it)."""
+    (its transition memo is shared; results do not depend on it), each by a fresh ``learner``
+    (:data:`~dexmo.learn.model_based.LEARNERS`; ``q`` is the paper's)."""
     plant = QuasiStaticPlant()
     mdp = KnuckleMDP(concurrency=concurrency)
     results = [
@@ -83,10 +87,11 @@ def run_experiments(
             mdp=mdp,
             steps=steps,
             episode_length=episode_length,
+            learner=learner,
         )
         for k in range(runs)
     ]
-    return Summary(task, concurrency, results, steps, episode_length)
+    return Summary(task, concurrency, results, steps, episode_length, learner)
 
 
 def learn_all(
@@ -95,11 +100,18 @@ def learn_all(
     *,
     steps: int | None = None,
     episode_length: int | None = EPISODE_LENGTH,
+    learner: str = "q",
 ) -> dict[tuple[str, bool], Summary]:
     """The forward and rotate tasks, each with and without concurrent actions (Fig. 8)."""
     return {
         (task, concurrency): run_experiments(
-            task, runs, seed, concurrency=concurrency, steps=steps, episode_length=episode_length
+            task,
+            runs,
+            seed,
+            concurrency=concurrency,
+            steps=steps,
+            episode_length=episode_length,
+            learner=learner,
         )
         for task in ("forward", "rotate")
         for concurrency in (True, False)

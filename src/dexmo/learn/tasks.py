@@ -14,19 +14,28 @@ from dataclasses import dataclass
 
 from dexmo.knuckle.plant import StepResult
 
-ACTION_COST = 0.1
+ACTION_COST = 0.05
 """The small negative reward of every action (all tasks). The paper gives no values; this and
-the three gains below are dexmo's choices, measured on the quasi-static plant with the default
-protocol (seeds 0-19; forward / rotate, concurrent actions). At 0.1, a third of the reward of
-one full 3 cm motion, every converged policy succeeds (:mod:`dexmo.learn.success`), after
-1221 / 1398 steps on average, and concurrent actions beat single ones (0.50 vs 0.39 m,
-0.91 vs 0.74 rad in 50 actions, Fig. 8). At 0.075 all succeed too, sooner (704 / 972 steps), but
-the forward gaits no longer gain from concurrency (0.40 vs 0.39 m); at 0.05, 18/20 and 17/20
-succeed (676 / 712 steps); at 0.01, 0/20 and 11/20: the cost is what drives a Q-table that starts
-at 0 to try the actions it has not tried."""
+the three gains below are dexmo's choices: tuning, chosen on seeds 0-9 and checked on 100-109
+with the paper's Q-learner, the default rules and episodes of 25 actions
+(:data:`dexmo.learn.experiment.EPISODE_LENGTH`).
+Converged policies that succeed (:mod:`dexmo.learn.success`), forward / rotate, concurrent
+actions, seeds 0-9 and 100-109, and mean steps to a fixed policy:
+
+* 0.05: 10/10 and 10/10 on both sets, 933-944 / 990-1053 steps (single controllers also 10/10
+  everywhere, 893-945 steps); but the concurrent forward gait learned is 4, 9, 11 per step, not
+  4+9, 11, so it makes 0.50 m in 50 actions, like the single-controller one (0.51 m);
+* 0.1: 9/10 and 9/10 forward, 10/10 rotate (1705-1958 / 1239-1317 steps);
+* 0.15: every policy succeeds and concurrency pays (0.75 m and 1.39 rad against 0.51 m and
+  1.06 rad with single controllers), but after 2566 / 6300-6600 steps (single forward: 16,000);
+* 0.2: 0-2/10 forward within 20,000 steps.
+
+A Q-table that starts at 0 is optimistic against the action cost: the cost is what drives the
+learner to try the actions it has not tried, and what decides how long it explores."""
 
 TRANSLATION_GAIN = 10.0
 """Reward per metre of net translation (forward/reverse): 0.3 for a full 3 cm motion."""
+
 
 ROTATION_GAIN = 5.0
 """Reward per radian of rotation (rotate/ccw). A rotate-in-place gait turns about 0.02 rad per

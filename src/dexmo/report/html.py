@@ -154,6 +154,33 @@ def _learning_rows(results: dict[str, Any]) -> list[str]:
     return rows
 
 
+def _learner_rows(results: dict[str, Any]) -> list[str]:
+    """Learners beyond the paper (dexmo.learn.model_based): steps against the paper's."""
+    learners = results.get("knuckle_learners")
+    if not learners:
+        return []
+    rows = []
+    for task in ("forward", "rotate"):
+        runs = {k.removesuffix(f"_{task}"): d for k, d in learners.items() if d["task"] == task}
+        best = min(runs, key=lambda k: runs[k]["mean"])
+        d = runs[best]
+        ratio = d["mean"] / d["paper_mean"]
+        others = ", ".join(
+            f"{name} {r['mean']:.0f} ({_successes(r)})" for name, r in runs.items() if name != best
+        )
+        rows.append(
+            _row(
+                f"{task}: steps to a fixed policy, best model-based learner ({best})",
+                f"{d['paper_mean']} (Q-learning)",
+                f"{d['mean']:.1f} ± {d['std']:.1f}, {_successes(d)} succeed",
+                None,
+                f"{ratio:.2f} times the paper's steps, learning its model on-line in the same "
+                f"single trial (target 0.5); others: {others}",
+            )
+        )
+    return rows
+
+
 def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> Path:
     """Write ``out/report.html`` from ``results`` (the results.json dictionary) and media files."""
     states = results["knuckle_states"]
@@ -170,11 +197,13 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
             str(states["paper_reachable_states"]),
             str(states["reachable_states"]),
             states["reachable_states"] == states["paper_reachable_states"],
-            f"documented rules; {states['reachable_states_paper_count_rules']} if nothing "
-            "clears a motion or place bit, but then no gait is possible",
+            "dexmo's default rules, under which a gait walks (dexmo.knuckle.transitions); "
+            f"{states.get('reachable_states_base_relative_rules', '?')} under dexmo's earlier "
+            "base-relative rules",
         ),
         _row("valid state-action pairs", "not given", str(states["transitions"]), None),
         *_learning_rows(results),
+        *_learner_rows(results),
         *_continuing_rows(results),
         *(
             _row(
