@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import statistics
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -88,6 +89,16 @@ def run_reproduction(
         for learner in LEARNERS
         if learner != "q"
         for task in ("forward", "rotate")
+    }
+    # Fig. 8's comparison for the learner that explores every pair it can reach
+    results["fig8_rmax_end_values"] = {
+        f"{task}_{'concurrent' if concurrency else 'single'}": statistics.fmean(
+            run_experiments(task, runs, seed, concurrency=concurrency, learner="rmax").to_dict()[
+                "greedy_translation_m" if task == "forward" else "greedy_rotation_rad"
+            ]
+        )
+        for task in ("forward", "rotate")
+        for concurrency in (True, False)
     }
     step("figures 6-8")
     results["figures"] = write_figures(out, learned, seed)

@@ -5,7 +5,10 @@ a single trial" and that "the robot begins each episode in the stable quadruped 
 reads this as one learning run in which the robot is put back in the stable quadruped every
 :data:`EPISODE_LENGTH` actions (``episode_length=None`` is one continuing episode instead).
 Convergence is the paper's: the greedy policy unchanged for :data:`STABLE_STEPS` consecutive
-steps. The converged greedy policy is then executed (without exploration) for
+steps, compared over every state seen (for Q-learning, which changes one row a step, that is the
+current state's greedy action; a model-based learner's planning can change many). This module is
+the one statement of the protocol; every learner (:data:`~dexmo.learn.model_based.LEARNERS`)
+runs under it. The converged greedy policy is then executed (without exploration) for
 :data:`EVALUATION_ACTIONS` actions from the quadruped to measure what it achieves.
 """
 

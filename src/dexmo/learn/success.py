@@ -4,8 +4,10 @@ The paper reports steps to a fixed greedy policy; a policy that is fixed but doe
 turn) is not a reproduction, whatever its step count. Each criterion reads the converged greedy
 policy executed for 50 actions from the stable quadruped
 (:data:`dexmo.learn.experiment.EVALUATION_ACTIONS`). The thresholds are set against what the
-quasi-static plant allows, not against the paper, which gives no distances: its stance geometry
-lets a gait make about 0.4-0.5 m and a rotate-in-place policy about 0.7-0.9 rad in 50 actions.
+quasi-static plant allows, not against the paper, which gives no distances: under the default
+rules its stance geometry lets a gait make 0.5 m (0.75 m with the concurrent 4-action gait) and
+a rotate-in-place policy 1.06-1.39 rad in 50 actions; the thresholds were set under the earlier
+rules (0.4-0.5 m, 0.7-0.9 rad) and are kept.
 """
 
 from __future__ import annotations

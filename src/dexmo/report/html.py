@@ -178,6 +178,20 @@ def _learner_rows(results: dict[str, Any]) -> list[str]:
                 f"single trial (target 0.5); others: {others}",
             )
         )
+    rmax = results.get("fig8_rmax_end_values")
+    if rmax:
+        for task, unit in (("forward", "m"), ("rotate", "rad")):
+            conc, single = rmax[f"{task}_concurrent"], rmax[f"{task}_single"]
+            rows.append(
+                _row(
+                    f"Fig. 8 with R-max: {task}, concurrent vs single after 50 actions",
+                    "concurrent > single",
+                    f"{conc:+.2f} / {single:+.2f} {unit}",
+                    conc > single,
+                    "R-max tries every pair it can reach before it settles, and finds the "
+                    "concurrent gaits (4+8, 10, 4+9, 11 forward) that Q-learning misses",
+                )
+            )
     return rows
 
 
