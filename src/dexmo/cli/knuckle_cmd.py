@@ -8,6 +8,7 @@ from pathlib import Path
 import typer
 from rich.progress import Progress
 
+from dexmo.cli.limits import MAX_RUNS
 from dexmo.knuckle.reachability import PAPER_ALLOWABLE_ACTIONS, PAPER_REACHABLE_STATES, KnuckleMDP
 from dexmo.knuckle.transitions import PAPER_COUNT_RULES, RULE_SETS, get_rules
 from dexmo.learn.experiment import EPISODE_LENGTH
@@ -57,8 +58,8 @@ def states(
 
 def learn_cmd(
     task: str = typer.Option("forward", help=f"One of: {', '.join(TASKS)}."),
-    runs: int = typer.Option(10, min=1, help="Independent experiments."),
-    seed: int = typer.Option(0, help="Seed of the first experiment (then seed+1, ...)."),
+    runs: int = typer.Option(10, min=1, max=MAX_RUNS, help="Independent experiments."),
+    seed: int = typer.Option(0, min=0, help="Seed of the first experiment (then seed+1, ...)."),
     no_concurrency: bool = typer.Option(False, "--no-concurrency", help="Single controllers only."),
     steps: int = typer.Option(0, min=0, help="Learn exactly N steps (0: stop at convergence)."),
     episode_length: int = typer.Option(
@@ -115,7 +116,7 @@ def learn_cmd(
 
 def figures(
     out: Path = typer.Option(Path("figures"), help="Output directory."),
-    seed: int = typer.Option(0, help="Seed."),
+    seed: int = typer.Option(0, min=0, help="Seed."),
 ) -> None:
     """Write the Fig. 6, 7 and 8 reproductions."""
     from dexmo.report.figures import write_figures_for_seed

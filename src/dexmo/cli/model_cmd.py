@@ -10,7 +10,7 @@ import typer
 
 def model(
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
-    seed: int = typer.Option(0, help="Seed of the random-control check."),
+    seed: int = typer.Option(0, min=0, help="Seed of the random-control check."),
 ) -> None:
     """Facts about the MuJoCo model and a 1 s random-control check of scene.xml."""
     from dexmo.ubot.physics import UBotPhysics

@@ -14,7 +14,7 @@ from dexmo.reproduce import run_reproduction
 def reproduce(
     out: Path = typer.Option(Path("reproduction"), help="Output directory."),
     quick: bool = typer.Option(False, help="Fewer runs, for a first look (under a minute)."),
-    seed: int = typer.Option(0, help="Seed of every random choice."),
+    seed: int = typer.Option(0, min=0, help="Seed of every random choice."),
 ) -> None:
     """Reproduce the paper's results and write DIR/results.json (and the report, when built)."""
     try:

@@ -8,13 +8,14 @@ from pathlib import Path
 import typer
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
 
+from dexmo.cli.limits import MAX_RUNS
 from dexmo.learn.sweep import SweepError, SweepInterrupted, check_inputs, sweep
 
 
 def sweep_cmd(
     task: str = typer.Option("forward", help="forward, rotate, reverse or ccw."),
-    runs: int = typer.Option(10, help="Number of experiments."),
-    seed: int = typer.Option(0, help="Seed of the first run (then seed+1, ...)."),
+    runs: int = typer.Option(10, min=1, max=MAX_RUNS, help="Number of experiments."),
+    seed: int = typer.Option(0, min=0, help="Seed of the first run (then seed+1, ...)."),
     backend: str = typer.Option("local", help="local (process pool) or ray."),
     workers: int = typer.Option(2, min=1, help="Local processes, or CPUs of a local Ray."),
     address: str = typer.Option("", help="Ray cluster address (host:port); empty: start Ray here."),

@@ -11,7 +11,7 @@ import typer
 def tour(
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
     video: Path | None = typer.Option(None, "--video", help="Also record an MP4 here."),
-    seed: int = typer.Option(0, help="Seed of the perturbed initial condition."),
+    seed: int = typer.Option(0, min=0, help="Seed of the perturbed initial condition."),
 ) -> None:
     """The Fig. 2 tour in MuJoCo: prone, quadruped, both tripods, balancing, back to prone."""
     from dexmo.posture.tour import record_tour, run_tour, tour_summary
