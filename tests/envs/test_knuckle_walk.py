@@ -60,3 +60,26 @@ def test_made_environment_truncates_after_an_episode():
         _, _, terminated, truncated, info = env.step(action)
         assert not terminated
         assert truncated == (step == EPISODE_LENGTH)
+
+
+def test_minus_one_gives_one_continuing_episode():
+    env = gym.make("dexmo/KnuckleWalk-v0", max_episode_steps=-1)
+    _, info = env.reset(seed=2)
+    rng = np.random.default_rng(2)
+    for _ in range(3 * EPISODE_LENGTH):
+        action = int(rng.choice(np.flatnonzero(info["action_mask"])))
+        _, _, terminated, truncated, info = env.step(action)
+        assert not terminated and not truncated
+
+
+def test_action_masks_follow_the_maskable_ppo_convention():
+    env = gym.make("dexmo/KnuckleWalk-v0")
+    _, info = env.reset(seed=3)
+    rng = np.random.default_rng(3)
+    for _ in range(30):
+        masks = env.get_wrapper_attr("action_masks")()
+        assert masks.dtype == bool and masks.shape == (env.action_space.n,)
+        np.testing.assert_array_equal(masks, info["action_mask"].astype(bool))
+        _, _, _, truncated, info = env.step(int(rng.choice(np.flatnonzero(masks))))
+        if truncated:
+            _, info = env.reset()

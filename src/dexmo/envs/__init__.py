@@ -1,6 +1,6 @@
 """Gymnasium environments. Importing this package registers ``dexmo/KnuckleWalk-v0``, truncated
 after :data:`~dexmo.learn.experiment.EPISODE_LENGTH` (25) steps like dexmo's learning protocol
-(``gymnasium.make(..., max_episode_steps=None)`` for one continuing episode)."""
+(``gymnasium.make(..., max_episode_steps=-1)`` for one continuing episode)."""
 
 from gymnasium.envs.registration import register
 

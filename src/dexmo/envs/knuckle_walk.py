@@ -3,13 +3,16 @@
 * observation: the 11 controller-convergence bits (``MultiBinary(11)``);
 * action: an index into the 25 allowable actions (``Discrete(25)``; 11 without concurrency),
   whose Table I labels are in ``env.action_labels``;
-* ``info["action_mask"]``: 1 for the actions valid in the current state (Table III). An invalid
+* ``info["action_mask"]`` and :meth:`KnuckleWalkEnv.action_masks` (sb3-contrib's convention):
+  the actions valid in the current state (Table III). An invalid
   action raises :class:`~dexmo.knuckle.exceptions.InvalidActionError` naming the table entries
   that forbid it: it is never silently ignored;
 * reward: the task's (``forward``, ``rotate``, ``reverse``, ``ccw``; :mod:`dexmo.learn.tasks`);
 * the task never terminates (``terminated`` is always False); ``gymnasium.make`` truncates it
   every 25 steps, as dexmo's learning protocol puts the robot back in the stable quadruped
-  (:data:`~dexmo.learn.experiment.EPISODE_LENGTH`).
+  (:data:`~dexmo.learn.experiment.EPISODE_LENGTH`); ``gymnasium.make(...,
+  max_episode_steps=-1)`` gives one continuing episode (``None`` means "the registered
+  default" to Gymnasium 1.x).
 
 The plant is a constructor option: ``plant="quasistatic"`` (default) or any zero-argument callable
 returning a :class:`~dexmo.knuckle.plant.Plant` (the physics plant slots in here).
@@ -76,6 +79,11 @@ class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
         mask = np.zeros(len(self.mdp.actions), dtype=np.int8)
         mask[list(self.mdp.valid_action_indices(self.state))] = 1
         return mask
+
+    def action_masks(self) -> np.ndarray:
+        """The valid actions as booleans: sb3-contrib's ``MaskablePPO`` convention, so that
+        ``MaskablePPO("MlpPolicy", gym.make("dexmo/KnuckleWalk-v0"))`` needs no wrapper."""
+        return self.action_mask().astype(bool)
 
     def _observe(self) -> tuple[np.ndarray, dict[str, Any]]:
         info = {"action_mask": self.action_mask(), "state": self.state, "pose": self.plant.pose}
