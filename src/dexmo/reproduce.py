@@ -15,6 +15,17 @@ from dexmo.learn.runner import learn_all, run_experiments, summary_key
 from dexmo.posture.pushup import QUADRUPED_TILT, run_kinematic_pushup
 from dexmo.ubot.sagittal import arm_angles_for
 
+SECTIONS = (
+    "push-up objectives (kinematic)",
+    "reachable states",
+    "Q-learning, 4 configurations",
+    "model-based learners",
+    "figures 6-8",
+    "postural tour in physics",
+    "report",
+)
+"""The sections of a reproduction, in order, as its progress reports them."""
+
 
 def kinematic_pushup() -> dict[str, Any]:
     """Sec. III-A on the closed chain alone: both priority orders from the same start."""
@@ -67,23 +78,23 @@ def run_reproduction(
     from dexmo.ubot.render import RenderingUnavailable
 
     runs = 3 if quick else 10
-    step("push-up objectives (kinematic)")
+    step(SECTIONS[0])
     results: dict[str, Any] = {
         "seed": seed,
         "quick": quick,
         "environment": environment(seed, quick),
     }
     results["pushup_kinematic"] = kinematic_pushup()
-    step("reachable states")
+    step(SECTIONS[1])
     results["knuckle_states"] = knuckle_states()
-    step("Q-learning, 4 configurations")
+    step(SECTIONS[2])
     learned = learn_all(runs, seed)
     results["knuckle_learning"] = {summary_key(*k): s.to_dict() for k, s in learned.items()}
     continuing = learn_all(runs, seed, episode_length=None)
     results["knuckle_learning_continuing"] = {
         summary_key(*k): s.to_dict() for k, s in continuing.items()
     }
-    step("model-based learners")
+    step(SECTIONS[3])
     results["knuckle_learners"] = {
         f"{learner}_{task}": run_experiments(task, runs, seed, learner=learner).to_dict()
         for learner in LEARNERS
@@ -100,9 +111,9 @@ def run_reproduction(
         for task in ("forward", "rotate")
         for concurrency in (True, False)
     }
-    step("figures 6-8")
+    step(SECTIONS[4])
     results["figures"] = write_figures(out, learned, seed)
-    step("postural tour in physics")
+    step(SECTIONS[5])
     media: dict[str, Path] = {"fig2": draw_transition_graph(out / "fig2_transition_graph.svg")}
     try:
         results["tour"] = record_tour(
@@ -120,6 +131,6 @@ def run_reproduction(
         "success": outcomes,
         "rate": sum(outcomes) / len(outcomes),
     }
-    step("report")
+    step(SECTIONS[6])
     write_report(out, results, media)
     return results

@@ -59,3 +59,60 @@ def test_ray_address_that_does_not_answer():
         check_ray_address("127.0.0.1:1")
     with pytest.raises(SweepError, match="host:port"):
         check_ray_address("nonsense")
+
+
+def test_a_failed_sweep_never_truncates_an_earlier_result(tmp_path, monkeypatch):
+    import importlib
+
+    sweep_module = importlib.import_module("dexmo.learn.sweep")
+
+    out = tmp_path / "s.csv"
+    out.write_text("earlier,results\n1,2\n")
+
+    def broken(_specs, _workers):
+        raise RuntimeError("backend died")
+        yield  # pragma: no cover
+
+    monkeypatch.setattr(sweep_module, "_local", broken)
+    with pytest.raises(RuntimeError, match="backend died"):
+        sweep("forward", 3, 0, out)
+    assert out.read_text() == "earlier,results\n1,2\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["s.csv"]  # no partial file left behind
+
+
+def test_an_output_that_is_a_directory_is_refused(tmp_path):
+    with pytest.raises(SweepError, match="is a directory"):
+        sweep("forward", 2, 0, tmp_path)
+
+
+def test_a_server_that_is_not_ray_fails_fast():
+    import socket
+    import threading
+    import time
+
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen()
+    stop = threading.Event()
+
+    def answer():
+        server.settimeout(0.2)
+        while not stop.is_set():
+            try:
+                conn, _ = server.accept()
+            except OSError:
+                continue
+            conn.sendall(b"HTTP/1.0 200 OK\r\n\r\nnot ray\r\n")
+            conn.close()
+
+    thread = threading.Thread(target=answer, daemon=True)
+    thread.start()
+    start = time.monotonic()
+    try:
+        with pytest.raises(SweepError, match="Ray address 127.0.0.1:"):
+            check_ray_address(f"127.0.0.1:{server.getsockname()[1]}")
+    finally:
+        stop.set()
+        thread.join()
+        server.close()
+    assert time.monotonic() - start < 15

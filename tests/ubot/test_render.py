@@ -4,7 +4,13 @@ import pytest
 
 from dexmo.ubot.physics import UBotPhysics
 from dexmo.ubot.posing import pose
-from dexmo.ubot.render import RenderingUnavailable, VideoRecorder, render_png
+from dexmo.ubot.render import (
+    Camera,
+    RenderingUnavailable,
+    RenderRequestError,
+    VideoRecorder,
+    render_png,
+)
 
 
 def test_png_shows_the_robot(tmp_path):
@@ -24,13 +30,45 @@ def test_mp4_has_the_frames(tmp_path):
     physics = UBotPhysics()
     pose(physics, "quadruped")
     try:
-        video = VideoRecorder(physics, fps=20, width=96, height=64)
+        video = VideoRecorder(physics, tmp_path / "q.mp4", fps=20, width=96, height=64)
     except RenderingUnavailable as exc:
         pytest.skip(str(exc))
     for _ in range(250):  # 0.5 s
         video.maybe_capture()
         physics.step()
-    path = video.save(tmp_path / "q.mp4")
-    assert len(video.frames) == 10
+    assert not (tmp_path / "q.mp4").exists()  # streamed into a temporary file until closed
+    path = video.close()
+    assert video.frames_written == 10
     assert path.stat().st_size > 1000
-    assert np.asarray(video.frames[0]).shape == (64, 96, 3)
+    reader = imageio.get_reader(path)
+    assert reader.count_frames() == 10
+    assert np.asarray(reader.get_data(0)).shape == (64, 96, 3)
+    assert video.thumbnails[0].shape == (32, 48, 3)
+    assert [p.name for p in tmp_path.iterdir()] == ["q.mp4"]
+
+
+def test_an_aborted_video_leaves_an_earlier_file_alone(tmp_path):
+    physics = UBotPhysics()
+    target = tmp_path / "old.mp4"
+    target.write_bytes(b"earlier run")
+    try:
+        video = VideoRecorder(physics, target, fps=20, width=96, height=64)
+    except RenderingUnavailable as exc:
+        pytest.skip(str(exc))
+    video.maybe_capture()
+    video.abort()
+    assert target.read_bytes() == b"earlier run"
+    assert [p.name for p in tmp_path.iterdir()] == ["old.mp4"]
+
+
+@pytest.mark.parametrize(
+    ("camera", "width", "height", "message"),
+    [
+        ("top", 64, 48, "unknown camera 'top'; the model has: "),
+        ("side", 100000, 48, "does not fit the model's offscreen framebuffer (1280 x 720"),
+    ],
+)
+def test_bad_render_requests_say_what_is_wrong(camera, width, height, message):
+    with pytest.raises(RenderRequestError) as err:
+        Camera(UBotPhysics(), camera, width, height)
+    assert message in str(err.value)

@@ -24,6 +24,13 @@ def pushup(
     as_json: bool = typer.Option(False, "--json", help="Print JSON instead of a table."),
 ) -> None:
     """Run c(eps2^2) ◁ c(eps1^2) on the closed chain of Fig. 3 and print phi per iteration."""
+    if not (math.isfinite(theta1_ref) and abs(theta1_ref) <= math.pi / 2):
+        typer.echo(
+            f"error: --theta1-ref {theta1_ref} is not a body tilt: give a finite angle in "
+            f"[-pi/2, pi/2] rad (0 is vertical, pi/6 the quadruped, Sec. III-A)",
+            err=True,
+        )
+        raise typer.Exit(2)
     t2, t3 = arm_angles_for(PRONE_START_TILT, PRONE_START_FORELIMB)
     samples = run_kinematic_pushup(
         t2, t3, theta1_ref, iterations=iterations, reversed_priority=reversed_priority

@@ -9,6 +9,7 @@ import typer
 from rich.progress import Progress
 
 from dexmo.cli.limits import MAX_RUNS
+from dexmo.cli.paths import check_output_dir
 from dexmo.knuckle.reachability import PAPER_ALLOWABLE_ACTIONS, PAPER_REACHABLE_STATES, KnuckleMDP
 from dexmo.knuckle.transitions import PAPER_COUNT_RULES, RULE_SETS, get_rules
 from dexmo.learn.experiment import EPISODE_LENGTH
@@ -119,9 +120,9 @@ def figures(
     seed: int = typer.Option(0, min=0, help="Seed."),
 ) -> None:
     """Write the Fig. 6, 7 and 8 reproductions."""
+    check_output_dir(out, "--out")
     from dexmo.report.figures import write_figures_for_seed
 
-    out.mkdir(parents=True, exist_ok=True)
     result = write_figures_for_seed(out, seed)
     for name, path in result["files"].items():
         typer.echo(f"{name}: {out / path}")

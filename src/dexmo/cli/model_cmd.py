@@ -7,6 +7,8 @@ from pathlib import Path
 
 import typer
 
+from dexmo.cli.paths import check_output_file, fail
+
 
 def model(
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
@@ -44,20 +46,26 @@ def render(
     """Render a named posture to a PNG (offscreen)."""
     from dexmo.ubot.physics import UBotPhysics
     from dexmo.ubot.posing import POSTURES, pose
-    from dexmo.ubot.render import RenderingUnavailable, render_png
+    from dexmo.ubot.render import (
+        RenderingUnavailable,
+        RenderRequestError,
+        check_request,
+        render_png,
+    )
 
     if posture not in POSTURES:
-        typer.echo(
-            f"error: unknown posture {posture!r}; choose one of {', '.join(POSTURES)}", err=True
-        )
-        raise typer.Exit(2)
+        raise fail(f"unknown posture {posture!r}; choose one of {', '.join(POSTURES)}")
+    check_output_file(out, "--out", (".png",))
     physics = UBotPhysics()
+    try:
+        check_request(physics.model, camera, width, height)
+    except RenderRequestError as exc:
+        raise fail(str(exc)) from None
     pose(physics, posture)
     try:
         render_png(physics, out, camera, width, height)
     except RenderingUnavailable as exc:
-        typer.echo(f"error: {exc}", err=True)
-        raise typer.Exit(3) from exc
+        raise fail(str(exc), code=3) from exc
     typer.echo(f"wrote {out}")
 
 

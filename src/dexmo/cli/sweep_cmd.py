@@ -9,6 +9,7 @@ import typer
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
 
 from dexmo.cli.limits import MAX_RUNS
+from dexmo.cli.paths import check_output_file
 from dexmo.learn.sweep import SweepError, SweepInterrupted, check_inputs, sweep
 
 
@@ -23,6 +24,7 @@ def sweep_cmd(
     out: Path = typer.Option(Path("sweep.csv"), help="CSV of one row per run."),
 ) -> None:
     """Run independent learning experiments and write one row per run plus a summary."""
+    check_output_file(out, "--out", (".csv",))
     try:
         check_inputs(task, backend, out)
         with Progress(

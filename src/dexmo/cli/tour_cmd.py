@@ -7,6 +7,8 @@ from pathlib import Path
 
 import typer
 
+from dexmo.cli.paths import check_output_file
+
 
 def tour(
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
@@ -14,6 +16,8 @@ def tour(
     seed: int = typer.Option(0, min=0, help="Seed of the perturbed initial condition."),
 ) -> None:
     """The Fig. 2 tour in MuJoCo: prone, quadruped, both tripods, balancing, back to prone."""
+    if video is not None:
+        check_output_file(video, "--video", (".mp4",))
     from dexmo.posture.tour import record_tour, run_tour, tour_summary
 
     if video is not None:

@@ -2,8 +2,13 @@
 
 Each run is :func:`dexmo.learn.experiment.learn` on a fresh quasi-static plant with its own seed,
 so a row depends only on (task, seed, concurrency): both backends give identical rows for the
-same seeds. Rows are appended to the CSV as runs finish (an interrupted sweep keeps them) and the
-file is rewritten in seed order at the end, with a ``.summary.json`` beside it.
+same seeds.
+
+Nothing already computed is lost and nothing already on disk is destroyed: rows are appended
+as runs finish to a temporary ``.partial.csv`` beside the output (it survives even a killed
+process); when the sweep ends, normally, by Ctrl-C or by an error, the rows it has are written
+in seed order to the output file atomically, with a ``.summary.json`` beside it. A sweep that
+ends with no row leaves an existing output file as it was.
 """
 
 from __future__ import annotations
@@ -13,6 +18,9 @@ import json
 import os
 import socket
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
@@ -20,6 +28,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from dexmo.atomic import atomic_path, temporary_sibling, write_text
 from dexmo.learn.runner import PAPER_CONVERGENCE_STEPS
 from dexmo.learn.tasks import TASKS
 
@@ -36,6 +45,13 @@ ROW_FIELDS = (
 )
 RAY_CONNECT_TIMEOUT_S = 5.0
 """How long a Ray address may take to accept a TCP connection before the sweep gives up."""
+
+RAY_PROBE_TIMEOUT_S = 10.0
+"""How long a probe process may take to join the Ray cluster at an address. A server that
+accepts TCP but is not a Ray head (or a cluster that does not answer) makes ``ray.init`` hang
+for minutes; the probe, a separate process, is killed at this limit instead."""
+
+_RAY_PROBE = "import sys, ray; ray.init(address=sys.argv[1], log_to_driver=False); ray.shutdown()"
 
 
 class SweepError(RuntimeError):
@@ -76,11 +92,16 @@ def check_inputs(task: str, backend: str, out: Path) -> None:
         raise SweepError(f"unknown task {task!r}; choose one of {', '.join(TASKS)}")
     if backend not in BACKENDS:
         raise SweepError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
+    if out.is_dir():
+        raise SweepError(f"--out {out} is a directory; give a CSV file name")
     parent = out.resolve().parent
     if not parent.is_dir():
         raise SweepError(f"output directory {parent} does not exist")
-    if not os.access(parent, os.W_OK):
-        raise SweepError(f"output directory {parent} is not writable")
+    try:
+        with tempfile.TemporaryFile(dir=parent):
+            pass
+    except OSError as exc:
+        raise SweepError(f"output directory {parent} is not writable ({exc.strerror})") from None
     if out.exists() and not os.access(out, os.W_OK):
         raise SweepError(f"output file {out} is not writable")
 
@@ -98,6 +119,28 @@ def check_ray_address(address: str) -> None:
             pass
     except OSError as exc:
         raise SweepError(f"Ray address {address} does not answer: {exc}") from exc
+    probe_ray_cluster(address)
+
+
+def probe_ray_cluster(address: str, timeout: float = RAY_PROBE_TIMEOUT_S) -> None:
+    """Join the cluster at ``address`` from a child process, killed after ``timeout`` s."""
+    try:
+        done = subprocess.run(
+            [sys.executable, "-c", _RAY_PROBE, address],
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+            env=dict(os.environ, RAY_USAGE_STATS_ENABLED="0"),
+        )
+    except subprocess.TimeoutExpired:
+        raise SweepError(
+            f"Ray address {address} accepts connections but no Ray cluster answered within "
+            f"{timeout:.0f} s: is it a Ray head node (ray start --head)?"
+        ) from None
+    if done.returncode != 0:
+        lines = [line for line in done.stderr.strip().splitlines() if line.strip()]
+        last = lines[-1] if lines else f"exit code {done.returncode}"
+        raise SweepError(f"Ray address {address}: could not join the cluster: {last}")
 
 
 def _local(specs: list[RunSpec], workers: int) -> Iterator[dict[str, Any]]:
@@ -160,28 +203,44 @@ def sweep(
     specs = [RunSpec(task, seed + k, concurrency) for k in range(runs)]
     rows: list[dict[str, Any]] = []
     start = time.perf_counter()
-    source = _local(specs, workers) if backend == "local" else _ray(specs, workers, address)
-    with out.open("w", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=ROW_FIELDS)
-        writer.writeheader()
-        try:
+    partial = temporary_sibling(out)
+    try:
+        source = _local(specs, workers) if backend == "local" else _ray(specs, workers, address)
+        with partial.open("w", newline="") as handle:
+            writer = csv.DictWriter(handle, fieldnames=ROW_FIELDS)
+            writer.writeheader()
             for row in source:
                 rows.append(row)
                 writer.writerow(row)
                 handle.flush()
                 if on_row is not None:
                     on_row(row)
-        except KeyboardInterrupt:
-            _summary(task, backend, rows, runs, time.perf_counter() - start, out)
-            raise SweepInterrupted(
-                f"interrupted after {len(rows)} of {runs} runs; finished rows kept in {out}"
-            ) from None
+    except KeyboardInterrupt:
+        _finish(rows, out)
+        _summary(task, backend, rows, runs, time.perf_counter() - start, out)
+        raise SweepInterrupted(
+            f"interrupted after {len(rows)} of {runs} runs; finished rows kept in {out}"
+            if rows
+            else f"interrupted before any run finished; {out} left as it was"
+        ) from None
+    except BaseException:
+        _finish(rows, out)
+        raise
+    finally:
+        partial.unlink(missing_ok=True)
+    _finish(rows, out)
+    return _summary(task, backend, rows, runs, time.perf_counter() - start, out)
+
+
+def _finish(rows: list[dict[str, Any]], out: Path) -> None:
+    """Write ``rows`` in seed order to ``out`` atomically; with no rows, leave ``out`` alone."""
+    if not rows:
+        return
     rows.sort(key=lambda r: r["seed"])
-    with out.open("w", newline="") as handle:
+    with atomic_path(out) as tmp, tmp.open("w", newline="") as handle:
         writer = csv.DictWriter(handle, fieldnames=ROW_FIELDS)
         writer.writeheader()
         writer.writerows(rows)
-    return _summary(task, backend, rows, runs, time.perf_counter() - start, out)
 
 
 def _summary(
@@ -200,7 +259,7 @@ def _summary(
         "wall_s": wall,
         "rows": str(out),
     }
-    out.with_suffix(out.suffix + ".summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    write_text(out.with_suffix(out.suffix + ".summary.json"), json.dumps(summary, indent=2) + "\n")
     return summary
 
 

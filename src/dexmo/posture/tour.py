@@ -355,20 +355,29 @@ def record_tour(
     """Run the tour while recording an MP4 (and, optionally, a Fig. 5 style strip of frames)."""
     import imageio.v2 as imageio
 
+    from dexmo.atomic import atomic_path
     from dexmo.ubot.render import VideoRecorder
 
     recorder: dict[str, VideoRecorder] = {}
 
     def capture(physics: UBotPhysics) -> None:
         if "r" not in recorder:
-            recorder["r"] = VideoRecorder(physics, fps=fps, camera="track", width=480, height=360)
+            recorder["r"] = VideoRecorder(
+                physics, video, fps=fps, camera="track", width=480, height=360
+            )
         recorder["r"].maybe_capture()
 
-    summary = tour_summary(run_tour(seed, on_step=capture))
+    try:
+        summary = tour_summary(run_tour(seed, on_step=capture))
+    except BaseException:
+        if "r" in recorder:
+            recorder["r"].abort()
+        raise
     if "r" in recorder:
-        frames = recorder["r"].frames
-        if strip is not None and frames:
-            picks = np.linspace(0, len(frames) - 1, strip_frames).round().astype(int)
-            imageio.imwrite(strip, np.concatenate([frames[i][::2, ::2] for i in picks], axis=1))
-        recorder["r"].save(video)
+        thumbnails = recorder["r"].thumbnails
+        if strip is not None and thumbnails:
+            picks = np.linspace(0, len(thumbnails) - 1, strip_frames).round().astype(int)
+            with atomic_path(strip) as tmp:
+                imageio.imwrite(tmp, np.concatenate([thumbnails[i] for i in picks], axis=1))
+        recorder["r"].close()
     return summary

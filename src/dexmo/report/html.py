@@ -10,6 +10,9 @@ from typing import Any
 
 import matplotlib
 
+from dexmo import atomic
+from dexmo.atomic import atomic_path
+
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import networkx as nx  # noqa: E402
@@ -63,7 +66,8 @@ def draw_transition_graph(path: Path) -> Path:
     ax.set_title("Fig. 2: postural stability transition graph")
     ax.axis("off")
     fig.tight_layout()
-    fig.savefig(path)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp)
     plt.close(fig)
     return path
 
@@ -305,7 +309,7 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
 </body></html>
 """
     path = out / "report.html"
-    path.write_text(body)
+    atomic.write_text(path, body)
     return path
 
 

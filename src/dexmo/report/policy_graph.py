@@ -7,6 +7,8 @@ from pathlib import Path
 
 import matplotlib
 
+from dexmo.atomic import atomic_path
+
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import networkx as nx  # noqa: E402
@@ -52,6 +54,7 @@ def draw_policy_graph(trace: Trace, title: str, path: Path) -> Path:
     ax.axis("off")
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp)
     plt.close(fig)
     return path

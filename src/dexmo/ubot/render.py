@@ -1,11 +1,16 @@
 """Offscreen rendering of the uBot-5 to PNG and MP4 (``mujoco.Renderer``).
 
 Shadows and reflections are off for speed. Without an OpenGL backend the renderer cannot be
-created; :class:`RenderingUnavailable` then says what to set, instead of a crash.
+created; :class:`RenderingUnavailable` then says what to set, instead of a crash. A camera the
+model does not have, or an image larger than the model's offscreen framebuffer
+(``<visual><global offwidth offheight>``, 1280 x 720), is a :class:`RenderRequestError` that
+says so. Videos are streamed to the encoder frame by frame (memory does not grow with the
+length of the video) into a temporary file that replaces the target only when complete.
 """
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Any
 
@@ -13,11 +18,35 @@ import imageio.v2 as imageio
 import mujoco
 import numpy as np
 
+from dexmo.atomic import atomic_path, temporary_sibling
 from dexmo.ubot.physics import UBotPhysics
 
 
 class RenderingUnavailable(RuntimeError):
     """No OpenGL context could be made for offscreen rendering."""
+
+
+class RenderRequestError(ValueError):
+    """A camera the model does not have, or an image size its framebuffer cannot hold."""
+
+
+def camera_names(model: Any) -> tuple[str, ...]:
+    """The named cameras of ``model``."""
+    return tuple(model.camera(i).name for i in range(model.ncam))
+
+
+def check_request(model: Any, camera: str, width: int, height: int) -> None:
+    """Raise :class:`RenderRequestError` naming what is wrong with a render request."""
+    names = camera_names(model)
+    if camera not in names:
+        raise RenderRequestError(f"unknown camera {camera!r}; the model has: {', '.join(names)}")
+    max_w, max_h = int(model.vis.global_.offwidth), int(model.vis.global_.offheight)
+    if not (1 <= width <= max_w and 1 <= height <= max_h):
+        raise RenderRequestError(
+            f"image {width} x {height} does not fit the model's offscreen framebuffer "
+            f"({max_w} x {max_h}, <visual><global offwidth offheight> in the MJCF): "
+            f"ask for at most {max_w} x {max_h}"
+        )
 
 
 class Camera:
@@ -28,6 +57,7 @@ class Camera:
     ) -> None:
         self.physics = physics
         self.camera = camera
+        check_request(physics.model, camera, width, height)
         try:
             self.renderer = mujoco.Renderer(physics.model, height, width)
         except Exception as exc:  # the GL backends raise a variety of types
@@ -60,36 +90,65 @@ def render_png(
     finally:
         cam.close()
     path.parent.mkdir(parents=True, exist_ok=True)
-    imageio.imwrite(path, image)
+    with atomic_path(path) as tmp:
+        imageio.imwrite(tmp, image)
     return path
 
 
 class VideoRecorder:
-    """Collect frames at a fixed rate of simulated time and write an MP4 (H.264 via ffmpeg)."""
+    """Stream frames, at a fixed rate of simulated time, into an MP4 (H.264 via ffmpeg).
+
+    Frames go to the encoder as they are captured, into a temporary file beside ``path``;
+    :meth:`close` moves it over ``path``, :meth:`abort` deletes it. Every
+    ``thumbnail_every_s`` of simulated time a half-size copy of the frame is kept in
+    :attr:`thumbnails` (for a strip of stills), so memory stays small whatever the length."""
 
     def __init__(
         self,
         physics: UBotPhysics,
+        path: Path,
         fps: int = 30,
         camera: str = "track",
         width: int = 480,
         height: int = 360,
+        thumbnail_every_s: float = 0.5,
     ) -> None:
         self.camera = Camera(physics, camera, width, height)
         self.fps = fps
-        self.frames: list[np.ndarray] = []
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._tmp = temporary_sibling(self.path)
+        self._writer = imageio.get_writer(
+            self._tmp, format="FFMPEG", fps=fps, codec="libx264", macro_block_size=8
+        )
+        self.frames_written = 0
+        self.thumbnails: list[np.ndarray] = []
+        self._thumbnail_every = thumbnail_every_s
         self._next = 0.0
+        self._next_thumbnail = 0.0
 
     def maybe_capture(self) -> None:
         """Capture a frame if simulated time has reached the next frame time."""
         t = self.camera.physics.time
-        if t + 1e-9 >= self._next:
-            self.frames.append(self.camera.frame())
-            self._next = t + 1.0 / self.fps
+        if t + 1e-9 < self._next:
+            return
+        frame = self.camera.frame()
+        self._writer.append_data(frame)
+        self.frames_written += 1
+        self._next = t + 1.0 / self.fps
+        if t + 1e-9 >= self._next_thumbnail:
+            self.thumbnails.append(frame[::2, ::2].copy())
+            self._next_thumbnail = t + self._thumbnail_every
 
-    def save(self, path: Path) -> Path:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        frames: list[Any] = list(self.frames)
-        imageio.mimwrite(path, frames, fps=self.fps, codec="libx264", macro_block_size=8)
+    def close(self) -> Path:
+        """Finish the file and move it over :attr:`path`."""
+        self._writer.close()
         self.camera.close()
-        return path
+        os.replace(self._tmp, self.path)
+        return self.path
+
+    def abort(self) -> None:
+        """Stop without touching :attr:`path` (the temporary file is deleted)."""
+        self._writer.close()
+        self.camera.close()
+        self._tmp.unlink(missing_ok=True)

@@ -1,0 +1,48 @@
+"""Atomic result files: a crash or Ctrl-C never leaves half a JSON, CSV or report behind.
+
+Every result file dexmo writes goes through :func:`write_text` (or :func:`atomic_path` for
+writers that take a path, such as matplotlib or an MP4 encoder): the content is written to a
+temporary file in the same directory and moved over the target with :func:`os.replace`, which
+is atomic on POSIX and Windows, so a reader sees the old file or the new one, never a mix.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+
+
+def temporary_sibling(target: Path) -> Path:
+    """A new, empty temporary file beside ``target``, ending in ``target``'s suffix (so that
+    writers that choose a format by suffix still do); move it over ``target`` with
+    :func:`os.replace` when it is complete."""
+    target = Path(target)
+    fd, name = tempfile.mkstemp(
+        prefix=f".{target.name}.", suffix=f".partial{target.suffix}", dir=target.parent
+    )
+    os.close(fd)
+    return Path(name)
+
+
+@contextlib.contextmanager
+def atomic_path(target: Path) -> Iterator[Path]:
+    """Yield a temporary path beside ``target`` (same suffix); on success move it over
+    ``target``, on any exception delete it and leave ``target`` as it was."""
+    target = Path(target)
+    tmp = temporary_sibling(target)
+    try:
+        yield tmp
+        os.replace(tmp, target)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+def write_text(target: Path, text: str) -> Path:
+    """Write ``text`` to ``target`` atomically (module docstring); return ``target``."""
+    with atomic_path(Path(target)) as tmp:
+        tmp.write_text(text)
+    return Path(target)
