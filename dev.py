@@ -57,7 +57,7 @@ def main(argv: list[str]) -> int:
     command, rest = argv[0], argv[1:]
     if command == "test":
         checks = [
-            [str(BIN / "ruff"), "check", "src", "tests", "benchmarks", "dev.py"],
+            [str(BIN / "ruff"), "check", "src", "tests", "benchmarks", "examples", "dev.py"],
             [str(BIN / "mypy")],
             [str(BIN / "python"), "-m", "pytest", "-n", "auto", "-q", *rest],
         ]

@@ -24,3 +24,5 @@ def test_gymnasium_example_runs():
     namespace: dict = {}
     exec(python_blocks()[1], namespace)  # noqa: S102
     assert namespace["info"]["action_mask"].sum() >= 1
+    assert namespace["frame"].shape == (400, 400, 3)
+    assert namespace["rewards"].shape == (4,)

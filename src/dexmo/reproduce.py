@@ -27,21 +27,39 @@ SECTIONS = (
 """The sections of a reproduction, in order, as its progress reports them."""
 
 
+PUSHUP_STARTS = {"forelimb_vertical": math.pi / 2, "forelimb_off_0.43": 2.0}
+"""Forelimb attitudes theta4 (rad) the kinematic push-up starts from, at body tilt 1.40 rad:
+vertical (the constraint already met, as when the arms are placed for a push-up) and 0.43 rad
+off it (both objectives must act)."""
+
+
 def kinematic_pushup() -> dict[str, Any]:
-    """Sec. III-A on the closed chain alone: both priority orders from the same start."""
-    t2, t3 = arm_angles_for(1.40, 2.0)
+    """Sec. III-A on the closed chain alone: both priority orders from each start.
+
+    The paper's argument is about what happens to the forelimb constraint *while the shoulder
+    rises*: with the forelimb superior it may not be violated. So beside the mean error over the
+    run (which, from a start that already violates the constraint, mostly measures how fast
+    that initial error is removed) each run reports ``forelimb_error_growth_rad``, the most the
+    error ever rises above its value at the start: about 0.001 rad for the paper's order (a
+    second-order drift in the superior's nullspace), 0.26 rad with the priorities reversed."""
     result: dict[str, Any] = {}
-    for label, reverse in (("forelimb_superior", False), ("shoulder_superior", True)):
-        samples = run_kinematic_pushup(
-            t2, t3, QUADRUPED_TILT, iterations=200, reversed_priority=reverse
-        )
-        result[label] = {
-            "iterations": len(samples),
-            "final_theta1_error_rad": abs(samples[-1].theta1 - QUADRUPED_TILT),
-            "final_forelimb_error_rad": abs(samples[-1].theta4 - math.pi / 2),
-            "mean_forelimb_error_rad": sum(abs(s.theta4 - math.pi / 2) for s in samples)
-            / len(samples),
-        }
+    for start, theta4 in PUSHUP_STARTS.items():
+        t2, t3 = arm_angles_for(1.40, theta4)
+        for label, reverse in (("forelimb_superior", False), ("shoulder_superior", True)):
+            samples = run_kinematic_pushup(
+                t2, t3, QUADRUPED_TILT, iterations=200, reversed_priority=reverse
+            )
+            errors = [abs(s.theta4 - math.pi / 2) for s in samples]
+            result[f"{label}_{start}"] = {
+                "start": start,
+                "order": label,
+                "iterations": len(samples),
+                "final_theta1_error_rad": abs(samples[-1].theta1 - QUADRUPED_TILT),
+                "final_forelimb_error_rad": errors[-1],
+                "mean_forelimb_error_rad": sum(errors) / len(errors),
+                "worst_forelimb_error_rad": max(errors),
+                "forelimb_error_growth_rad": max(e - errors[0] for e in errors),
+            }
     return result
 
 

@@ -83,3 +83,41 @@ def test_action_masks_follow_the_maskable_ppo_convention():
         _, _, _, truncated, info = env.step(int(rng.choice(np.flatnonzero(masks))))
         if truncated:
             _, info = env.reset()
+
+
+def test_rgb_array_frames_show_the_configuration():
+    env = gym.make("dexmo/KnuckleWalk-v0", render_mode="rgb_array")
+    env.reset(seed=0)
+    first = env.render()
+    assert first.shape == (400, 400, 3) and first.dtype == np.uint8
+    assert first.std() > 5  # not a blank frame
+    labels = env.unwrapped.action_labels
+    env.step(labels.index("3"))
+    env.step(labels.index("4+8"))  # the left endpoint is raised: the picture changes
+    assert np.abs(env.render().astype(int) - first).sum() > 0
+    plain = gym.make("dexmo/KnuckleWalk-v0")
+    plain.reset(seed=0)
+    assert plain.render() is None
+    with pytest.raises(ValueError, match="unknown render_mode 'human'"):
+        KnuckleWalkEnv(render_mode="human")
+
+
+def test_one_element_arrays_are_actions_and_other_shapes_are_named():
+    env = KnuckleWalkEnv()
+    env.reset(seed=0)
+    k = env.action_labels.index("3")
+    obs, *_ = env.step(np.array([k]))
+    assert obs[2] == 1
+    for bad in (np.array([1, 2]), 2.5, 25, -1, "3"):
+        with pytest.raises(ValueError, match="is not an index into the 25 allowable actions"):
+            env.step(bad)
+
+
+def test_vector_env_samples_valid_actions_with_the_mask():
+    envs = gym.make_vec("dexmo/KnuckleWalk-v0", num_envs=2, vectorization_mode="sync")
+    _, info = envs.reset(seed=0)
+    for _ in range(10):
+        mask = tuple(m.astype(np.int8) for m in info["action_mask"])
+        actions = envs.action_space.sample(mask=mask)
+        _, _, _, _, info = envs.step(actions)  # never an invalid action
+    envs.close()

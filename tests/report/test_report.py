@@ -52,3 +52,23 @@ def test_console_errors_are_detected(tmp_path):
     check = inspect_page(page, tmp_path / "bad.png", width=200, height=200)
     assert any("boom" in line for line in check.console)
     assert any("Uncaught ReferenceError" in line for line in check.console)
+
+
+def test_the_push_up_table_carries_the_papers_argument(quick_report):
+    _, results = quick_report
+    runs = results["pushup_kinematic"].values()
+    paper = [r for r in runs if r["order"] == "forelimb_superior"]
+    reversed_ = [r for r in runs if r["order"] == "shoulder_superior"]
+    assert len(paper) == len(reversed_) == 2
+    # the forelimb error never grows under the paper's order; it does with the priorities reversed
+    assert all(r["forelimb_error_growth_rad"] < 0.005 for r in paper)
+    assert max(r["forelimb_error_growth_rad"] for r in reversed_) > 0.2
+
+
+def test_report_fits_a_phone_and_says_quick_mode(quick_report, tmp_path):
+    need_chromium()
+    out, _ = quick_report
+    check = inspect_page(out / "report.html", tmp_path / "narrow.png", width=420, height=1600)
+    assert 'data-ready="1"' in check.dom
+    assert 'data-overflow="none"' in check.dom, check.dom[check.dom.find("data-overflow") :][:80]
+    assert 'id="quick-mode"' in check.dom

@@ -54,14 +54,29 @@ class ValidActionSpace(spaces.Discrete):
 
 
 class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
-    metadata = {"render_modes": []}
+    """The knuckle-walking MDP (module docstring).
+
+    Seeding: the plant is deterministic, so an episode is a function of the actions alone;
+    ``reset(seed=...)`` seeds ``self.np_random`` (Gymnasium's convention) and
+    ``action_space.seed(...)`` seeds :meth:`ValidActionSpace.sample`. ``render_mode="rgb_array"``
+    makes :meth:`render` return the ground plane of Fig. 4 in the current configuration
+    (:func:`dexmo.report.ground_view.ground_view`; quasi-static plant)."""
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
 
     def __init__(
         self,
         task: str = "forward",
         concurrency: bool = True,
         plant: str | Callable[[], Plant] = "quasistatic",
+        render_mode: str | None = None,
     ) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(
+                f"unknown render_mode {render_mode!r}; choose one of "
+                f"{', '.join(self.metadata['render_modes'])} or None"
+            )
+        self.render_mode = render_mode
         self.task = get_task(task)
         if isinstance(plant, str):
             if plant not in PLANTS:
@@ -102,10 +117,36 @@ class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
         self.state = self.plant.reset()
         return self._observe()
 
+    def render(self) -> np.ndarray | None:
+        """The ground plane of Fig. 4 as an RGB array (``render_mode="rgb_array"``)."""
+        if self.render_mode is None:
+            return None
+        from dexmo.knuckle.quasistatic import QuasiStaticPlant
+        from dexmo.report.ground_view import ground_view
+
+        if not isinstance(self.plant, QuasiStaticPlant):
+            raise NotImplementedError(
+                f"render(): the ground view draws the quasi-static plant's configuration; "
+                f"{type(self.plant).__name__} has none"
+            )
+        return ground_view(self.plant)
+
+    def _action_index(self, action: Any) -> int:
+        """An action index from an int or a one-element integer array (what a vector env or a
+        policy network hands over), with a clear error for anything else."""
+        arr = np.asarray(action)
+        n = len(self.mdp.actions)
+        if arr.size == 1 and np.issubdtype(arr.dtype, np.integer):
+            k = int(arr.reshape(()))
+            if 0 <= k < n:
+                return k
+        raise ValueError(
+            f"action {action!r} is not an index into the {n} allowable actions (an int, or an "
+            f"integer array of one element, in 0..{n - 1})"
+        )
+
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        if not self.action_space.contains(action):
-            raise ValueError(f"action {action!r} is not in {self.action_space}")
-        chosen = self.mdp.actions[int(action)]
+        chosen = self.mdp.actions[self._action_index(action)]
         require_valid(self.state, chosen, self.mdp.tables)
         result = self.plant.execute(chosen)
         self.state = result.state

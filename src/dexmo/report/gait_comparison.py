@@ -25,7 +25,7 @@ def draw_gait_comparison(
     forward: dict[str, list[float]], rotation: dict[str, list[float]], path: Path
 ) -> Path:
     """``forward``/``rotation`` map a curve name to its cumulative values per action."""
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.6))
     for ax, curves, ylabel, title in (
         (axes[0], forward, "cumulative forward translation [m]", "(a) forward task"),
         (axes[1], rotation, "cumulative clockwise rotation [rad]", "(b) rotate task"),
@@ -36,8 +36,10 @@ def draw_gait_comparison(
         ax.set_ylabel(ylabel)
         ax.set_title(title)
         ax.grid(alpha=0.3)
-        ax.legend()
-    fig.tight_layout()
+    # one legend below both panels, where it covers no curve
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), frameon=False)
+    fig.tight_layout(rect=(0.0, 0.08, 1.0, 1.0))
     path.parent.mkdir(parents=True, exist_ok=True)
     with atomic_path(path) as tmp:
         fig.savefig(tmp)

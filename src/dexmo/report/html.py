@@ -32,6 +32,12 @@ figure { margin: 1.5em 0; } figcaption { color: #555; font-size: 0.92em; }
 img, svg, video { max-width: 100%; height: auto; }
 .grid { display: grid; grid-template-columns: 1fr 1fr; gap: 1em; }
 code { background: #f4f6f8; padding: 0 0.25em; }
+th, td { overflow-wrap: anywhere; }
+.quick { background: #fff4e5; border: 2px solid #f79009; padding: 0.6em 1em; font-weight: 600; }
+@media (max-width: 700px) {
+  body { font-size: 13px; padding: 0 0.4em; } th, td { padding: 0.3em 0.25em; }
+  .grid { grid-template-columns: 1fr; } table { table-layout: fixed; }
+}
 """
 
 
@@ -57,13 +63,19 @@ def draw_transition_graph(path: Path) -> Path:
         "right_tripod": (2.6, -0.8),
         "balancing": (1.4, 1.2),
     }
-    fig, ax = plt.subplots(figsize=(7, 3.6))
-    nx.draw_networkx_nodes(g, pos, node_color="#cfe3f5", edgecolors="#333", node_size=2600, ax=ax)
-    nx.draw_networkx_labels(g, pos, labels={n: n.replace("_", "\n") for n in g}, font_size=9, ax=ax)
+    fig, ax = plt.subplots(figsize=(7.5, 4.4))
+    size = 3600  # points^2: wide enough for "quadruped" at font size 8.5
+    nx.draw_networkx_nodes(g, pos, node_color="#cfe3f5", edgecolors="#333", node_size=size, ax=ax)
+    nx.draw_networkx_labels(
+        g, pos, labels={n: n.replace("_", "\n") for n in g}, font_size=8.5, ax=ax
+    )
     nx.draw_networkx_edges(
-        g, pos, arrows=True, arrowsize=16, node_size=2600, connectionstyle="arc3,rad=0.18", ax=ax
+        g, pos, arrows=True, arrowsize=16, node_size=size, connectionstyle="arc3,rad=0.18", ax=ax
     )
     ax.set_title("Fig. 2: postural stability transition graph")
+    # margins of a node radius and more on every side, so that no node is clipped
+    ax.set_xlim(-0.55, 3.15)
+    ax.set_ylim(-1.3, 1.75)
     ax.axis("off")
     fig.tight_layout()
     with atomic_path(path) as tmp:
@@ -237,7 +249,31 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
             )
         ),
     ]
+    quick_html = (
+        '<p class="quick" id="quick-mode">Quick mode (<code>--quick</code>): 3 runs per '
+        "configuration and 3 tour seeds instead of 10, a 10 fps video. Numbers are indicative; "
+        "run <code>dexmo reproduce</code> without <code>--quick</code> for the reproduction.</p>"
+        if results.get("quick")
+        else ""
+    )
     push = results["pushup_kinematic"]
+    names = {
+        "forelimb_superior": "shoulder ◁ forelimb (paper)",
+        "shoulder_superior": "forelimb ◁ shoulder (reversed)",
+    }
+    push_rows = "".join(
+        f"<tr><td>{names[r['order']]}</td><td>{html.escape(r['start'].replace('_', ' '))}</td>"
+        f"<td>{r['iterations']}</td><td>{r['final_theta1_error_rad']:.2e} rad</td>"
+        f"<td>{r['mean_forelimb_error_rad']:.3f} rad</td><td>{r['worst_forelimb_error_rad']:.3f} rad</td>"
+        f"<td>{r['forelimb_error_growth_rad']:.3f} rad</td></tr>"
+        for r in push.values()
+    )
+    paper_growth = max(
+        r["forelimb_error_growth_rad"] for r in push.values() if r["order"] == "forelimb_superior"
+    )
+    push_growth = max(
+        r["forelimb_error_growth_rad"] for r in push.values() if r["order"] == "shoulder_superior"
+    )
     env = results["environment"]
     video = media.get("video")
     video_html = (
@@ -274,16 +310,16 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
 <style>{CSS}</style></head><body>
 <h1>Dexterous Mobility with the uBot-5: reproduction</h1>
 <p class="sub">Kuindersma, Hannigan, Ruiken, Grupen, ICAR 2009 &middot; dexmo {html.escape(__version__)}</p>
-
+{quick_html}
 <h2>Paper vs dexmo</h2>
 <table id="paper-vs-dexmo"><thead><tr><th>quantity</th><th>paper</th><th>dexmo</th><th>reproduced</th><th>note</th></tr></thead>
 <tbody>{"".join(table)}</tbody></table>
 
 <h2>Control basis: the push-up objectives (Sec. III-A, kinematic closed chain)</h2>
-<table id="pushup"><thead><tr><th>composition</th><th>iterations</th><th>final |θ1 − π/6|</th><th>mean |θ4 − π/2|</th></tr></thead><tbody>
-<tr><td>shoulder ◁ forelimb (paper)</td><td>{push["forelimb_superior"]["iterations"]}</td><td>{push["forelimb_superior"]["final_theta1_error_rad"]:.2e} rad</td><td>{push["forelimb_superior"]["mean_forelimb_error_rad"]:.3f} rad</td></tr>
-<tr><td>forelimb ◁ shoulder (reversed)</td><td>{push["shoulder_superior"]["iterations"]}</td><td>{push["shoulder_superior"]["final_theta1_error_rad"]:.2e} rad</td><td>{push["shoulder_superior"]["mean_forelimb_error_rad"]:.3f} rad</td></tr>
+<table id="pushup"><thead><tr><th>composition</th><th>start</th><th>iterations</th><th>final |θ1 − π/6|</th><th>mean |θ4 − π/2|</th><th>worst |θ4 − π/2|</th><th>most the forelimb error grows above its start</th></tr></thead><tbody>
+{push_rows}
 </tbody></table>
+<p>The paper's argument is the last column: with the forelimb objective superior the forelimb error hardly grows while the shoulder rises (at most {paper_growth:.3f} rad, from either start); with the priorities reversed it grows by up to {push_growth:.3f} rad. The mean over the run is not that argument: from a start 0.43 rad off vertical it mostly measures how fast the initial error is removed, and there the reversed order, whose shoulder motion happens to turn the forelimb toward vertical, has the smaller mean.</p>
 
 <h2>Postures</h2>
 {_figure(media["fig2"], "Fig. 2 reproduction: the postural transition graph (dexmo.posture.graph).", "fig2")}
@@ -305,7 +341,11 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
 <table id="environment"><tbody>
 {"".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(str(v))}</td></tr>" for k, v in env.items())}
 </tbody></table>
-<script>document.body.dataset.ready = "1";</script>
+<script>
+const wide = [...document.querySelectorAll("body *")].filter(e => e.getBoundingClientRect().right > document.documentElement.clientWidth + 1).map(e => e.id || e.tagName);
+document.body.dataset.overflow = wide.length ? wide.slice(0, 5).join(",") : "none";
+document.body.dataset.ready = "1";
+</script>
 </body></html>
 """
     path = out / "report.html"
