@@ -39,3 +39,23 @@ def test_layer_does_not_import_higher_layers(layer):
                 assert parts[1] not in FORBIDDEN[layer], f"{path.name} imports {name}"
             if layer in NO_MUJOCO:
                 assert parts[0] != "mujoco", f"{path.name} imports mujoco"
+
+
+@pytest.mark.parametrize(
+    "module",
+    [
+        "dexmo.basis",
+        "dexmo.knuckle",
+        "dexmo.learn",
+        "dexmo.posture.graph",
+        "dexmo.posture.pushup",
+        "dexmo.envs",
+    ],
+)
+def test_no_mujoco_even_transitively(module):
+    import subprocess
+    import sys
+
+    code = f"import sys, {module}; print('mujoco' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False", f"importing {module} imports mujoco"

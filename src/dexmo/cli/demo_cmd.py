@@ -7,8 +7,9 @@ import math
 
 import typer
 
-from dexmo.posture.pushup import QUADRUPED_TILT, pushup_controller, run_kinematic_pushup
-from dexmo.ubot.sagittal import arm_angles_for
+QUADRUPED_TILT = math.pi / 6
+"""The default reference (Sec. III-C); equal to :data:`dexmo.posture.pushup.QUADRUPED_TILT`
+(tested), written here so that building the command line imports no NumPy."""
 
 PRONE_START_TILT = 1.40
 """Body tilt (rad) of the kinematic demo's start: near prone, arms in push-up position."""
@@ -24,6 +25,8 @@ def pushup(
     as_json: bool = typer.Option(False, "--json", help="Print JSON instead of a table."),
 ) -> None:
     """Run c(eps2^2) ◁ c(eps1^2) on the closed chain of Fig. 3 and print phi per iteration."""
+    from dexmo.posture.pushup import pushup_controller, run_kinematic_pushup
+    from dexmo.ubot.sagittal import arm_angles_for
     if not (math.isfinite(theta1_ref) and abs(theta1_ref) <= math.pi / 2):
         typer.echo(
             f"error: --theta1-ref {theta1_ref} is not a body tilt: give a finite angle in "

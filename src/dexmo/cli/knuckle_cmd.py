@@ -8,24 +8,25 @@ from pathlib import Path
 import typer
 from rich.progress import Progress
 
+from dexmo.cli.choices import EPISODE_LENGTH, LEARNERS, RULES, TASKS
 from dexmo.cli.limits import MAX_RUNS
 from dexmo.cli.paths import check_output_dir
-from dexmo.knuckle.reachability import PAPER_ALLOWABLE_ACTIONS, PAPER_REACHABLE_STATES, KnuckleMDP
-from dexmo.knuckle.transitions import PAPER_COUNT_RULES, RULE_SETS, get_rules
-from dexmo.learn.experiment import EPISODE_LENGTH
-from dexmo.learn.model_based import LEARNERS
-from dexmo.learn.runner import run_experiments
-from dexmo.learn.tasks import TASKS
 
 
 def states(
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
     no_concurrency: bool = typer.Option(False, "--no-concurrency", help="Single controllers only."),
     rules: str = typer.Option(
-        "stepping", help=f"Transition rules: {', '.join(RULE_SETS)} (dexmo.knuckle.transitions)."
+        "stepping", help=f"Transition rules: {', '.join(RULES)} (dexmo.knuckle.transitions)."
     ),
 ) -> None:
     """Allowable actions, reachable states and valid transitions (Sec. IV-B)."""
+    from dexmo.knuckle.reachability import (
+        PAPER_ALLOWABLE_ACTIONS,
+        PAPER_REACHABLE_STATES,
+        KnuckleMDP,
+    )
+    from dexmo.knuckle.transitions import PAPER_COUNT_RULES, get_rules
     try:
         chosen = get_rules(rules)
     except ValueError as exc:
@@ -83,6 +84,8 @@ def learn_cmd(
             f"error: unknown learner {learner!r}; choose one of {', '.join(LEARNERS)}", err=True
         )
         raise typer.Exit(2)
+    from dexmo.learn.runner import run_experiments
+
     with Progress(transient=True, disable=as_json) as progress:
         progress.add_task(f"learning {task} ({learner})", total=None)
         summary = run_experiments(

@@ -20,7 +20,13 @@ from rich.progress import BarColumn, Progress, SpinnerColumn, TimeElapsedColumn
 
 from dexmo import atomic
 from dexmo.cli.paths import check_output_dir
-from dexmo.reproduce import SECTIONS, run_reproduction
+
+
+def run_reproduction(build: Path, **kwargs: Any) -> dict[str, Any]:
+    """:func:`dexmo.reproduce.run_reproduction`, imported when the command runs."""
+    from dexmo.reproduce import run_reproduction as run
+
+    return run(build, **kwargs)
 
 
 def _previous_files(out: Path) -> list[str]:
@@ -59,6 +65,8 @@ def reproduce(
             BarColumn(),
             TimeElapsedColumn(),
         ) as bar:
+            from dexmo.reproduce import SECTIONS
+
             task = bar.add_task("reproducing", total=len(SECTIONS))
 
             def advance(label: str) -> None:

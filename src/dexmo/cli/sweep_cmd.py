@@ -10,7 +10,6 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedCo
 
 from dexmo.cli.limits import MAX_RUNS
 from dexmo.cli.paths import check_output_file
-from dexmo.learn.sweep import SweepError, SweepInterrupted, check_inputs, sweep
 
 
 def sweep_cmd(
@@ -25,6 +24,8 @@ def sweep_cmd(
 ) -> None:
     """Run independent learning experiments and write one row per run plus a summary."""
     check_output_file(out, "--out", (".csv",))
+    from dexmo.learn.sweep import SweepError, SweepInterrupted, check_inputs, sweep
+
     try:
         check_inputs(task, backend, out)
         with Progress(

@@ -1,21 +1,64 @@
 """Postural stability control (Sec. III): the push-up on the closed chain and in MuJoCo, ZMP
 stabilizers and endpoint controllers for the tripods, LQR balancing, the Fig. 2 graph and tour."""
 
-from dexmo.posture.balance import DOCUMENTED_PUSH_N, BalanceController, balance, lqr_gain
-from dexmo.posture.endpoints import PostureFault, raise_endpoints
-from dexmo.posture.graph import posture_path, transition_graph
-from dexmo.posture.pushup import (
-    QUADRUPED_TILT,
-    SET_DOWN_TILT,
-    VERTICAL_TILT,
-    KinematicArm,
-    PushupSample,
-    pushup_controller,
-    run_kinematic_pushup,
-)
-from dexmo.posture.pushup_physics import arms_to_pushup, run_pushup
-from dexmo.posture.tour import edge_runners, run_route, run_tour, tour_summary
-from dexmo.posture.tripod_physics import place_endpoint, raise_endpoint, stabilize
+from importlib import import_module
+from typing import TYPE_CHECKING, Any
+
+_EXPORTS = {
+    "DOCUMENTED_PUSH_N": "balance",
+    "BalanceController": "balance",
+    "balance": "balance",
+    "lqr_gain": "balance",
+    "PostureFault": "endpoints",
+    "raise_endpoints": "endpoints",
+    "posture_path": "graph",
+    "transition_graph": "graph",
+    "QUADRUPED_TILT": "pushup",
+    "SET_DOWN_TILT": "pushup",
+    "VERTICAL_TILT": "pushup",
+    "KinematicArm": "pushup",
+    "PushupSample": "pushup",
+    "pushup_controller": "pushup",
+    "run_kinematic_pushup": "pushup",
+    "arms_to_pushup": "pushup_physics",
+    "run_pushup": "pushup_physics",
+    "edge_runners": "tour",
+    "run_route": "tour",
+    "run_tour": "tour",
+    "tour_summary": "tour",
+    "place_endpoint": "tripod_physics",
+    "raise_endpoint": "tripod_physics",
+    "stabilize": "tripod_physics",
+}
+"""Each flat name and its module. They are imported on first use (PEP 562), so importing
+``dexmo.posture.graph`` or ``dexmo.posture.pushup`` does not import MuJoCo or SciPy."""
+
+
+def __getattr__(name: str) -> Any:
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'dexmo.posture' has no attribute {name!r}")
+    value = getattr(import_module(f"dexmo.posture.{module}"), name)
+    globals()[name] = value
+    return value
+
+
+if TYPE_CHECKING:
+    from dexmo.posture.balance import DOCUMENTED_PUSH_N, BalanceController, balance, lqr_gain
+    from dexmo.posture.endpoints import PostureFault, raise_endpoints
+    from dexmo.posture.graph import posture_path, transition_graph
+    from dexmo.posture.pushup import (
+        QUADRUPED_TILT,
+        SET_DOWN_TILT,
+        VERTICAL_TILT,
+        KinematicArm,
+        PushupSample,
+        pushup_controller,
+        run_kinematic_pushup,
+    )
+    from dexmo.posture.pushup_physics import arms_to_pushup, run_pushup
+    from dexmo.posture.tour import edge_runners, run_route, run_tour, tour_summary
+    from dexmo.posture.tripod_physics import place_endpoint, raise_endpoint, stabilize
 
 __all__ = [
     "DOCUMENTED_PUSH_N",

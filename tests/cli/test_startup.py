@@ -1,0 +1,47 @@
+"""The command line starts light: ``--version`` and ``states`` import no MuJoCo, and the names
+it offers mirror the registries they stand for."""
+
+import subprocess
+import sys
+
+import pytest
+
+from dexmo.cli import choices, demo_cmd
+
+PROBE = """
+import sys
+from typer.testing import CliRunner
+from dexmo.cli import app
+result = CliRunner().invoke(app, {args!r})
+assert result.exit_code == 0, result.output
+heavy = [m for m in ("mujoco", "scipy", "matplotlib") if m in sys.modules]
+print(",".join(heavy) or "none")
+"""
+
+
+@pytest.mark.parametrize("args", [["--version"], ["states", "--json"]])
+def test_light_commands_import_no_mujoco(args):
+    out = subprocess.run(
+        [sys.executable, "-c", PROBE.format(args=args)], capture_output=True, text=True, check=True
+    )
+    assert out.stdout.strip().splitlines()[-1] == "none"
+
+
+def test_version_imports_not_even_numpy():
+    code = "import sys, dexmo.cli; print('numpy' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+
+
+def test_the_offered_names_mirror_the_registries():
+    from dexmo.knuckle.transitions import RULE_SETS
+    from dexmo.learn.experiment import EPISODE_LENGTH
+    from dexmo.learn.model_based import LEARNERS
+    from dexmo.learn.tasks import TASKS
+    from dexmo.posture.pushup import QUADRUPED_TILT
+
+    assert set(choices.TASKS) == set(TASKS)
+    assert choices.LEARNERS == tuple(LEARNERS)
+    assert choices.RULES == tuple(RULE_SETS)
+    assert choices.EPISODE_LENGTH == EPISODE_LENGTH
+    assert demo_cmd.QUADRUPED_TILT == QUADRUPED_TILT
