@@ -41,7 +41,7 @@ def test_the_offered_names_mirror_the_registries():
     from dexmo.posture.pushup import QUADRUPED_TILT
 
     assert set(choices.TASKS) == set(TASKS)
-    assert choices.LEARNERS == tuple(LEARNERS)
-    assert choices.RULES == tuple(RULE_SETS)
+    assert tuple(LEARNERS) == choices.LEARNERS
+    assert tuple(RULE_SETS) == choices.RULES
     assert choices.EPISODE_LENGTH == EPISODE_LENGTH
     assert demo_cmd.QUADRUPED_TILT == QUADRUPED_TILT
