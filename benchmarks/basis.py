@@ -1,21 +1,25 @@
-"""Cost of one prioritized update (Eq. 2, cascaded), dexmo vs. a plain NumPy reference.
+"""Cost of one prioritized update (Eq. 2, cascaded): the public ``PriorityStack.update`` against a
+plain NumPy Eq. (2) computing the same update, for 2, 3 and 5 levels at 2, 11 and 30 DOF, with
+1-row tasks (a scalar sensor per level) and 3-row tasks (a 3-vector sensor per level).
 
-Three numbers per case, all microseconds per update, measured side by side in one process:
+Per case, microseconds per update, measured side by side in one process (best of 5 repeats):
 
-* ``reference``: a straightforward NumPy Eq. (2): ``numpy.linalg.pinv`` of each J_k and of the
-  stacked superior Jacobians for the projector, starting from the J_k and phi_k;
-* ``dexmo core``: :func:`dexmo.basis.pseudoinverse` + :func:`dexmo.basis.prioritized_update` from
-  the same J_k and phi_k;
-* ``dexmo stack``: :meth:`PriorityStack.update` end to end, which also reads the sensor
-  resources, forms each J by the chain rule and steps every convergence predicate.
+* ``naive``: reads each level's sensor (sigma_k = A_k tau), forms e_k, J_k = 2 e_k^T de_k/dtau
+  and phi_k, then ``numpy.linalg.pinv`` of each J_k and of the stacked task Jacobians of the
+  levels above for each projector, N = I - pinv(T) T;
+* ``stack``: :meth:`PriorityStack.update` end to end (sensor resources, chain rule, every
+  convergence predicate stepped), the method users call;
+* ``core``: :func:`dexmo.basis.prioritized_update` from the same J_k and phi_k (for reference).
 
-Targets (issue 2): core at least 3x faster than the reference at the paper's sizes, and a 2-level
-update at 2 DOF under 20 us.  Run: ``python benchmarks/basis.py``.
+The two updates are checked equal (1e-9) before timing. Targets: the stack under 20 us for 2
+levels at 2 DOF, and at least 3x faster than naive in every case.
+Run: ``python benchmarks/basis.py``.
 """
 
 from __future__ import annotations
 
 import timeit
+from collections.abc import Callable
 
 import numpy as np
 
@@ -29,55 +33,88 @@ from dexmo.basis import (
     pseudoinverse,
 )
 
-
-def reference_update(jacobians: list[np.ndarray], phis: list[float]) -> np.ndarray:
-    n = jacobians[0].shape[1]
-    delta = -(np.linalg.pinv(jacobians[0]) * phis[0])[:, 0]
-    for k in range(1, len(jacobians)):
-        stacked = np.vstack(jacobians[:k])
-        projector = np.eye(n) - np.linalg.pinv(stacked) @ stacked
-        delta = delta + projector @ (-(np.linalg.pinv(jacobians[k]) * phis[k])[:, 0])
-    return delta
+GAIN = 0.5
 
 
-def core_update(jacobians: list[np.ndarray], phis: list[float]) -> np.ndarray:
-    deltas = [-phi * pseudoinverse(j)[:, 0] for j, phi in zip(jacobians, phis, strict=True)]
-    return prioritized_update(deltas, jacobians, remaining_nullspace=False)[0]
-
-
-def make_stack(depth: int, n: int, rng: np.random.Generator) -> PriorityStack:
+def make_case(
+    depth: int, n: int, rows: int, rng: np.random.Generator
+) -> tuple[PriorityStack, list[np.ndarray], list[np.ndarray]]:
+    """A stack of ``depth`` quadratic controllers on ``rows``-dimensional linear sensors."""
     q = ControlResource("q", tuple(f"q{i}" for i in range(n)))
-    controllers = []
+    controllers, matrices, references = [], [], []
     for k in range(depth):
-        a = rng.normal(size=(1, n))
-        sensor = SensorResource(f"s{k}", 1, lambda t, a=a: a @ t, {"q": lambda t, a=a: a})
-        controllers.append(Controller(f"c{k}", QuadraticPotential(), sensor, q, [1.0], gain=0.5))
-    return PriorityStack(controllers)
+        a = rng.normal(size=(rows, n))
+        ref = rng.normal(size=rows)
+        sensor = SensorResource(f"s{k}", rows, lambda t, a=a: a @ t, {"q": lambda t, a=a: a})
+        controllers.append(Controller(f"c{k}", QuadraticPotential(), sensor, q, ref, gain=GAIN))
+        matrices.append(a)
+        references.append(ref)
+    return PriorityStack(controllers), matrices, references
 
 
-def per_call_us(fn, number: int) -> float:  # type: ignore[no-untyped-def]
+def naive_update(tau: np.ndarray, matrices: list[np.ndarray], refs: list[np.ndarray]) -> np.ndarray:
+    n = tau.shape[0]
+    total = np.zeros(n)
+    tasks = []
+    for a, ref in zip(matrices, refs, strict=True):
+        e = ref - a @ tau
+        task = -a  # de/dtau
+        jac = (2.0 * e @ task).reshape(1, -1)
+        delta = -GAIN * float(e @ e) * (np.linalg.pinv(jac))[:, 0]
+        if tasks:
+            stacked = np.vstack(tasks)
+            delta = (np.eye(n) - np.linalg.pinv(stacked) @ stacked) @ delta
+        total += delta
+        tasks.append(task)
+    return total
+
+
+def core_update(tau: np.ndarray, matrices: list[np.ndarray], refs: list[np.ndarray]) -> np.ndarray:
+    deltas, tasks = [], []
+    for a, ref in zip(matrices, refs, strict=True):
+        e = ref - a @ tau
+        jac = (2.0 * e @ -a).reshape(1, -1)
+        deltas.append(-GAIN * float(e @ e) * pseudoinverse(jac)[:, 0])
+        tasks.append(-a)
+    return prioritized_update(deltas, tasks, remaining_nullspace=False)[0]
+
+
+def per_call_us(fn: Callable[[], object], number: int) -> float:
     return min(timeit.repeat(fn, number=number, repeat=5)) / number * 1e6
 
 
 def main() -> None:
     rng = np.random.default_rng(0)
-    print(f"{'case':<22}{'reference':>11}{'dexmo core':>12}{'ratio':>8}{'dexmo stack':>13}")
-    for depth, n in ((2, 2), (5, 2 + 3), (2, 11), (5, 11)):
-        jacobians = [rng.normal(size=(1, n)) for _ in range(depth)]
-        phis = [float(x) for x in rng.uniform(0.1, 1.0, size=depth)]
-        np.testing.assert_allclose(
-            core_update(jacobians, phis), reference_update(jacobians, phis), atol=1e-9
-        )
-        stack = make_stack(depth, n, rng)
-        tau = rng.normal(size=n)
-        number = 2000
-        ref = per_call_us(lambda j=jacobians, p=phis: reference_update(j, p), number)
-        core = per_call_us(lambda j=jacobians, p=phis: core_update(j, p), number)
-        full = per_call_us(lambda s=stack, t=tau: s.update(t), number)
-        print(
-            f"{f'{depth}-level, {n} DOF':<22}{ref:>9.1f}us{core:>10.1f}us{ref / core:>7.1f}x"
-            f"{full:>11.1f}us"
-        )
+    print(
+        f"{'case':<30}{'naive':>10}{'stack':>10}{'naive/stack':>13}{'core':>10}"
+        f"{'targets':>18}"
+    )
+    worst = float("inf")
+    for rows in (1, 3):
+        for depth in (2, 3, 5):
+            for n in (2, 11, 30):
+                stack, matrices, refs = make_case(depth, n, rows, rng)
+                tau = rng.normal(size=n)
+                expected = naive_update(tau, matrices, refs)
+                np.testing.assert_allclose(stack.update(tau), expected, atol=1e-9, rtol=1e-9)
+                np.testing.assert_allclose(
+                    core_update(tau, matrices, refs), expected, atol=1e-9, rtol=1e-9
+                )
+                number = 2000 if n < 30 else 1000
+                naive = per_call_us(lambda t=tau, m=matrices, r=refs: naive_update(t, m, r), number)
+                fast = per_call_us(lambda s=stack, t=tau: s.update(t), number)
+                core = per_call_us(lambda t=tau, m=matrices, r=refs: core_update(t, m, r), number)
+                ratio = naive / fast
+                worst = min(worst, ratio)
+                marks = "ratio ok" if ratio >= 3 else "RATIO < 3"
+                if depth == 2 and n == 2 and rows == 1:
+                    marks += ", <20us ok" if fast < 20 else ", NOT <20us"
+                label = f"{depth} levels, {n} DOF, {rows}-row tasks"
+                print(
+                    f"{label:<30}{naive:>8.1f}us{fast:>8.1f}us{ratio:>12.1f}x{core:>8.1f}us"
+                    f"{marks:>18}"
+                )
+    print(f"worst naive/stack ratio: {worst:.1f}x (target >= 3x)")
 
 
 if __name__ == "__main__":

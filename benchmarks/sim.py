@@ -1,4 +1,6 @@
-"""mj_step throughput of the uBot-5 scene, bare and with every accessor read each step.
+"""mj_step throughput of the uBot-5 scene: bare, through ``physics.step()`` (which reads
+MuJoCo's warning counters every step: NaN, divergence and the other faults), and with every
+accessor read each step.
 
 Issue 4 target: reading every accessor costs at most 50 % over the bare step. The paper's
 variables are MuJoCo sensors (computed in C inside mj_step, so they are part of the bare step
@@ -45,31 +47,45 @@ def nothing(physics: UBotPhysics) -> None:
     return None
 
 
-def timed(physics: UBotPhysics, read: Callable[[UBotPhysics], None], n: int) -> float:
-    """Seconds per step of n steps, each followed by ``read``."""
+def timed(
+    physics: UBotPhysics, read: Callable[[UBotPhysics], None], n: int, checked: bool = False
+) -> float:
+    """Seconds per step of n steps, each followed by ``read``; ``checked`` steps through
+    :meth:`UBotPhysics.step` (MuJoCo's warning counters read every step) instead of
+    ``mj_step``."""
     m, d = physics.model, physics.data
     start = time.perf_counter()
-    for _ in range(n):
-        mujoco.mj_step(m, d)
-        read(physics)
+    if checked:
+        for _ in range(n):
+            physics.step()
+            read(physics)
+    else:
+        for _ in range(n):
+            mujoco.mj_step(m, d)
+            read(physics)
     return (time.perf_counter() - start) / n
 
 
 def main(repeats: int = 30, n: int = 1000) -> None:
     physics = UBotPhysics()
-    loops = {"bare": nothing, "individual": individual_accessors, "snapshot": snapshot}
+    loops = {
+        "bare mj_step": (nothing, False),
+        "physics.step()": (nothing, True),
+        "mj_step + individual accessors": (individual_accessors, False),
+        "physics.step() + individual accessors": (individual_accessors, True),
+        "mj_step + paper_variables()": (snapshot, False),
+        "physics.step() + paper_variables()": (snapshot, True),
+    }
     best = dict.fromkeys(loops, float("inf"))
     for _ in range(repeats):
-        for name, read in loops.items():
+        for name, (read, checked) in loops.items():
             pose(physics, "quadruped")
-            best[name] = min(best[name], timed(physics, read, n))
-    bare = best["bare"]
-    print(f"bare mj_step               : {1 / bare:10,.0f} steps/s ({bare * 1e6:.1f} us)")
-    for name, label in (("individual", "individual accessors"), ("snapshot", "paper_variables()")):
-        t = best[name]
+            best[name] = min(best[name], timed(physics, read, n, checked))
+    bare = best["bare mj_step"]
+    for name, t in best.items():
         print(
-            f"step + {label:20s}: {1 / t:10,.0f} steps/s ({t * 1e6:.1f} us), "
-            f"overhead {100 * (t / bare - 1):.0f} % (target <= 50 %)"
+            f"{name:<40}: {1 / t:10,.0f} steps/s ({t * 1e6:5.1f} us), "
+            f"overhead {100 * (t / bare - 1):4.0f} % (target for the whole path <= 50 %)"
         )
     print(f"real-time factor bare      : {physics.timestep / bare:.0f}x")
 

@@ -178,3 +178,32 @@ def test_a_tiny_inferior_inside_the_superior_row_space_leaks_only_round_off():
     leak = sup.evaluate(tau).task_jacobian @ (inf << sup).plan(tau).delta_tau
     assert np.abs(raw).max() > 1e6
     assert np.abs(leak).max() <= 1e-9 * np.abs(raw).max()
+
+
+@given(st.integers(1, 5), st.integers(1, 7), st.data())
+def test_the_fast_update_is_the_planned_update(depth, n, data):
+    # PriorityStack.update holds the nullspace as orthonormal rows; plan() builds explicit
+    # projectors with thresholded pseudoinverses: the same update, to round-off
+    stack = PriorityStack(random_stack(data, depth, n))
+    tau = data.draw(arrays(float, n, elements=elements), label="tau")
+    plan = stack.plan(tau)
+    fast = stack.update(tau)
+    # round-off of either projector is relative to the largest update it is applied to (a tiny
+    # Jacobian makes a huge one, see the test below)
+    scale = 1.0 + max(float(np.abs(level.output.delta_tau).max()) for level in plan.levels)
+    np.testing.assert_allclose(fast, plan.delta_tau, atol=1e-7 * scale, rtol=1e-7)
+
+
+def test_the_fast_update_steps_every_predicate():
+    stack = PriorityStack(random_stack_fixed())
+    stack.update(np.zeros(3))
+    assert all(c.predicate.samples == 1 for c in stack.levels)
+
+
+def random_stack_fixed():
+    q = control(3)
+    rng = np.random.default_rng(0)
+    return [
+        linear_controller(f"c{k}", rng.normal(size=(2, 3)), np.zeros(2), np.ones(2), q)
+        for k in range(3)
+    ]

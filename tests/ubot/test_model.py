@@ -220,3 +220,19 @@ def test_accessors_follow_a_changed_state(physics):
     before = physics.body_tilt()
     set_sagittal(physics, 0.4, math.pi - 2.0, 1.2)
     assert physics.body_tilt() == pytest.approx(0.4, abs=1e-9) != before
+
+
+@pytest.mark.parametrize("field", ["qpos", "qvel"])
+def test_a_nan_state_is_a_reported_physics_fault(field):
+    from dexmo.ubot.physics import PhysicsError
+
+    physics = UBotPhysics()
+    pose(physics, "quadruped")
+    physics.step(10)
+    getattr(physics.data, field)[3] = float("nan")
+    with pytest.raises(PhysicsError, match="MuJoCo warning at t=.*BADQ"):
+        physics.step()
+    pose(physics, "quadruped")  # a reset clears MuJoCo's counters: the next fault is reported too
+    physics.data.qvel[0] = float("inf")
+    with pytest.raises(PhysicsError, match="BADQ"):
+        physics.step(5)

@@ -38,7 +38,7 @@ import numpy as np
 
 from dexmo.basis.controller import Controller, ControllerOutput
 from dexmo.basis.exceptions import CompositionError
-from dexmo.basis.linalg import DEFAULT_ATOL, FloatArray, project_out
+from dexmo.basis.linalg import DEFAULT_ATOL, FloatArray, NullspaceBasis, project_out
 
 SUBJECT_TO = "◁"
 """How the operator is printed everywhere (the paper's triangle)."""
@@ -175,8 +175,27 @@ class PriorityStack:
         return CompositionPlan(self.dofs, levels, total, projectors[-1])
 
     def update(self, context: Any) -> FloatArray:
-        """One control step: step every predicate and return :math:`\\Delta\\tau` (stack dofs)."""
-        return self.plan(context, observe=True).delta_tau
+        """One control step: step every predicate and return :math:`\\Delta\\tau` (stack dofs).
+
+        The same update as ``plan(context, observe=True).delta_tau`` (tested), by a faster path:
+        the nullspace of the levels above is held as orthonormal rows
+        (:class:`~dexmo.basis.linalg.NullspaceBasis`) rather than as an explicit projector,
+        and no per-level plan is built."""
+        nullspace = NullspaceBasis(len(self.dofs))
+        total: FloatArray | None = None
+        last = len(self.levels) - 1
+        for k, controller in enumerate(self.levels):
+            delta, task = controller.step_terms(context)
+            if not self._shared:
+                delta, task = self._embed(k, delta, task)
+            if total is None:
+                total = delta.copy()
+            else:
+                total += nullspace.project(delta)
+            if k < last:
+                nullspace.add(task)
+        assert total is not None  # a stack has at least one level
+        return total
 
 
 def subject_to(

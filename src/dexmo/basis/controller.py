@@ -22,14 +22,15 @@ minimum; give such a controller damping (``damping`` > 0) or a potential whose m
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from dexmo.basis.exceptions import InvalidParameterError, ShapeError
-from dexmo.basis.linalg import FloatArray, pseudoinverse
+from dexmo.basis.exceptions import InvalidParameterError, NonFiniteError, ShapeError
+from dexmo.basis.linalg import DEFAULT_ATOL, FloatArray, pseudoinverse
 from dexmo.basis.potentials import Potential
 from dexmo.basis.predicate import ConvergencePredicate, PredicateValue
 from dexmo.basis.resources import ConstantResource, ControlResource, SensorResource
@@ -118,33 +119,85 @@ class Controller:
         return self.control.dofs
 
     def evaluate(self, context: Any) -> ControllerOutput:
-        """Compute :math:`\\phi`, :math:`J` and :math:`\\Delta\\tau`; the predicate is untouched."""
+        """Compute :math:`\\phi`, :math:`J` and :math:`\\Delta\\tau`; the predicate is untouched.
+
+        The resources' values are checked for shape as they are read; finiteness is checked
+        once, on scalars of the result (a NaN or infinity in any resource reaches
+        :math:`\\phi` or :math:`|J|^2`), and only then resource by resource, so the error still
+        names the resource that read it."""
+        phi, sigma, reference, gradient, task, delta = self._terms(context)
+        jacobian = gradient.reshape(1, -1)
+        return ControllerOutput(self.name, self.dofs, phi, sigma, reference, jacobian, task, delta)
+
+    def _terms(
+        self, context: Any
+    ) -> tuple[float, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+        """``(phi, sigma, reference, J as a vector, task_jacobian, delta_tau)``, checked finite."""
+        terms, check = self._compute(context, check_finite=False)
+        if not math.isfinite(check):
+            self._compute(context, check_finite=True)  # names the resource that read it
+            raise NonFiniteError(
+                f"controller {self.name!r}: non-finite update (phi = {terms[0]}) from finite "
+                "resource values: the potential or its Jacobian overflowed"
+            )
+        return terms
+
+    def _compute(
+        self, context: Any, *, check_finite: bool
+    ) -> tuple[tuple[float, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray], float]:
+        """The terms of :meth:`_terms` and a scalar that is finite iff every term is."""
         name = self.name
-        sigma = self.sensor.value(context, owner=name)
-        reference = self.reference.value(context, owner=name)
-        s_sens = self.sensor.sensitivity(context, self.control, owner=name)
-        r_sens = self.reference.sensitivity(context, self.control, owner=name)
+        sensor, reference_resource, control = self.sensor, self.reference, self.control
+        sigma = sensor.value(context, owner=name, check_finite=check_finite)
+        reference = reference_resource.value(context, owner=name, check_finite=check_finite)
+        s_sens = sensor.sensitivity(context, control, owner=name, check_finite=check_finite)
+        r_sens = reference_resource.sensitivity(
+            context, control, owner=name, check_finite=check_finite
+        )
         potential = self.potential
         residual = potential.residual(sigma, reference)
         task: FloatArray | None = None
         if residual is not None:
             task = potential.residual_control_jacobian(sigma, reference, s_sens, r_sens)
         if residual is not None and task is not None:
+            # phi = e^T e and J = 2 e^T de/dtau: the pseudoinverse of the single row J in closed
+            # form (dexmo.basis.linalg), fused into the update -k J# phi. A non-finite value in
+            # e or de/dtau makes phi or |J|^2 non-finite (0 * inf is NaN), so their sum is the
+            # check.
             phi = float(residual @ residual)
-            jacobian = (2.0 * residual @ task).reshape(1, -1)
-        else:
-            phi = potential.value(sigma, reference)
-            grad = potential.gradient(sigma, reference)
-            jacobian = (grad.wrt_sensor @ s_sens + grad.wrt_reference @ r_sens).reshape(1, -1)
-            task = jacobian
+            half_gradient = residual @ task
+            norm2 = 4.0 * float(half_gradient @ half_gradient)
+            gradient = 2.0 * half_gradient
+            check = phi + norm2
+            if not math.isfinite(check):  # reported by the caller; compute nothing more
+                return (phi, sigma, reference, gradient, task, gradient), check
+            if norm2 <= DEFAULT_ATOL * DEFAULT_ATOL:
+                delta = np.zeros(gradient.shape[0])
+            else:
+                scale = -2.0 * self.gain * phi / (norm2 + self.damping * self.damping)
+                delta = scale * half_gradient
+            return (phi, sigma, reference, gradient, task, delta), check
+        phi = potential.value(sigma, reference)
+        grad = potential.gradient(sigma, reference)
+        gradient = grad.wrt_sensor @ s_sens + grad.wrt_reference @ r_sens
+        jacobian = gradient.reshape(1, -1)
         delta = -self.gain * phi * pseudoinverse(jacobian, damping=self.damping)[:, 0]
-        return ControllerOutput(name, self.dofs, phi, sigma, reference, jacobian, task, delta)
+        return (phi, sigma, reference, gradient, jacobian, delta), phi + float(delta.sum()) + float(
+            gradient.sum()
+        )
 
     def step(self, context: Any) -> ControllerOutput:
         """Evaluate and feed :math:`\\phi` to the convergence predicate."""
         out = self.evaluate(context)
         self.predicate.observe(out.phi)
         return out
+
+    def step_terms(self, context: Any) -> tuple[FloatArray, FloatArray]:
+        """:meth:`step` for a composition's hot path: feed the predicate and return only
+        ``(delta_tau, task_jacobian)``, without building a :class:`ControllerOutput`."""
+        terms = self._terms(context)
+        self.predicate.observe(terms[0])
+        return terms[5], terms[4]
 
     @property
     def state(self) -> PredicateValue:

@@ -18,6 +18,8 @@ Single-row Jacobians (one scalar potential, the common case in the paper) take a
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -84,3 +86,53 @@ def project_out(
         return result
     reduced: FloatArray = projector - pseudoinverse(jn, rcond=rcond, atol=atol) @ jn
     return reduced
+
+
+class NullspaceBasis:
+    r"""The nullspace projector :math:`N = I - Q^TQ` of a cascade of task Jacobians, held as the
+    orthonormal rows :math:`Q` that span their row spaces (the fast path of
+    :meth:`dexmo.basis.PriorityStack.update`).
+
+    :meth:`add` orthogonalizes each new row against :math:`Q` by classical Gram-Schmidt, a second
+    pass only when the first cancelled more than half the row ("twice is enough"), and keeps
+    what is left if it is longer than ``max(atol, rcond * |row|)``: the thresholds of
+    :func:`pseudoinverse`, so :math:`N` equals what :func:`project_out` builds to round-off.
+    :meth:`project` applies :math:`N` with two small matrix-vector products: no
+    :math:`n \times n` matrix and no SVD.
+    """
+
+    def __init__(self, n: int, *, atol: float = DEFAULT_ATOL, rcond: float = DEFAULT_RCOND):
+        self._rows = np.empty((n, n))
+        self.rank = 0
+        self.atol = atol
+        self.rcond = rcond
+
+    def add(self, rows: FloatArray) -> None:
+        """Extend the span by ``rows`` (a task Jacobian)."""
+        for row in rows:
+            length = math.sqrt(float(row @ row))
+            if length <= self.atol:
+                continue
+            m = self.rank
+            if m == 0:
+                r = row
+                norm = length
+            else:
+                q = self._rows[:m]
+                r = row - (row @ q.T) @ q
+                norm = math.sqrt(float(r @ r))
+                if norm < 0.5 * length:
+                    r = r - (r @ q.T) @ q
+                    norm = math.sqrt(float(r @ r))
+            if norm <= max(self.atol, self.rcond * length) or m == self._rows.shape[0]:
+                continue
+            self._rows[m] = r / norm
+            self.rank = m + 1
+
+    def project(self, vector: FloatArray) -> FloatArray:
+        """:math:`N v`."""
+        if self.rank == 0:
+            return vector
+        q = self._rows[: self.rank]
+        result: FloatArray = vector - (vector @ q.T) @ q
+        return result

@@ -76,23 +76,33 @@ class SensorResource:
         """Names of the control resources this sensor has a sensitivity for."""
         return tuple(self._sensitivities)
 
-    def value(self, context: Any, *, owner: str = "") -> FloatArray:
-        r"""Read :math:`\sigma`, checking its shape and that it is finite."""
+    def value(self, context: Any, *, owner: str = "", check_finite: bool = True) -> FloatArray:
+        r"""Read :math:`\sigma`, checking its shape and (unless ``check_finite`` is false, for a
+        caller that checks its own result) that it is finite."""
         sigma = np.asarray(self._read(context), dtype=float).reshape(-1)
-        where = f"controller {owner!r}, " if owner else ""
         if sigma.shape != (self.dimension,):
+            where = f"controller {owner!r}, " if owner else ""
             raise ShapeError(
                 f"{where}sensor resource {self.name!r}: read a value of shape {sigma.shape}, "
                 f"expected ({self.dimension},)"
             )
-        if not np.isfinite(sigma).all():
+        if check_finite and not np.isfinite(sigma).all():
+            where = f"controller {owner!r}, " if owner else ""
             raise NonFiniteError(
                 f"{where}sensor resource {self.name!r}: non-finite value {sigma.tolist()}"
             )
         return sigma
 
-    def sensitivity(self, context: Any, control: ControlResource, *, owner: str = "") -> FloatArray:
-        r"""Return :math:`\partial\sigma/\partial\tau` for ``control``."""
+    def sensitivity(
+        self,
+        context: Any,
+        control: ControlResource,
+        *,
+        owner: str = "",
+        check_finite: bool = True,
+    ) -> FloatArray:
+        r"""Return :math:`\partial\sigma/\partial\tau` for ``control`` (``check_finite`` as in
+        :meth:`value`)."""
         where = f"controller {owner!r}: " if owner else ""
         try:
             fn = self._sensitivities[control.name]
@@ -110,7 +120,7 @@ class SensorResource:
                 f"{control.name!r} has shape {jac.shape}, expected "
                 f"({self.dimension}, {control.dimension})"
             )
-        if not np.isfinite(jac).all():
+        if check_finite and not np.isfinite(jac).all():
             raise NonFiniteError(
                 f"{where}sensitivity of sensor resource {self.name!r} to {control.name!r} is "
                 "not finite"
@@ -129,10 +139,17 @@ class ConstantResource(SensorResource):
         self._zeros: dict[int, FloatArray] = {}
         super().__init__(name, arr.shape[0], lambda _ctx: self._constant)
 
-    def value(self, context: Any, *, owner: str = "") -> FloatArray:
+    def value(self, context: Any, *, owner: str = "", check_finite: bool = True) -> FloatArray:
         return self._constant
 
-    def sensitivity(self, context: Any, control: ControlResource, *, owner: str = "") -> FloatArray:
+    def sensitivity(
+        self,
+        context: Any,
+        control: ControlResource,
+        *,
+        owner: str = "",
+        check_finite: bool = True,
+    ) -> FloatArray:
         zeros = self._zeros.get(control.dimension)
         if zeros is None:
             zeros = self._zeros[control.dimension] = np.zeros((self.dimension, control.dimension))

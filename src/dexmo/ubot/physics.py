@@ -114,7 +114,7 @@ class UBotPhysics:
             self._geom_part[m.geom(name).id] = code
         self._geom_part[self._floor] = -1
         self._stamp = 0
-        self._warnings_seen = 0
+        self._warning_counts = self.data.warning.number  # a live view of MuJoCo's counters
         self._contact_key: tuple[float, int, int, int] | None = None
         self._contact_cache: tuple[np.ndarray, np.ndarray, np.ndarray] = (
             np.zeros(0, dtype=int),
@@ -170,17 +170,26 @@ class UBotPhysics:
         self._stamp += 1
 
     def step(self, n: int = 1) -> None:
-        """Advance ``n`` steps; raise :class:`PhysicsError` on NaN, divergence or a MuJoCo
-        warning (MuJoCo itself resets a diverging state and counts a warning)."""
+        """Advance ``n`` steps (one ``mj_step`` call with ``nstep``); raise
+        :class:`PhysicsError` if MuJoCo counted a warning.
+
+        MuJoCo checks every step, in C, that qpos, qvel and qacc are finite and not huge; if
+        one is not it counts a warning (``mjWARN_BADQPOS``/``BADQVEL``/``BADQACC``) and resets
+        the state, so NaN, divergence and the other warnings (a full contact buffer, say) are
+        all read here from MuJoCo's own counters: one read of a live view of them per call, a
+        microsecond, instead of summing the state. A reported warning's counters are cleared."""
         m, d = self.model, self.data
-        for _ in range(n):
+        if n == 1:
             mujoco.mj_step(m, d)
-        if not math.isfinite(float(d.qvel.sum()) + float(d.qpos.sum())):
-            raise PhysicsError(f"non-finite state at t={d.time:.3f} s")
-        count = self.warning_count()
-        if count > self._warnings_seen:
-            self._warnings_seen = count
-            raise PhysicsError(f"MuJoCo warning at t={d.time:.3f} s: {self.warnings()}")
+        else:
+            mujoco.mj_step(m, d, nstep=n)
+        if self._warning_counts.any():
+            kinds = self.warnings()
+            self._warning_counts[:] = 0  # reported once: the next fault is reported afresh
+            raise PhysicsError(
+                f"MuJoCo warning at t={d.time:.3f} s: {kinds} (a bad qpos, qvel or qacc means "
+                "NaN or divergence; MuJoCo has reset the state)"
+            )
 
     def warning_count(self) -> int:
         return int(self.data.warning.number.sum())
