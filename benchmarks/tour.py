@@ -1,24 +1,44 @@
-"""Real-time factor of the postural tour in physics (issue 5 target: at least 20x faster than
-real time). Run: ``python benchmarks/tour.py``."""
+"""Real-time factor of the postural tour in physics, in wall and CPU time, beside the ceiling
+that bare ``mj_step`` sets for the same model and number of steps (targets: issue 11 >= 40x in
+CPU time, issue 16 >= 80x). Run: ``python benchmarks/tour.py [SEEDS...]``."""
 
 from __future__ import annotations
 
+import sys
 import time
 
+import mujoco
+
 from dexmo.posture.tour import run_tour, tour_summary
+from dexmo.ubot.physics import UBotPhysics
+from dexmo.ubot.posing import pose
 
 
-def main() -> None:
-    for seed in (0, 1):
-        start = time.perf_counter()
+def bare_ceiling(steps: int) -> float:
+    """Simulated seconds per CPU second of ``steps`` bare mj_step calls from the quadruped."""
+    physics = UBotPhysics()
+    pose(physics, "quadruped")
+    m, d = physics.model, physics.data
+    start = time.process_time()
+    for _ in range(steps):
+        mujoco.mj_step(m, d)
+    return steps * physics.timestep / (time.process_time() - start)
+
+
+def main(seeds: list[int]) -> None:
+    timestep = UBotPhysics().timestep
+    for seed in seeds:
+        wall0, cpu0 = time.perf_counter(), time.process_time()
         summary = tour_summary(run_tour(seed))
-        wall = time.perf_counter() - start
+        wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
         sim = summary["simulated_s"]
+        ceiling = bare_ceiling(int(sim / timestep))
         print(
-            f"seed {seed}: {sim:.1f} s simulated in {wall:.2f} s wall = {sim / wall:.1f}x real time"
-            f" (target >= 20x), success={summary['success']}"
+            f"seed {seed}: {sim:.1f} s simulated; {sim / wall:.1f}x real time in wall time, "
+            f"{sim / cpu:.1f}x in CPU time (targets >= 40x / >= 80x); bare mj_step ceiling "
+            f"{ceiling:.0f}x; success={summary['success']}"
         )
 
 
 if __name__ == "__main__":
-    main()
+    main([int(s) for s in sys.argv[1:]] or [0, 1])

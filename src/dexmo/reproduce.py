@@ -119,18 +119,18 @@ def run_reproduction(
         if learner != "q"
         for task in ("forward", "rotate")
     }
-    # Fig. 8's comparison for the learner that explores every pair it can reach
+    # Fig. 8's comparison also for the learner that explores every pair it can reach
+    rmax = learn_all(runs, seed, learner="rmax")
     results["fig8_rmax_end_values"] = {
-        f"{task}_{'concurrent' if concurrency else 'single'}": statistics.fmean(
-            run_experiments(task, runs, seed, concurrency=concurrency, learner="rmax").to_dict()[
+        summary_key(task, concurrency): statistics.fmean(
+            summary.to_dict()[
                 "greedy_translation_m" if task == "forward" else "greedy_rotation_rad"
             ]
         )
-        for task in ("forward", "rotate")
-        for concurrency in (True, False)
+        for (task, concurrency), summary in rmax.items()
     }
     step(SECTIONS[4])
-    results["figures"] = write_figures(out, learned, seed)
+    results["figures"] = write_figures(out, learned, seed, also=("R-max", rmax))
     step(SECTIONS[5])
     media: dict[str, Path] = {"fig2": draw_transition_graph(out / "fig2_transition_graph.svg")}
     try:

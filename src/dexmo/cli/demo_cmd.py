@@ -27,6 +27,7 @@ def pushup(
     """Run c(eps2^2) ◁ c(eps1^2) on the closed chain of Fig. 3 and print phi per iteration."""
     from dexmo.posture.pushup import pushup_controller, run_kinematic_pushup
     from dexmo.ubot.sagittal import arm_angles_for
+
     if not (math.isfinite(theta1_ref) and abs(theta1_ref) <= math.pi / 2):
         typer.echo(
             f"error: --theta1-ref {theta1_ref} is not a body tilt: give a finite angle in "

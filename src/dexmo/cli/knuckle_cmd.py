@@ -27,6 +27,7 @@ def states(
         KnuckleMDP,
     )
     from dexmo.knuckle.transitions import PAPER_COUNT_RULES, get_rules
+
     try:
         chosen = get_rules(rules)
     except ValueError as exc:

@@ -25,21 +25,25 @@ def draw_gait_comparison(
     forward: dict[str, list[float]], rotation: dict[str, list[float]], path: Path
 ) -> Path:
     """``forward``/``rotation`` map a curve name to its cumulative values per action."""
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.6))
+    fig, axes = plt.subplots(1, 2, figsize=(10, 5.0))
     for ax, curves, ylabel, title in (
         (axes[0], forward, "cumulative forward translation [m]", "(a) forward task"),
         (axes[1], rotation, "cumulative clockwise rotation [rad]", "(b) rotate task"),
     ):
-        for name, values in curves.items():
-            ax.plot(np.arange(1, len(values) + 1), values, label=name)
+        for k, (name, values) in enumerate(curves.items()):
+            # curves after the first three (the paper's) are another learner's: dashed
+            style = "-" if k < 3 else "--"
+            ax.plot(np.arange(1, len(values) + 1), values, style, label=name)
         ax.set_xlabel("number of actions")
         ax.set_ylabel(ylabel)
         ax.set_title(title)
         ax.grid(alpha=0.3)
     # one legend below both panels, where it covers no curve
     handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=len(labels), frameon=False)
-    fig.tight_layout(rect=(0.0, 0.08, 1.0, 1.0))
+    columns = min(len(labels), 3)
+    rows = -(-len(labels) // columns)
+    fig.legend(handles, labels, loc="lower center", ncol=columns, frameon=False)
+    fig.tight_layout(rect=(0.0, 0.06 * rows + 0.02, 1.0, 1.0))
     path.parent.mkdir(parents=True, exist_ok=True)
     with atomic_path(path) as tmp:
         fig.savefig(tmp)
