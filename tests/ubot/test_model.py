@@ -223,8 +223,10 @@ def test_accessors_follow_a_changed_state(physics):
 
 
 @pytest.mark.parametrize("field", ["qpos", "qvel"])
-def test_a_nan_state_is_a_reported_physics_fault(field):
+def test_a_nan_state_is_a_reported_physics_fault(field, tmp_path, monkeypatch):
     from dexmo.ubot.physics import PhysicsError
+
+    monkeypatch.chdir(tmp_path)  # MuJoCo writes MUJOCO_LOG.TXT into the working directory
 
     physics = UBotPhysics()
     pose(physics, "quadruped")
