@@ -1,17 +1,25 @@
 """Real-time factor of the postural tour in physics, in wall and CPU time, beside the ceiling
 that bare ``mj_step`` sets for the same model and number of steps (targets: issue 11 >= 40x in
-CPU time, issue 16 >= 80x). Run: ``python benchmarks/tour.py [SEEDS...]``."""
+CPU time, issue 16 >= 80x). Run: ``python benchmarks/tour.py [SEEDS...]``.
+
+BLAS runs single-threaded here (``OPENBLAS_NUM_THREADS=1`` unless set): the tour's matrices are
+3 x 3 to 10 x 10, and with two threads OpenBLAS's idle worker spins after each call, which adds
+about 25 % of CPU time (47x instead of 58x on seed 0) without changing wall time.
+"""
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 
-import mujoco
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # before NumPy is imported (docstring)
 
-from dexmo.posture.tour import run_tour, tour_summary
-from dexmo.ubot.physics import UBotPhysics
-from dexmo.ubot.posing import pose
+import mujoco  # noqa: E402
+
+from dexmo.posture.tour import run_tour, tour_summary  # noqa: E402
+from dexmo.ubot.physics import UBotPhysics  # noqa: E402
+from dexmo.ubot.posing import pose  # noqa: E402
 
 
 def bare_ceiling(steps: int) -> float:

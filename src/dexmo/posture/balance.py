@@ -118,19 +118,24 @@ class BalanceController:
         self.model = pendulum_from_physics(physics)
         self.torque_limit = physics.params.torques.wheel
         self.gain = lqr_gain(self.model, self.torque_limit)
-        self._gyro = physics.model.sensor("imu_gyro").adr[0]
+        self._gyro = int(physics.model.sensor("imu_gyro").adr[0])
+        m = physics.model
+        wheels = ("left_wheel", "right_wheel")
+        self._wheel_q = tuple(int(m.jnt_qposadr[m.joint(j).id]) for j in wheels)
+        self._wheel_v = tuple(int(m.jnt_dofadr[m.joint(j).id]) for j in wheels)
+        self._wheel_act = tuple(m.actuator(j).id for j in wheels)
         self.x_ref = 0.0
 
     def state(self) -> np.ndarray:
+        """(x, theta, x_dot, theta_dot) of the wheeled inverted pendulum (scalar reads: it runs
+        every physics step)."""
         p, d = self.physics, self.physics.data
         theta = p.body_tilt()
-        gyro = d.sensordata[self._gyro : self._gyro + 3]
-        theta_dot = float(gyro[1])
-        wheels = (p.joint_angle("left_wheel") + p.joint_angle("right_wheel")) / 2.0
-        m = p.model
-        wheel_rate = float(
-            np.mean([d.qvel[m.jnt_dofadr[m.joint(j).id]] for j in ("left_wheel", "right_wheel")])
-        )
+        theta_dot = float(d.sensordata[self._gyro + 1])
+        (ql, qr), (vl, vr) = self._wheel_q, self._wheel_v
+        qpos, qvel = d.qpos, d.qvel
+        wheels = (qpos[ql] + qpos[qr]) / 2.0
+        wheel_rate = (qvel[vl] + qvel[vr]) / 2.0
         r = self.model.wheel_radius
         return np.array(
             [r * (wheels + theta) - self.x_ref, theta, r * (wheel_rate + theta_dot), theta_dot]
@@ -143,8 +148,9 @@ class BalanceController:
         total = max(-2 * self.torque_limit, min(2 * self.torque_limit, total))
         yaw_rate = float(d.sensordata[self._gyro + 2])
         diff = -YAW_DAMPING * yaw_rate
-        self.physics.set_control("left_wheel", total / 2 - diff)
-        self.physics.set_control("right_wheel", total / 2 + diff)
+        left, right = self._wheel_act
+        d.ctrl[left] = total / 2 - diff
+        d.ctrl[right] = total / 2 + diff
         return total
 
 

@@ -45,6 +45,8 @@ STABILIZER_TOLERANCE = 0.015
 """A stabilizer in physics has converged when |COM - ZMP| is below this (m)."""
 IK_ITERATIONS = 20
 IK_DAMPING = 1e-3
+IK_TOLERANCE = 1e-5
+"""The arm IK stops when each held knuckle is this close (m) to its target."""
 
 
 @dataclass
@@ -87,6 +89,10 @@ class _BaseTracker:
             s: [int(m.jnt_qposadr[m.joint(f"{s}_{j}").id]) for j in ARM_JOINTS] for s in SIDES
         }
         self.site = {s: m.site(f"{s}_knuckle").id for s in SIDES}
+        self._arm_qpos_idx = {s: np.array(self.arm_qpos[s]) for s in SIDES}
+        self._arm_dof_idx = {s: np.array(self.arm_dofs[s]) for s in SIDES}
+        self._jac = np.zeros((3, m.nv))
+        self._damping = IK_DAMPING * np.eye(3)
         self.targets = {
             s: physics.knuckle_position(s)
             for s in SIDES
@@ -117,22 +123,26 @@ class _BaseTracker:
         quat = np.zeros(4)
         mujoco.mju_mulQuat(quat, yaw, pitch)
         d.qpos[3:7] = quat
-        jac = np.zeros((3, m.nv))
+        jac = self._jac
         for side, target in self.targets.items():
-            for i, adr in enumerate(self.arm_qpos[side]):
-                d.qpos[adr] = self.arm_q[side][i]
+            adrs, dofs, site = self._arm_qpos_idx[side], self._arm_dof_idx[side], self.site[side]
+            d.qpos[adrs] = self.arm_q[side]
             for _ in range(IK_ITERATIONS):
                 mujoco.mj_kinematics(m, d)
-                error = target - d.site_xpos[self.site[side]]
-                if float(error @ error) < 1e-10:
+                error = target - d.site_xpos[site]
+                if float(error @ error) < IK_TOLERANCE**2:
                     break
                 mujoco.mj_comPos(m, d)  # Jacobians need com-based quantities, not just poses
-                mujoco.mj_jacSite(m, d, jac, None, self.site[side])
-                j = jac[:, self.arm_dofs[side]]
-                dq = j.T @ np.linalg.solve(j @ j.T + IK_DAMPING * np.eye(3), error)
-                for i, adr in enumerate(self.arm_qpos[side]):
-                    d.qpos[adr] += dq[i]
-            self.arm_q[side] = np.array([d.qpos[adr] for adr in self.arm_qpos[side]])
+                mujoco.mj_jacSite(m, d, jac, None, site)
+                j = jac[:, dofs]
+                # damped least squares, dq = J^T (J J^T + lambda I)^-1 e, the 3 x 3 system solved
+                # by MuJoCo's Cholesky (no NumPy linalg call overhead)
+                a = j @ j.T + self._damping
+                mujoco.mju_cholFactor(a, 0.0)
+                y = np.empty(3)
+                mujoco.mju_cholSolve(y, a, error)
+                d.qpos[adrs] += j.T @ y
+            self.arm_q[side] = d.qpos[adrs].copy()
 
     def command(self) -> None:
         p = self.physics

@@ -29,12 +29,12 @@ class WheelServo:
         self._dof = {w: int(m.jnt_dofadr[m.joint(f"{w}_wheel").id]) for w in WHEELS}
         self._act = {w: m.actuator(f"{w}_wheel").id for w in WHEELS}
         self._limit = physics.params.torques.wheel
+        self._plan = tuple((w, self._qpos[w], self._dof[w], self._act[w]) for w in WHEELS)
 
     def apply(self) -> None:
-        """Set this step's wheel torques."""
+        """Set this step's wheel torques (scalar arithmetic: it runs every physics step)."""
         d = self.physics.data
-        for w in WHEELS:
-            torque = (
-                WHEEL_KP * (self.ref[w] - d.qpos[self._qpos[w]]) - WHEEL_KD * d.qvel[self._dof[w]]
-            )
-            d.ctrl[self._act[w]] = min(self._limit, max(-self._limit, torque))
+        qpos, qvel, ctrl, limit, ref = d.qpos, d.qvel, d.ctrl, self._limit, self.ref
+        for w, qadr, dof, act in self._plan:
+            torque = WHEEL_KP * (ref[w] - qpos[qadr]) - WHEEL_KD * qvel[dof]
+            ctrl[act] = limit if torque > limit else -limit if torque < -limit else torque
