@@ -195,41 +195,16 @@ def test_reproduce_out_a_file(tmp_path):
     assert "is a file" in no_traceback(runner.invoke(app, ["reproduce", "--out", str(target)]))
 
 
-def test_sweep_on_an_address_that_is_not_ray_fails_within_seconds(tmp_path):
-    import socket
-    import threading
+def test_sweep_on_an_address_that_is_not_ray_fails_within_seconds(tmp_path, not_ray_address):
     import time
 
-    server = socket.socket()
-    server.bind(("127.0.0.1", 0))
-    server.listen()
-    server.settimeout(0.2)
-    stop = threading.Event()
-
-    def answer():
-        while not stop.is_set():
-            try:
-                conn, _ = server.accept()
-            except OSError:
-                continue
-            conn.sendall(b"HTTP/1.0 200 OK\r\n\r\nnot ray\r\n")
-            conn.close()
-
-    thread = threading.Thread(target=answer, daemon=True)
-    thread.start()
     out = tmp_path / "s.csv"
     out.write_text("earlier rows\n")
     start = time.monotonic()
-    try:
-        address = f"127.0.0.1:{server.getsockname()[1]}"
-        result = runner.invoke(
-            app, ["sweep", "--backend", "ray", "--address", address, "--out", str(out)]
-        )
-    finally:
-        stop.set()
-        thread.join()
-        server.close()
+    result = runner.invoke(
+        app, ["sweep", "--backend", "ray", "--address", not_ray_address, "--out", str(out)]
+    )
     assert time.monotonic() - start < 20  # the probe gives up after 10 s
     text = no_traceback(result)
-    assert f"Ray address {address}" in text
+    assert f"Ray address {not_ray_address}" in text
     assert out.read_text() == "earlier rows\n"  # nothing lost

@@ -85,34 +85,10 @@ def test_an_output_that_is_a_directory_is_refused(tmp_path):
         sweep("forward", 2, 0, tmp_path)
 
 
-def test_a_server_that_is_not_ray_fails_fast():
-    import socket
-    import threading
+def test_a_server_that_is_not_ray_fails_fast(not_ray_address):
     import time
 
-    server = socket.socket()
-    server.bind(("127.0.0.1", 0))
-    server.listen()
-    stop = threading.Event()
-
-    def answer():
-        server.settimeout(0.2)
-        while not stop.is_set():
-            try:
-                conn, _ = server.accept()
-            except OSError:
-                continue
-            conn.sendall(b"HTTP/1.0 200 OK\r\n\r\nnot ray\r\n")
-            conn.close()
-
-    thread = threading.Thread(target=answer, daemon=True)
-    thread.start()
     start = time.monotonic()
-    try:
-        with pytest.raises(SweepError, match="Ray address 127.0.0.1:"):
-            check_ray_address(f"127.0.0.1:{server.getsockname()[1]}")
-    finally:
-        stop.set()
-        thread.join()
-        server.close()
+    with pytest.raises(SweepError, match=f"Ray address {not_ray_address}"):
+        check_ray_address(not_ray_address)
     assert time.monotonic() - start < 15
