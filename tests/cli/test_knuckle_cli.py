@@ -60,3 +60,14 @@ def test_learn_unknown_task_fails_clearly():
     result = runner.invoke(app, ["learn", "--task", "fly"])
     assert result.exit_code == 2
     assert "unknown task 'fly'" in result.output
+
+
+def test_learn_under_the_earlier_rules():
+    result = runner.invoke(
+        app, ["learn", "--rules", "base-relative", "--runs", "1", "--seed", "1", "--json"]
+    )
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert data["rules"] == "base-relative" and data["succeeded"] == [True]
+    bad = runner.invoke(app, ["learn", "--rules", "nope"])
+    assert bad.exit_code == 2 and "unknown transition rules 'nope'" in bad.output

@@ -73,6 +73,9 @@ def learn_cmd(
     learner: str = typer.Option(
         "q", help=f"Learner: {', '.join(LEARNERS)} (q: the paper's Q-learning)."
     ),
+    rules: str = typer.Option(
+        "stepping", help=f"Transition rules: {', '.join(RULES)} (dexmo.knuckle.transitions)."
+    ),
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ) -> None:
     """On-line learning on the quasi-static plant (Sec. IV-C): the paper's Q-learning or a
@@ -85,8 +88,14 @@ def learn_cmd(
             f"error: unknown learner {learner!r}; choose one of {', '.join(LEARNERS)}", err=True
         )
         raise typer.Exit(2)
+    from dexmo.knuckle.transitions import get_rules
     from dexmo.learn.runner import run_experiments
 
+    try:
+        chosen = get_rules(rules)
+    except ValueError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        raise typer.Exit(2) from None
     with Progress(transient=True, disable=as_json) as progress:
         progress.add_task(f"learning {task} ({learner})", total=None)
         summary = run_experiments(
@@ -97,6 +106,7 @@ def learn_cmd(
             steps=steps or None,
             episode_length=episode_length or None,
             learner=learner,
+            rules=chosen,
         )
     data = summary.to_dict()
     if as_json:

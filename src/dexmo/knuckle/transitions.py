@@ -146,7 +146,7 @@ RULE_SETS: dict[str, TransitionRules] = {
     "base-relative": BASE_RELATIVE_RULES,
     "paper-count": PAPER_COUNT_RULES,
 }
-"""The named rule sets, by the name ``dexmo states/learn --rules`` takes."""
+"""The named rule sets, by the name ``dexmo states --rules`` and ``dexmo learn --rules`` take."""
 
 
 def get_rules(name: str) -> TransitionRules:

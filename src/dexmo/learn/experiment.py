@@ -45,7 +45,8 @@ the paper; tuning (seeds 0-9, checked on 100-109; paper's Q-learner, default rul
 Converged policies that succeed, forward / rotate, concurrent actions, on both seed sets:
 25: 10/10 and 10/10 (933-944 / 990-1053 steps); 20: 9-10/10 and 10/10 (745-776 / 986-1030);
 10: 6-7/10 and 3-5/10; 50 (dexmo's earlier value): 6-8/10 and 8/10 (1038-1176 / 1349-1391); one
-continuing episode (``None``): 0/10 everywhere, after 434-583 steps. In one continuing episode
+continuing episode (``None``): 0/10 everywhere (seeds 0-9, also with single controllers), fixed
+after 282-578 steps. In one continuing episode
 the robot seldom comes back to the quadruped once it walks, and the greedy policy is evaluated
 from there; in long episodes the early, exploratory part of each episode is what starts from
 the quadruped's neighbourhood."""

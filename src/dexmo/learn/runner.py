@@ -6,8 +6,9 @@ import statistics
 from dataclasses import dataclass
 from typing import Any
 
-from dexmo.knuckle.quasistatic import QuasiStaticPlant
+from dexmo.knuckle.quasistatic import QuasiStaticConfig, QuasiStaticPlant
 from dexmo.knuckle.reachability import KnuckleMDP
+from dexmo.knuckle.transitions import DEFAULT_RULES, TransitionRules
 from dexmo.learn.experiment import (
     EPISODE_LENGTH,
     EVALUATION_ACTIONS,
@@ -31,12 +32,15 @@ class Summary:
     """Fixed number of learning steps, or None for the paper's stop-at-convergence protocol."""
     episode_length: int | None = EPISODE_LENGTH
     learner: str = "q"
+    rules: str = "stepping"
+    """The name of the transition rules (:data:`~dexmo.knuckle.transitions.RULE_SETS`)."""
 
     def to_dict(self) -> dict[str, Any]:
         steps = [r.convergence_steps for r in self.results]
         return {
             "task": self.task,
             "learner": self.learner,
+            "rules": self.rules,
             "concurrency": self.concurrency,
             "protocol": (
                 "paper: stop when the greedy policy is fixed"
@@ -72,12 +76,14 @@ def run_experiments(
     steps: int | None = None,
     episode_length: int | None = EPISODE_LENGTH,
     learner: str = "q",
+    rules: TransitionRules = DEFAULT_RULES,
 ) -> Summary:
     """``runs`` independent trials with seeds ``seed, seed + 1, ...`` on one quasi-static plant
     (its transition memo is shared; results do not depend on it), each by a fresh ``learner``
-    (:data:`~dexmo.learn.model_based.LEARNERS`; ``q`` is the paper's)."""
-    plant = QuasiStaticPlant()
-    mdp = KnuckleMDP(concurrency=concurrency)
+    (:data:`~dexmo.learn.model_based.LEARNERS`; ``q`` is the paper's), the plant and the MDP
+    under the same transition ``rules``."""
+    plant = QuasiStaticPlant(config=QuasiStaticConfig(rules=rules))
+    mdp = KnuckleMDP(rules=rules, concurrency=concurrency)
     results = [
         learn(
             plant,
@@ -91,7 +97,7 @@ def run_experiments(
         )
         for k in range(runs)
     ]
-    return Summary(task, concurrency, results, steps, episode_length, learner)
+    return Summary(task, concurrency, results, steps, episode_length, learner, rules.name)
 
 
 def learn_all(
