@@ -24,7 +24,20 @@ def temporary_sibling(target: Path) -> Path:
         prefix=f".{target.name}.", suffix=f".partial{target.suffix}", dir=target.parent
     )
     os.close(fd)
+    # mkstemp makes the file private (0600); a result file gets the mode a plain open() would
+    # give it (0666 less the umask), or the mode of the file it replaces
+    try:
+        mode = target.stat().st_mode & 0o777
+    except OSError:
+        mode = 0o666 & ~_umask()
+    os.chmod(name, mode)
     return Path(name)
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 @contextlib.contextmanager
