@@ -78,8 +78,10 @@ def learn_cmd(
     ),
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ) -> None:
-    """On-line learning on the quasi-static plant (Sec. IV-C): the paper's Q-learning or a
-    model-based learner (dexmo.learn.model_based)."""
+    """On-line learning on the quasi-static plant (Sec. IV-C), Q-learning or model-based.
+
+    ``--learner q`` is the paper's Q-learning; dyna, prioritized and rmax learn a model on-line
+    (dexmo.learn.model_based)."""
     if task not in TASKS:
         typer.echo(f"error: unknown task {task!r}; choose one of {', '.join(TASKS)}", err=True)
         raise typer.Exit(2)
