@@ -66,3 +66,11 @@ def test_same_seed_same_learning(plant, name):
 def test_unknown_learner_is_named():
     with pytest.raises(ValueError, match="unknown learner 'sarsa'; choose one of q, dyna"):
         make_learner("sarsa", 25)
+
+
+def test_a_state_without_valid_actions_is_worth_nothing():
+    learner = ModelBasedLearner(2, seed=0)
+    s, end = (1,) + (0,) * 10, (0,) * 11
+    learner.observe(s, (0, 1), 0, 1.0, end, ())
+    assert learner.q[s][0] == pytest.approx(1.0)  # r + gamma * 0, no -inf or NaN
+    assert learner.state_value(end) == 0.0

@@ -131,8 +131,10 @@ class ModelBasedLearner(TabularLearner):
         rewards, weights = np.array(pair_r), np.array(e_weight)
         edges, targets = np.array(e_pair), np.array(e_next)
         masked = np.where(valid, q, -np.inf)
+        dead_end = ~valid.any(axis=1)  # a state with no valid action is worth 0 (state_value)
         for _ in range(VI_MAX_SWEEPS):
             v = masked.max(axis=1)
+            v[dead_end] = 0.0
             future = np.bincount(edges, weights * v[targets], minlength=len(rewards))
             new = rewards + self.gamma * future
             delta = float(np.max(np.abs(new - masked[rows, cols])))

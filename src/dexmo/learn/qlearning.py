@@ -104,6 +104,8 @@ class TabularLearner:
         changed = False
         for s in states:
             valid = self.valid_of[s]
+            if not valid:  # a dead end has no greedy action
+                continue
             new = self.best(s, valid)
             old = self.greedy.get(s, min(valid))
             self.greedy[s] = new
