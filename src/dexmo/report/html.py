@@ -32,10 +32,11 @@ figure { margin: 1.5em 0; } figcaption { color: #555; font-size: 0.92em; }
 img, svg, video { max-width: 100%; height: auto; }
 .grid { display: grid; grid-template-columns: 1fr 1fr; gap: 1em; }
 code { background: #f4f6f8; padding: 0 0.25em; }
-th, td { overflow-wrap: anywhere; }
+td { overflow-wrap: break-word; }
 .quick { background: #fff4e5; border: 2px solid #f79009; padding: 0.6em 1em; font-weight: 600; }
 @media (max-width: 700px) {
-  body { font-size: 13px; padding: 0 0.4em; } th, td { padding: 0.3em 0.25em; }
+  body { font-size: 13px; padding: 0 0.4em; }
+  th, td { padding: 0.3em 0.25em; overflow-wrap: anywhere; }
   .grid { grid-template-columns: 1fr; } table { table-layout: fixed; }
 }
 """
@@ -196,6 +197,7 @@ def _learner_rows(results: dict[str, Any]) -> list[str]:
         )
     rmax = results.get("fig8_rmax_end_values")
     if rmax:
+        gaits = {"forward": "4+8, 10, 4+9, 11", "rotate": "8, 10, 6+9, 11"}
         for task, unit in (("forward", "m"), ("rotate", "rad")):
             conc, single = rmax[f"{task}_concurrent"], rmax[f"{task}_single"]
             rows.append(
@@ -205,7 +207,7 @@ def _learner_rows(results: dict[str, Any]) -> list[str]:
                     f"{conc:+.2f} / {single:+.2f} {unit}",
                     conc > single,
                     "R-max tries every pair it can reach before it settles, and finds the "
-                    "concurrent gaits (4+8, 10, 4+9, 11 forward) that Q-learning misses",
+                    f"concurrent gait ({gaits[task]}) that Q-learning misses",
                 )
             )
     return rows
