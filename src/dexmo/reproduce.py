@@ -113,14 +113,19 @@ def run_reproduction(
         summary_key(*k): s.to_dict() for k, s in continuing.items()
     }
     step(SECTIONS[3])
+    # R-max with and without concurrency (Fig. 8's comparison for the learner that explores every
+    # pair it can reach); its concurrent runs are also its row among the learners
+    rmax = learn_all(runs, seed, learner="rmax")
     results["knuckle_learners"] = {
-        f"{learner}_{task}": run_experiments(task, runs, seed, learner=learner).to_dict()
+        f"{learner}_{task}": (
+            rmax[(task, True)]
+            if learner == "rmax"
+            else run_experiments(task, runs, seed, learner=learner)
+        ).to_dict()
         for learner in LEARNERS
         if learner != "q"
         for task in ("forward", "rotate")
     }
-    # Fig. 8's comparison also for the learner that explores every pair it can reach
-    rmax = learn_all(runs, seed, learner="rmax")
     results["fig8_rmax_end_values"] = {
         summary_key(task, concurrency): statistics.fmean(
             summary.to_dict()[
