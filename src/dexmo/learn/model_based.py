@@ -73,10 +73,6 @@ class ModelBasedLearner(TabularLearner):
 
     model: dict[tuple[State, int], _PairModel] = field(default_factory=dict)
 
-    def __post_init__(self) -> None:
-        super().__post_init__()
-        self.predecessors: dict[State, set[tuple[State, int]]] = {}
-
     def untried_value(self) -> float:
         """Q of a pair never tried (the initial value, as for Q-learning)."""
         return self.initial_value
@@ -86,7 +82,6 @@ class ModelBasedLearner(TabularLearner):
         pair.visits += 1
         pair.reward_sum += reward
         pair.next_counts[next_state] = pair.next_counts.get(next_state, 0) + 1
-        self.predecessors.setdefault(next_state, set()).add((state, action))
 
     def state_value(self, state: State) -> float:
         valid = self.valid_of.get(state)
@@ -176,6 +171,11 @@ class PrioritizedSweepingLearner(ModelBasedLearner):
         super().__post_init__()
         self._queue: list[tuple[float, int, State, int]] = []
         self._tick = 0
+        self.predecessors: dict[State, set[tuple[State, int]]] = {}
+
+    def record(self, state: State, action: int, reward: float, next_state: State) -> None:
+        super().record(state, action, reward, next_state)
+        self.predecessors.setdefault(next_state, set()).add((state, action))
 
     def _push(self, state: State, action: int) -> None:
         error = abs(self.backup(state, action) - self.values(state)[action])
