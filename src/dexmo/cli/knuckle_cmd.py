@@ -4,13 +4,27 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import typer
 from rich.progress import Progress
 
 from dexmo.cli.choices import EPISODE_LENGTH, LEARNERS, RULES, TASKS
 from dexmo.cli.limits import MAX_RUNS
-from dexmo.cli.paths import check_output_dir
+from dexmo.cli.paths import check_output_dir, fail
+
+if TYPE_CHECKING:
+    from dexmo.knuckle.transitions import TransitionRules
+
+
+def _rules(name: str) -> TransitionRules:
+    """The named transition rules, or exit 2 naming the choices."""
+    from dexmo.knuckle.transitions import get_rules
+
+    try:
+        return get_rules(name)
+    except ValueError as exc:
+        raise fail(str(exc)) from None
 
 
 def states(
@@ -26,13 +40,9 @@ def states(
         PAPER_REACHABLE_STATES,
         KnuckleMDP,
     )
-    from dexmo.knuckle.transitions import PAPER_COUNT_RULES, get_rules
+    from dexmo.knuckle.transitions import PAPER_COUNT_RULES
 
-    try:
-        chosen = get_rules(rules)
-    except ValueError as exc:
-        typer.echo(f"error: {exc}", err=True)
-        raise typer.Exit(2) from None
+    chosen = _rules(rules)
     mdp = KnuckleMDP(rules=chosen, concurrency=not no_concurrency)
     paper_variant = KnuckleMDP(rules=PAPER_COUNT_RULES, concurrency=not no_concurrency)
     data = {
@@ -90,14 +100,9 @@ def learn_cmd(
             f"error: unknown learner {learner!r}; choose one of {', '.join(LEARNERS)}", err=True
         )
         raise typer.Exit(2)
-    from dexmo.knuckle.transitions import get_rules
     from dexmo.learn.runner import run_experiments
 
-    try:
-        chosen = get_rules(rules)
-    except ValueError as exc:
-        typer.echo(f"error: {exc}", err=True)
-        raise typer.Exit(2) from None
+    chosen = _rules(rules)
     with Progress(transient=True, disable=as_json) as progress:
         progress.add_task(f"learning {task} ({learner})", total=None)
         summary = run_experiments(

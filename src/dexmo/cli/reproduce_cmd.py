@@ -1,9 +1,9 @@
 """``dexmo reproduce``: run every reproduction that exists and write ``results.json``.
 
-The reproduction is built in a temporary directory beside ``--out`` and moved into it only when
-complete, each file with :func:`os.replace`, ``results.json`` last; files an earlier run wrote
-(listed in its ``results.json``) that this run did not write are removed. An interrupted or
-failed run leaves ``--out`` exactly as it was, and says so.
+The reproduction is built in a hidden temporary directory inside ``--out`` and moved out of it
+only when complete, each file with :func:`os.replace`, ``results.json`` last; files an earlier
+run wrote (listed in its ``results.json``) that this run did not write are removed. An
+interrupted or failed run leaves ``--out`` exactly as it was, and says so.
 """
 
 from __future__ import annotations
