@@ -27,8 +27,16 @@ PUSH_DURATION_S = 0.1
 INITIAL_TILT_NOISE = 0.01
 """Std of the random perturbation of the initial body tilt and arm angles (rad) per seed."""
 
-N_PHASES = 16
-"""Phases of the full tour (two per edge of TOUR_ROUTE)."""
+SWEEP_ABDUCTION = 0.25
+"""Shoulder roll (rad, outwards) at the middle of an arm sweep past the wheels (withdrawing the
+endpoints for balancing, bracing): the knuckle passes 3 mm from the wheel's face with the arm in
+its plane (``UBotParameters.wheel_half_width``), so a sweep without it rubs the wheel."""
+
+BRACE_PRESS = 0.01
+"""How far below the floor (m) the brace aims its knuckles, so that both take load."""
+
+N_PHASES = 17
+"""Phases of the full tour: two per edge of TOUR_ROUTE, and three for quadruped -> balancing."""
 
 
 def _from_tripod(t: TripodPhase) -> Phase:
@@ -71,10 +79,13 @@ def _move_arms(
     elbow: float,
     seconds: float,
     each_step: Callable[[], object],
+    abduct: float = 0.0,
 ) -> dict[str, float]:
     """Move both arms' shoulder pitch and elbow to the targets (cosine profile), and bring the
     out-of-plane joints (shoulder roll, upper-arm rotation) that tripod IK may have used back to
-    zero, calling ``each_step`` before every physics step."""
+    zero, calling ``each_step`` before every physics step. ``abduct`` (rad) swings the arms out
+    by that much shoulder roll at mid-move and back, so a forearm that sweeps past its wheel
+    clears it (:data:`SWEEP_ABDUCTION`)."""
     servos = _Servos(physics)
     start_s, start_e = servos.shoulder, servos.elbow
     lateral = {
@@ -89,8 +100,9 @@ def _move_arms(
         servos.shoulder = start_s + a * (shoulder - start_s)
         servos.elbow = start_e + a * (elbow - start_e)
         servos.command_arms()
+        bump = abduct * math.sin(math.pi * min(1.0, (k + 1) / steps))
         for name, start in lateral.items():
-            physics.set_control(name, (1.0 - a) * start)
+            physics.set_control(name, (1.0 - a) * start + (bump if "roll" in name else 0.0))
         each_step()
         physics.step()
         _peaks(physics, peaks)
@@ -160,8 +172,11 @@ def _from_tripod_to_quadruped(
 
 
 def _quadruped_to_balancing(physics: UBotPhysics, push_newton: float) -> list[Phase]:
+    square = _pushup_phase("square the quadruped (theta1_ref = pi/6)", physics, QUADRUPED_TILT)
+    if not square.success:
+        return [square]
     up = _pushup_phase("push-up to vertical (theta1_ref = 0)", physics, VERTICAL_TILT)
-    return [up] if not up.success else [up, _balance_phase(physics, push_newton)]
+    return [square, up] if not up.success else [square, up, _balance_phase(physics, push_newton)]
 
 
 def _balancing_to_quadruped(physics: UBotPhysics, _rng: np.random.Generator) -> list[Phase]:
@@ -281,7 +296,7 @@ def _balance_phase(physics: UBotPhysics, push_newton: float) -> Phase:
     lqr.x_ref = float(lqr.state()[0])
     shoulder = physics.joint_angle("left_shoulder_pitch")
     target = UPRIGHT_ARMS[0] + 2 * math.pi * round((shoulder - UPRIGHT_ARMS[0]) / (2 * math.pi))
-    peaks = _move_arms(physics, target, UPRIGHT_ARMS[1], 1.0, lqr.apply)
+    peaks = _move_arms(physics, target, UPRIGHT_ARMS[1], 1.0, lqr.apply, SWEEP_ABDUCTION)
     trunk = physics.model.body("upper_body").id
     worst = 0.0
     fell = False
@@ -318,11 +333,14 @@ def _brace_phase(physics: UBotPhysics) -> Phase:
     t0 = physics.time
     lqr = BalanceController(physics)
     lqr.x_ref = float(lqr.state()[0])
-    theta2, theta3 = arm_angles_for(max(physics.body_tilt(), 0.0), math.pi / 2, physics.params)
+    # aim the knuckles BRACE_PRESS below the floor, at the body's measured tilt, so that they
+    # take load even where the balancing robot leans back a little or the servos give
+    aim = physics.params.with_changes(knuckle_radius=physics.params.knuckle_radius - BRACE_PRESS)
+    theta2, theta3 = arm_angles_for(physics.body_tilt(), math.pi / 2, aim)
     shoulder = physics.joint_angle("left_shoulder_pitch")
     base = wrap_angle(math.pi - theta2)
     target = base + 2 * math.pi * round((shoulder - base) / (2 * math.pi))
-    peaks = _move_arms(physics, target, theta3, 1.5, lqr.apply)
+    peaks = _move_arms(physics, target, theta3, 1.5, lqr.apply, SWEEP_ABDUCTION)
     braced = all(physics.support_forces().get(f"{s}_knuckle", 0.0) > 1.0 for s in SIDES)
     hold = _Servos(physics)
     for _ in range(250):

@@ -43,6 +43,14 @@ MAX_BASE_SPEED = 0.05
 MAX_TURN_RATE = 0.25
 STABILIZER_TOLERANCE = 0.015
 """A stabilizer in physics has converged when |COM - ZMP| is below this (m)."""
+LIMIT_MARGIN = 0.3
+"""The arm IK keeps each joint this far (rad) inside its range where it can (below)."""
+LIMIT_GAIN = 0.5
+"""Fraction of the intrusion into the :data:`LIMIT_MARGIN` band that the IK's nullspace step
+removes per control period. Without it the fourth arm DOF drifts freely: after the right tripod
+the right elbow sat on its -0.3 rad stop, the IK asked for -1.3 rad, and the next quadruped
+stabilization failed on 14 of 100 seeds (0 of those 100 with it; chosen on seeds 100-139 from
+0.2 and 0.5)."""
 IK_ITERATIONS = 20
 IK_DAMPING = 1e-3
 IK_TOLERANCE = 1e-5
@@ -93,6 +101,7 @@ class _BaseTracker:
         self._arm_dof_idx = {s: np.array(self.arm_dofs[s]) for s in SIDES}
         self._jac = np.zeros((3, m.nv))
         self._damping = IK_DAMPING * np.eye(3)
+        self._range = {s: m.jnt_range[[m.joint(f"{s}_{j}").id for j in ARM_JOINTS]] for s in SIDES}
         self.targets = {
             s: physics.knuckle_position(s)
             for s in SIDES
@@ -126,7 +135,20 @@ class _BaseTracker:
         jac = self._jac
         for side, target in self.targets.items():
             adrs, dofs, site = self._arm_qpos_idx[side], self._arm_dof_idx[side], self.site[side]
-            d.qpos[adrs] = self.arm_q[side]
+            q = self.arm_q[side]
+            lo, hi = self._range[side][:, 0], self._range[side][:, 1]
+            d.qpos[adrs] = q
+            mujoco.mj_kinematics(m, d)
+            mujoco.mj_comPos(m, d)
+            mujoco.mj_jacSite(m, d, jac, None, site)
+            j = jac[:, dofs]
+            # joint-limit avoidance in the nullspace of the knuckle task: the arm's fourth DOF
+            # moves joints out of the LIMIT_MARGIN band without moving the knuckle (to first
+            # order); the Newton steps below then stay inside the joint ranges
+            pinv = j.T @ np.linalg.inv(j @ j.T + self._damping)
+            inner_lo, inner_hi = lo + LIMIT_MARGIN, hi - LIMIT_MARGIN
+            bias = LIMIT_GAIN * (np.maximum(0.0, inner_lo - q) - np.maximum(0.0, q - inner_hi))
+            d.qpos[adrs] = np.clip(q + bias - pinv @ (j @ bias), lo, hi)
             for _ in range(IK_ITERATIONS):
                 mujoco.mj_kinematics(m, d)
                 error = target - d.site_xpos[site]
@@ -141,7 +163,7 @@ class _BaseTracker:
                 mujoco.mju_cholFactor(a, 0.0)
                 y = np.empty(3)
                 mujoco.mju_cholSolve(y, a, error)
-                d.qpos[adrs] += j.T @ y
+                d.qpos[adrs] = np.clip(d.qpos[adrs] + j.T @ y, lo, hi)
             self.arm_q[side] = d.qpos[adrs].copy()
 
     def command(self) -> None:

@@ -53,10 +53,10 @@ def _arm(p: UBotParameters, side: str, indent: str) -> str:
 {indent}  <body name="{side}_upper_arm">
 {indent}    <joint name="{side}_shoulder_roll" class="arm" axis="{_f(sign)} 0 0" range="{_f(lim.shoulder_roll[0])} {_f(lim.shoulder_roll[1])}" actuatorfrcrange="{_f(-tq.shoulder_roll)} {_f(tq.shoulder_roll)}"/>
 {indent}    <joint name="{side}_upper_arm_rotation" class="arm" axis="0 0 1" range="{_f(lim.upper_arm_rotation[0])} {_f(lim.upper_arm_rotation[1])}" actuatorfrcrange="{_f(-tq.upper_arm_rotation)} {_f(tq.upper_arm_rotation)}"/>
-{indent}    <geom name="{side}_upper_arm" class="arm" type="capsule" size="0.03" fromto="0 0 0 0 0 {_f(-p.l2)}" mass="{_f(p.upper_arm_mass)}"/>
+{indent}    <geom name="{side}_upper_arm" class="arm" type="capsule" size="{_f(p.upper_arm_radius)}" fromto="0 0 0 0 0 {_f(-p.l2)}" mass="{_f(p.upper_arm_mass)}"/>
 {indent}    <body name="{side}_forearm" pos="0 0 {_f(-p.l2)}">
 {indent}      <joint name="{side}_elbow" class="arm" axis="0 1 0" range="{_f(lim.elbow[0])} {_f(lim.elbow[1])}" actuatorfrcrange="{_f(-tq.elbow)} {_f(tq.elbow)}"/>
-{indent}      <geom name="{side}_forearm" class="arm" type="capsule" size="0.025" fromto="0 0 0 0 0 {_f(-(p.l3 - p.knuckle_radius))}" mass="{_f(0.8 * p.forearm_mass)}"/>
+{indent}      <geom name="{side}_forearm" class="arm" type="capsule" size="{_f(p.forearm_radius)}" fromto="0 0 0 0 0 {_f(-(p.l3 - p.knuckle_radius))}" mass="{_f(0.8 * p.forearm_mass)}"/>
 {indent}      <geom name="{side}_knuckle" class="knuckle" type="sphere" size="{_f(p.knuckle_radius)}" pos="0 0 {_f(-p.l3)}" mass="{_f(0.2 * p.forearm_mass)}"/>
 {indent}      <site name="{side}_knuckle" pos="0 0 {_f(-p.l3)}" size="0.01"/>
 {indent}    </body>
@@ -123,18 +123,18 @@ def robot_xml(p: UBotParameters = DEFAULT_PARAMETERS) -> str:
 
   <default>
     <default class="ubot">
-      <geom contype="0" conaffinity="1" condim="3" friction="{_f(p.body_friction)} 0.005 0.0001" rgba="0.85 0.85 0.82 1"/>
+      <geom contype="0" conaffinity="3" priority="1" condim="3" friction="{_f(p.body_friction)} 0.005 0.0001" rgba="0.85 0.85 0.82 1"/>
       <joint damping="0.5" armature="0.01"/>
       <default class="wheel">
-        <geom type="cylinder" size="{wheel_z} 0.02" friction="{_f(p.wheel_friction)} 0.005 0.0001" rgba="0.15 0.15 0.15 1"/>
+        <geom type="cylinder" size="{wheel_z} {_f(p.wheel_half_width)}" friction="{_f(p.wheel_friction)} 0.005 0.0001" rgba="0.15 0.15 0.15 1"/>
         <joint axis="0 1 0" damping="0.05" armature="0.005"/>
       </default>
       <default class="arm">
-        <geom rgba="0.30 0.45 0.70 1"/>
+        <geom contype="2" conaffinity="1" rgba="0.30 0.45 0.70 1"/>
         <joint damping="1.0" armature="0.02"/>
       </default>
       <default class="knuckle">
-        <geom condim="3" friction="{_f(p.knuckle_friction)} 0.005 0.0001" rgba="0.85 0.35 0.20 1"/>
+        <geom contype="2" conaffinity="1" condim="3" friction="{_f(p.knuckle_friction)} 0.005 0.0001" rgba="0.85 0.35 0.20 1"/>
       </default>
     </default>
   </default>

@@ -59,6 +59,14 @@ class UBotParameters:
     """Elbow to knuckle centre (forelimb, Fig. 3). Estimate, as l2."""
     knuckle_radius: float = 0.025
     """Ball-shaped endpoint that makes ground contact."""
+    wheel_half_width: float = 0.012
+    """Half the wheel's tread width. With the wheel contact at ``track_width / 2`` = 0.15 m and
+    the arm's plane at ``shoulder_offset`` = 0.19 m, a 2.4 cm tread leaves the knuckle ball 3 mm
+    and the forearm 8 mm of lateral clearance as the arm swings past the wheel (a 4 cm tread
+    overlapped them by 5 mm, invisible while robot geoms did not collide with each other)."""
+    upper_arm_radius: float = 0.025
+    forearm_radius: float = 0.02
+    """Capsule radii of the arm links (collision and inertia shape only; masses below)."""
 
     # --- ground-plane geometry of Fig. 4 ----------------------------------------------------
     track_width: float = 0.30

@@ -6,18 +6,18 @@
 
   <default>
     <default class="ubot">
-      <geom contype="0" conaffinity="1" condim="3" friction="0.6 0.005 0.0001" rgba="0.85 0.85 0.82 1"/>
+      <geom contype="0" conaffinity="3" priority="1" condim="3" friction="0.6 0.005 0.0001" rgba="0.85 0.85 0.82 1"/>
       <joint damping="0.5" armature="0.01"/>
       <default class="wheel">
-        <geom type="cylinder" size="0.1 0.02" friction="1 0.005 0.0001" rgba="0.15 0.15 0.15 1"/>
+        <geom type="cylinder" size="0.1 0.012" friction="1 0.005 0.0001" rgba="0.15 0.15 0.15 1"/>
         <joint axis="0 1 0" damping="0.05" armature="0.005"/>
       </default>
       <default class="arm">
-        <geom rgba="0.30 0.45 0.70 1"/>
+        <geom contype="2" conaffinity="1" rgba="0.30 0.45 0.70 1"/>
         <joint damping="1.0" armature="0.02"/>
       </default>
       <default class="knuckle">
-        <geom condim="3" friction="0.9 0.005 0.0001" rgba="0.85 0.35 0.20 1"/>
+        <geom contype="2" conaffinity="1" condim="3" friction="0.9 0.005 0.0001" rgba="0.85 0.35 0.20 1"/>
       </default>
     </default>
   </default>
@@ -47,10 +47,10 @@
           <body name="left_upper_arm">
             <joint name="left_shoulder_roll" class="arm" axis="1 0 0" range="-0.6 0.6" actuatorfrcrange="-10 10"/>
             <joint name="left_upper_arm_rotation" class="arm" axis="0 0 1" range="-1.6 1.6" actuatorfrcrange="-5 5"/>
-            <geom name="left_upper_arm" class="arm" type="capsule" size="0.03" fromto="0 0 0 0 0 -0.24" mass="0.8"/>
+            <geom name="left_upper_arm" class="arm" type="capsule" size="0.025" fromto="0 0 0 0 0 -0.24" mass="0.8"/>
             <body name="left_forearm" pos="0 0 -0.24">
               <joint name="left_elbow" class="arm" axis="0 1 0" range="-0.3 2.8" actuatorfrcrange="-8 8"/>
-              <geom name="left_forearm" class="arm" type="capsule" size="0.025" fromto="0 0 0 0 0 -0.235" mass="0.48"/>
+              <geom name="left_forearm" class="arm" type="capsule" size="0.02" fromto="0 0 0 0 0 -0.235" mass="0.48"/>
               <geom name="left_knuckle" class="knuckle" type="sphere" size="0.025" pos="0 0 -0.26" mass="0.12"/>
               <site name="left_knuckle" pos="0 0 -0.26" size="0.01"/>
             </body>
@@ -62,10 +62,10 @@
           <body name="right_upper_arm">
             <joint name="right_shoulder_roll" class="arm" axis="-1 0 0" range="-0.6 0.6" actuatorfrcrange="-10 10"/>
             <joint name="right_upper_arm_rotation" class="arm" axis="0 0 1" range="-1.6 1.6" actuatorfrcrange="-5 5"/>
-            <geom name="right_upper_arm" class="arm" type="capsule" size="0.03" fromto="0 0 0 0 0 -0.24" mass="0.8"/>
+            <geom name="right_upper_arm" class="arm" type="capsule" size="0.025" fromto="0 0 0 0 0 -0.24" mass="0.8"/>
             <body name="right_forearm" pos="0 0 -0.24">
               <joint name="right_elbow" class="arm" axis="0 1 0" range="-0.3 2.8" actuatorfrcrange="-8 8"/>
-              <geom name="right_forearm" class="arm" type="capsule" size="0.025" fromto="0 0 0 0 0 -0.235" mass="0.48"/>
+              <geom name="right_forearm" class="arm" type="capsule" size="0.02" fromto="0 0 0 0 0 -0.235" mass="0.48"/>
               <geom name="right_knuckle" class="knuckle" type="sphere" size="0.025" pos="0 0 -0.26" mass="0.12"/>
               <site name="right_knuckle" pos="0 0 -0.26" size="0.01"/>
             </body>
