@@ -85,10 +85,7 @@ def per_call_us(fn: Callable[[], object], number: int) -> float:
 
 def main() -> None:
     rng = np.random.default_rng(0)
-    print(
-        f"{'case':<30}{'naive':>10}{'stack':>10}{'naive/stack':>13}{'core':>10}"
-        f"{'targets':>18}"
-    )
+    print(f"{'case':<30}{'naive':>10}{'stack':>10}{'naive/stack':>13}{'core':>10}{'targets':>18}")
     worst = float("inf")
     for rows in (1, 3):
         for depth in (2, 3, 5):

@@ -17,11 +17,11 @@ from pathlib import Path
 
 import numpy as np
 
-from dexmo.knuckle.quasistatic import QuasiStaticPlant
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.learn.experiment import learn
 from dexmo.learn.model_based import LEARNERS
 from dexmo.learn.qlearning import QLearner
+from dexmo.plants.quasistatic import QuasiStaticPlant
 
 DEXMO = Path(sys.executable).with_name("dexmo")
 

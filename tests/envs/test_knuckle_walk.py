@@ -6,9 +6,9 @@ from gymnasium.utils.env_checker import check_env
 import dexmo.envs  # noqa: F401  (registers the environment)
 from dexmo.envs.knuckle_walk import GymSession, KnuckleWalkEnv
 from dexmo.knuckle.exceptions import InvalidActionError
-from dexmo.knuckle.quasistatic import QuasiStaticPlant
 from dexmo.learn.experiment import EPISODE_LENGTH, learn, learning_loop
 from dexmo.learn.qlearning import QLearner
+from dexmo.plants.quasistatic import QuasiStaticPlant
 
 
 def test_registered_and_passes_the_env_checker():

@@ -1,12 +1,12 @@
 import numpy as np
 import pytest
 
-from dexmo.knuckle.quasistatic import QuasiStaticPlant
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.knuckle.validity import is_valid
 from dexmo.learn.experiment import learn, learning_loop
 from dexmo.learn.qlearning import QLearner
 from dexmo.learn.tasks import get_task
+from dexmo.plants.quasistatic import QuasiStaticPlant
 
 
 def test_q_update_is_the_papers():

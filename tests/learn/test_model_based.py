@@ -1,7 +1,6 @@
 import numpy as np
 import pytest
 
-from dexmo.knuckle.quasistatic import QuasiStaticPlant
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.learn.experiment import PlantSession, learn, learning_loop
 from dexmo.learn.model_based import (
@@ -10,6 +9,7 @@ from dexmo.learn.model_based import (
     RMaxLearner,
     make_learner,
 )
+from dexmo.plants.quasistatic import QuasiStaticPlant
 
 
 @pytest.fixture(scope="module")

@@ -29,11 +29,11 @@ from gymnasium import spaces
 
 from dexmo.knuckle.actions import State
 from dexmo.knuckle.plant import Plant
-from dexmo.knuckle.quasistatic import QuasiStaticPlant
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.knuckle.tables import N_CONTROLLERS
 from dexmo.knuckle.validity import require_valid
 from dexmo.learn.tasks import TASKS, get_task
+from dexmo.plants.quasistatic import QuasiStaticPlant
 
 PLANTS: dict[str, Callable[[], Plant]] = {"quasistatic": QuasiStaticPlant}
 
@@ -121,7 +121,7 @@ class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
         """The ground plane of Fig. 4 as an RGB array (``render_mode="rgb_array"``)."""
         if self.render_mode is None:
             return None
-        from dexmo.knuckle.quasistatic import QuasiStaticPlant
+        from dexmo.plants.quasistatic import QuasiStaticPlant
         from dexmo.report.ground_view import ground_view
 
         if not isinstance(self.plant, QuasiStaticPlant):

@@ -1,6 +1,6 @@
 """Knuckle walking as an MDP (Sec. IV): Tables I-III, allowable actions, validity, reachability,
-the transition model, and plants (quasi-static here; the MuJoCo robot implements the same
-:class:`Plant`). No MuJoCo imports in this package."""
+the transition model, and the :class:`Plant` protocol that the plants of :mod:`dexmo.plants`
+implement. No MuJoCo imports in this package, and no plant."""
 
 from dexmo.knuckle.actions import Action, State, allowable_actions
 from dexmo.knuckle.exceptions import (
@@ -10,9 +10,7 @@ from dexmo.knuckle.exceptions import (
     TableError,
     UnknownControllerError,
 )
-from dexmo.knuckle.geometry import StanceGeometry
 from dexmo.knuckle.plant import Plant, StepResult
-from dexmo.knuckle.quasistatic import QuasiStaticConfig, QuasiStaticPlant
 from dexmo.knuckle.reachability import KnuckleMDP, Transition
 from dexmo.knuckle.tables import CONTROLLERS, DESCRIPTIONS, KnuckleTables, controller_id
 from dexmo.knuckle.transitions import (
@@ -41,9 +39,6 @@ __all__ = [
     "KnuckleTables",
     "Plant",
     "PlantFault",
-    "QuasiStaticConfig",
-    "QuasiStaticPlant",
-    "StanceGeometry",
     "State",
     "StepResult",
     "TableError",

@@ -1,4 +1,5 @@
-"""The plant interface the learner talks to. A quasi-static model and the MuJoCo robot both
+"""The plant interface the learner talks to. The quasi-static plant
+(:mod:`dexmo.plants.quasistatic`) and the MuJoCo plant (:mod:`dexmo.plants.mujoco`) both
 implement it, so the learner never knows which one it drives."""
 
 from __future__ import annotations

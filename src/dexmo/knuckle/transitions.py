@@ -2,7 +2,7 @@
 
 The paper says the robot "transitions from one state to the next in a predictable way" without
 giving the rule. Each rule below follows from how the paper defines the controller, and the
-quasi-static plant (:mod:`dexmo.knuckle.quasistatic`) implements it physically; a test checks
+quasi-static plant (:mod:`dexmo.plants.quasistatic`) implements it physically; a test checks
 that the bits it measures equal these predictions. The default rules (:data:`DEFAULT_RULES`):
 
 * **Stabilizers (1-3)** run to convergence: their own bit becomes 1 and the other stability bits

@@ -6,7 +6,6 @@ import statistics
 from dataclasses import dataclass
 from typing import Any
 
-from dexmo.knuckle.quasistatic import QuasiStaticConfig, QuasiStaticPlant
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.knuckle.transitions import DEFAULT_RULES, TransitionRules
 from dexmo.learn.experiment import (
@@ -18,6 +17,7 @@ from dexmo.learn.experiment import (
     run_policy,
 )
 from dexmo.learn.success import criterion
+from dexmo.plants.quasistatic import QuasiStaticConfig, QuasiStaticPlant
 
 PAPER_CONVERGENCE_STEPS = {"forward": 282.1, "rotate": 292.2}
 """Sec. IV-C: mean steps to a fixed greedy policy over 10 experiments."""

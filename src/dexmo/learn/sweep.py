@@ -71,8 +71,8 @@ class RunSpec:
 
 def run_one(spec: RunSpec) -> dict[str, Any]:
     """One experiment as a CSV row (module-level so process pools and Ray can ship it)."""
-    from dexmo.knuckle.quasistatic import QuasiStaticPlant
     from dexmo.learn.experiment import learn
+    from dexmo.plants.quasistatic import QuasiStaticPlant
 
     result = learn(QuasiStaticPlant(), spec.task, seed=spec.seed, concurrency=spec.concurrency)
     return {

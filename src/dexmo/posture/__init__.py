@@ -1,5 +1,6 @@
-"""Postural stability control (Sec. III): the push-up on the closed chain and in MuJoCo, ZMP
-stabilizers and endpoint controllers for the tripods, LQR balancing, the Fig. 2 graph and tour."""
+"""Postural stability control (Sec. III): the push-up on the closed chain and in MuJoCo, LQR
+balancing, the Fig. 2 graph, and the tour as a route over the stance and endpoint controllers
+of :mod:`dexmo.plants.mujoco`."""
 
 from importlib import import_module
 from typing import TYPE_CHECKING, Any
@@ -26,9 +27,6 @@ _EXPORTS = {
     "run_route": "tour",
     "run_tour": "tour",
     "tour_summary": "tour",
-    "place_endpoint": "tripod_physics",
-    "raise_endpoint": "tripod_physics",
-    "stabilize": "tripod_physics",
 }
 """Each flat name and its module. They are imported on first use (PEP 562), so importing
 ``dexmo.posture.graph`` or ``dexmo.posture.pushup`` does not import MuJoCo or SciPy."""
@@ -58,7 +56,6 @@ if TYPE_CHECKING:
     )
     from dexmo.posture.pushup_physics import arms_to_pushup, run_pushup
     from dexmo.posture.tour import edge_runners, run_route, run_tour, tour_summary
-    from dexmo.posture.tripod_physics import place_endpoint, raise_endpoint, stabilize
 
 __all__ = [
     "DOCUMENTED_PUSH_N",
@@ -73,16 +70,13 @@ __all__ = [
     "balance",
     "edge_runners",
     "lqr_gain",
-    "place_endpoint",
     "posture_path",
     "pushup_controller",
-    "raise_endpoint",
     "raise_endpoints",
     "run_kinematic_pushup",
     "run_pushup",
     "run_route",
     "run_tour",
-    "stabilize",
     "tour_summary",
     "transition_graph",
 ]

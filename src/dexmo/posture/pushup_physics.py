@@ -16,8 +16,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from dexmo.plants.mujoco.wheels import WheelServo
 from dexmo.posture.pushup import pushup_controller
-from dexmo.posture.wheels import WheelServo
 from dexmo.ubot.physics import UBotPhysics, wrap_angle
 from dexmo.ubot.sagittal import SagittalPose, arm_angles_for, closed_chain
 

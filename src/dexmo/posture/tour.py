@@ -6,16 +6,16 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from dexmo.plants.mujoco import Phase, place_endpoint, raise_endpoint, stabilize
 from dexmo.posture.balance import DOCUMENTED_PUSH_N, BalanceController
 from dexmo.posture.pushup import QUADRUPED_TILT, SET_DOWN_TILT, VERTICAL_TILT
 from dexmo.posture.pushup_physics import SIDES, _Servos, arms_to_pushup, run_pushup
-from dexmo.posture.tripod_physics import TripodPhase, place_endpoint, raise_endpoint, stabilize
 from dexmo.ubot.physics import UBotPhysics, wrap_angle
 from dexmo.ubot.posing import PRONE_ARMS, UPRIGHT_ARMS, pose
 from dexmo.ubot.sagittal import arm_angles_for
@@ -37,26 +37,6 @@ BRACE_PRESS = 0.01
 
 N_PHASES = 17
 """Phases of the full tour: two per edge of TOUR_ROUTE, and three for quadruped -> balancing."""
-
-
-def _from_tripod(t: TripodPhase) -> Phase:
-    distance = None if math.isnan(t.com_zmp_distance_m) else t.com_zmp_distance_m
-    return Phase(
-        t.name, t.success, t.duration_s, None, distance, None, t.peak_torques_nm, t.fell, t.note
-    )
-
-
-@dataclass
-class Phase:
-    name: str
-    success: bool
-    duration_s: float
-    theta1_error_rad: float | None = None
-    com_zmp_distance_m: float | None = None
-    worst_forelimb_deviation_rad: float | None = None
-    peak_torques_nm: dict[str, float] = field(default_factory=dict)
-    fell: bool = False
-    note: str = ""
 
 
 def _com_zmp(physics: UBotPhysics) -> float | None:
@@ -151,10 +131,8 @@ def _prone_to_quadruped(physics: UBotPhysics, rng: np.random.Generator) -> list[
 
 def _to_tripod(stance: str, free: str) -> Callable[[UBotPhysics, np.random.Generator], list[Phase]]:
     def run(physics: UBotPhysics, _rng: np.random.Generator) -> list[Phase]:
-        first = _from_tripod(stabilize(physics, stance))
-        return (
-            [first] if not first.success else [first, _from_tripod(raise_endpoint(physics, free))]
-        )
+        first = stabilize(physics, stance)
+        return [first] if not first.success else [first, raise_endpoint(physics, free)]
 
     return run
 
@@ -163,10 +141,10 @@ def _from_tripod_to_quadruped(
     free: str,
 ) -> Callable[[UBotPhysics, np.random.Generator], list[Phase]]:
     def run(physics: UBotPhysics, _rng: np.random.Generator) -> list[Phase]:
-        first = _from_tripod(place_endpoint(physics, free))
-        return (
-            [first] if not first.success else [first, _from_tripod(stabilize(physics, "quadruped"))]
-        )
+        # Fig. 2's tripod excursion raises the free endpoint and sets it straight back down; the
+        # knuckle-walking place controller's COM = ZMP target is for stepping (the MuJoCo plant)
+        first = place_endpoint(physics, free, target=physics.knuckle_position(free))
+        return [first] if not first.success else [first, stabilize(physics, "quadruped")]
 
     return run
 

@@ -18,8 +18,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from dexmo.knuckle.quasistatic import LEFT, RIGHT, SUPPORT_OF, QuasiStaticPlant  # noqa: E402
 from dexmo.knuckle.tables import DESCRIPTIONS  # noqa: E402
+from dexmo.plants.quasistatic import LEFT, RIGHT, SUPPORT_OF, QuasiStaticPlant  # noqa: E402
 from dexmo.ubot.support import convex_hull  # noqa: E402
 
 

@@ -3,8 +3,6 @@ import pytest
 
 from dexmo.knuckle.actions import Action
 from dexmo.knuckle.exceptions import PlantFault
-from dexmo.knuckle.geometry import stability_margin
-from dexmo.knuckle.quasistatic import QuasiStaticConfig, QuasiStaticPlant
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.knuckle.transitions import (
     BASE_RELATIVE_RULES,
@@ -12,6 +10,8 @@ from dexmo.knuckle.transitions import (
     STABLE_QUADRUPED,
     TransitionRules,
 )
+from dexmo.plants.quasistatic import QuasiStaticConfig, QuasiStaticPlant
+from dexmo.plants.quasistatic.geometry import stability_margin
 
 
 @pytest.fixture(scope="module")

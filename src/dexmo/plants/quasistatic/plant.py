@@ -80,15 +80,23 @@ from dexmo.basis import (
     QuadraticPotential,
     SensorResource,
 )
+from dexmo.controllers import (
+    DEFAULT_CONTROL,
+    MotionPredicate,
+    height_controller,
+    limited_base_step,
+    motion_direction,
+    place_target,
+    remaining_support_margin,
+    stance_stabilizer,
+)
+from dexmo.controllers.parameters import LEFT, RIGHT
+from dexmo.controllers.stabilizer import STABILIZER_GAIN
 from dexmo.knuckle.actions import Action, State
 from dexmo.knuckle.exceptions import PlantFault
-from dexmo.knuckle.geometry import StanceGeometry, stability_margin
 from dexmo.knuckle.plant import StepResult
 from dexmo.knuckle.tables import (
-    CLOCKWISE,
     CONTROLLERS,
-    COUNTERCLOCKWISE,
-    FORWARD,
     LEFT_TRIPOD,
     MOTION,
     N_CONTROLLERS,
@@ -97,11 +105,11 @@ from dexmo.knuckle.tables import (
     QUADRUPED,
     RAISE_LEFT,
     RAISE_RIGHT,
-    REVERSE,
     RIGHT_TRIPOD,
     STABILITY,
 )
 from dexmo.knuckle.transitions import DEFAULT_RULES, TransitionRules
+from dexmo.plants.quasistatic.geometry import StanceGeometry, stability_margin
 from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
 from dexmo.ubot.support import nearest_safe_point
 
@@ -113,7 +121,8 @@ STABILIZER_ROUNDS = 5
 """Times a stabilizer may measure its ZMP afresh when knuckles that slid while it converged left
 the COM less than ``minimum_margin`` inside its stance's support polygon."""
 
-LEFT, RIGHT = -1, +1
+SIDE_NAME = {LEFT: "left", RIGHT: "right"}
+STANCE_NAME = {QUADRUPED: "quadruped", LEFT_TRIPOD: "left_tripod", RIGHT_TRIPOD: "right_tripod"}
 SIDE_OF = {RAISE_LEFT: LEFT, PLACE_LEFT: LEFT, RAISE_RIGHT: RIGHT, PLACE_RIGHT: RIGHT}
 SUPPORT_OF = {QUADRUPED: (LEFT, RIGHT), LEFT_TRIPOD: (LEFT,), RIGHT_TRIPOD: (RIGHT,)}
 
@@ -124,26 +133,26 @@ Point = tuple[float, float]
 class QuasiStaticConfig:
     """Named parameters of the quasi-static plant."""
 
-    allowable_distance: float = 0.03
+    allowable_distance: float = DEFAULT_CONTROL.allowable_distance
     """Sec. IV-B: motions stop when the COM projection is this far from the ZMP (3 cm)."""
-    stabilizer_tolerance: float = 1e-3
+    stabilizer_tolerance: float = DEFAULT_CONTROL.geometric_stabilizer_tolerance
     """A stabilizer has converged when |COM - ZMP| is below this (m)."""
     wheel_step: float = 0.002
     """Forward/reverse reference velocity times the control period (m per control step)."""
     turn_step: float = 0.01
     """Rotation reference velocity times the control period (rad per control step)."""
-    stabilizer_gain: float = 1.0
+    stabilizer_gain: float = STABILIZER_GAIN["quasistatic"]
     max_base_step: float = 0.02
     """Largest base translation per stabilizer iteration (m)."""
     max_turn_step: float = 0.05
     """Largest base rotation per stabilizer iteration (rad)."""
-    raised_height: float = 0.10
+    raised_height: float = DEFAULT_CONTROL.raised_height
     """Height of a raised endpoint above the floor (m)."""
-    minimum_margin: float = 0.01
+    minimum_margin: float = DEFAULT_CONTROL.minimum_margin
     """Motions also stop before the COM comes this close to the edge of the active stance's
     support polygon (m), so that the stance's free endpoint can always be lifted."""
     max_iterations: int = 2000
-    zmp_margin: float | None = 0.02
+    zmp_margin: float | None = DEFAULT_CONTROL.zmp_margin
     """A stance's ZMP is the nearest point to the COM this far inside its support polygon (m);
     twice :attr:`minimum_margin`, so a stabilized stance leaves its motions room. 1.5 cm and 3 cm
     give the same outcome (every converged policy of seeds 0-9 succeeds, in all four learning
@@ -248,6 +257,10 @@ class _Episode:
         pts = [self.geo.wheel(LEFT), self.geo.wheel(RIGHT)]
         pts += [self.to_base(self.down[s]) for s in sides if s in self.down]
         return pts
+
+    def com_base(self) -> np.ndarray:
+        """The COM projection in the base frame: fixed there (Sec. III-B's assumption)."""
+        return self.geo.com
 
     def zmp_base(self, pose: np.ndarray | None = None) -> np.ndarray:
         """The registered (world-fixed) ZMP of the active stance, in the base frame."""
@@ -360,7 +373,9 @@ class _Episode:
 
     def _converge(self, stance: int) -> None:
         """Run the stance's stabilizer (Sec. III-B, J3) to its registered ZMP."""
-        controller = _stabilizer(self, stance, self.cfg.stabilizer_tolerance)
+        controller = stance_stabilizer(
+            STANCE_NAME[stance], self.cfg.stabilizer_tolerance, self.cfg.stabilizer_gain
+        )
         # An endpoint outside the stance's support set is being unloaded by this very
         # controller: its arm holds it in the base frame and it slides with the base.
         free = {s: self.to_base(p) for s, p in self.down.items() if s not in SUPPORT_OF[stance]}
@@ -368,9 +383,10 @@ class _Episode:
             out = controller.step(self)
             if controller.predicate.converged:
                 return
-            dy, dalpha = out.delta_tau
-            scale = max(abs(dy) / self.cfg.max_base_step, abs(dalpha) / self.cfg.max_turn_step, 1.0)
-            self.pose = self.moved(-dy / scale, -dalpha / scale)
+            forward, turn = limited_base_step(
+                out.delta_tau, self.cfg.max_base_step, self.cfg.max_turn_step
+            )
+            self.pose = self.moved(forward, turn)
             for side, held in free.items():
                 self.down[side] = self.to_start(held)
             self.slide_into_reach()
@@ -380,14 +396,14 @@ class _Episode:
         )
 
     def move(self, motions: tuple[int, ...]) -> None:
-        forward = self.cfg.wheel_step * ((FORWARD in motions) - (REVERSE in motions))
-        turn = self.cfg.turn_step * ((COUNTERCLOCKWISE in motions) - (CLOCKWISE in motions))
-        limit = self.cfg.allowable_distance
+        sign_forward, sign_turn = motion_direction(CONTROLLERS[m - 1] for m in motions)
+        forward, turn = self.cfg.wheel_step * sign_forward, self.cfg.turn_step * sign_turn
+        predicate = MotionPredicate(self.cfg.allowable_distance)
         support = SUPPORT_OF[self.stance]
         wheels = [self.geo.wheel(LEFT), self.geo.wheel(RIGHT)]
         for _ in range(self.cfg.max_iterations):
             new = self.moved(forward, turn)
-            if self.com_error(new) > limit:
+            if predicate.would_converge(self.com_error(new)):
                 break
             # each floor knuckle in the new base frame once, for the reach and margin tests
             local = {side: self.to_base(p, new) for side, p in self.down.items()}
@@ -408,14 +424,14 @@ class _Episode:
         if side not in self.down:
             raise self.fault(f"{name}: the endpoint is already raised")
         self._check_remaining_support(side, name)
-        _drive_to(self, f"{name}.height", np.array([0.0]), np.array([self.cfg.raised_height]))
+        _run_height(name, SIDE_NAME[side], self.cfg.raised_height, self.cfg.max_iterations)
         del self.down[side]
         self.placed[side] = False
         self.contacts_changed(side)
 
     def _check_remaining_support(self, side: int, name: str) -> None:
         remaining = tuple(s for s in (LEFT, RIGHT) if s != side)
-        margin = stability_margin(self.geo.com, self.contacts_base(remaining))
+        margin = remaining_support_margin(self.geo.com, self.contacts_base(remaining))
         if margin < 0.0:
             raise self.fault(
                 f"{name}: the remaining support does not contain the COM "
@@ -430,9 +446,8 @@ class _Episode:
         if side in self.down:  # reposition: lift it off the floor first
             self._check_remaining_support(side, name)
             start = self.to_base(self.down.pop(side))
-        others = [self.geo.wheel(LEFT), self.geo.wheel(RIGHT)]
-        forward = (len(others) + 1) * self.geo.com_forward - sum(p[1] for p in others)
-        target = np.array([side * self.geo.shoulder_offset, forward])
+        wheels = [self.geo.wheel(LEFT), self.geo.wheel(RIGHT)]
+        target = place_target(side, self.geo.com, wheels, self.geo.shoulder_offset)
         target = self.geo.clamp_to_workspace(side, target)
         final = _drive_to(self, f"{name}.position", start, target)
         self.down[side] = self.to_start(final)
@@ -468,35 +483,17 @@ class _Episode:
         ).snapped()
 
 
-def _zmp_sensitivity(ep: _Episode) -> np.ndarray:
-    z = ep.zmp_base()
-    rho = math.hypot(z[0], z[1])
-    alpha = math.atan2(z[1], z[0])
-    return np.array([[0.0, -rho * math.sin(alpha)], [1.0, rho * math.cos(alpha)]])
-
-
-STABILIZER_RESOURCE = ControlResource("base", ("y_z", "alpha"))
-"""tau = [y_z alpha] of Sec. III-B."""
-
-
-def _stabilizer(ep: _Episode, stance: int, tolerance: float) -> Controller:
-    com = SensorResource("com", 2, lambda e: e.geo.com, {"base": lambda e: np.zeros((2, 2))})
-    zmp = SensorResource(
-        f"zmp_{CONTROLLERS[stance - 1].removeprefix('stabilize_')}",
-        2,
-        lambda e: e.zmp_base(),
-        {"base": _zmp_sensitivity},
-    )
-    predicate = ConvergencePredicate(phi_tolerance=tolerance**2, rate_tolerance=0.0)
-    return Controller(
-        CONTROLLERS[stance - 1],
-        QuadraticPotential(),
-        com,
-        STABILIZER_RESOURCE,
-        zmp,
-        gain=ep.cfg.stabilizer_gain,
-        predicate=predicate,
-    )
+def _run_height(name: str, side: str, height: float, max_iterations: int) -> None:
+    """Run the raise controller's height objective (:mod:`dexmo.controllers.raise_endpoint`;
+    the plant has no arm joints for its manipulability level) from the floor to ``height``."""
+    controller = height_controller(side, height)
+    z = np.zeros(1)
+    for _ in range(max_iterations):
+        out = controller.step(z)
+        if controller.predicate.converged:
+            return
+        z = z + out.delta_tau
+    raise PlantFault(f"{name}: the height objective did not converge")
 
 
 def _drive_to(ep: _Episode, name: str, start: np.ndarray, target: np.ndarray) -> np.ndarray:

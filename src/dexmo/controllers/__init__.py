@@ -1,0 +1,64 @@
+"""The Table I controllers and the push-up, each defined once over a small context Protocol
+(:mod:`dexmo.controllers.context`), MuJoCo-free: the quasi-static plant
+(:mod:`dexmo.plants.quasistatic`) and the MuJoCo plant (:mod:`dexmo.plants.mujoco`) both run
+them. Their shared numbers live in :mod:`dexmo.controllers.parameters`."""
+
+from dexmo.controllers.context import ArmContext, StanceContext
+from dexmo.controllers.frames import forward_axis, to_base, to_world
+from dexmo.controllers.motion import DIRECTION, MOTIONS, MotionPredicate, motion_direction
+from dexmo.controllers.parameters import (
+    DEFAULT_CONTROL,
+    LEFT,
+    RIGHT,
+    SIDE_SIGN,
+    SIDES,
+    ControlParameters,
+)
+from dexmo.controllers.place_endpoint import place_target
+from dexmo.controllers.pushup import pushup_controller
+from dexmo.controllers.raise_endpoint import (
+    height_controller,
+    manipulability,
+    manipulability_gradient,
+    manipulability_step,
+    remaining_support_margin,
+)
+from dexmo.controllers.stabilizer import (
+    STABILIZER_GAIN,
+    STABILIZER_RESOURCE,
+    STANCES,
+    limited_base_step,
+    stance_stabilizer,
+    zmp_sensitivity,
+)
+
+__all__ = [
+    "DEFAULT_CONTROL",
+    "DIRECTION",
+    "LEFT",
+    "MOTIONS",
+    "RIGHT",
+    "SIDES",
+    "SIDE_SIGN",
+    "STABILIZER_GAIN",
+    "STABILIZER_RESOURCE",
+    "STANCES",
+    "ArmContext",
+    "ControlParameters",
+    "MotionPredicate",
+    "StanceContext",
+    "forward_axis",
+    "height_controller",
+    "limited_base_step",
+    "manipulability",
+    "manipulability_gradient",
+    "manipulability_step",
+    "motion_direction",
+    "place_target",
+    "pushup_controller",
+    "remaining_support_margin",
+    "stance_stabilizer",
+    "to_base",
+    "to_world",
+    "zmp_sensitivity",
+]

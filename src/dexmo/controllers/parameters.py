@@ -1,0 +1,74 @@
+"""The numbers the Table I controllers share, each defined once (Sec. III-B, IV-B).
+
+Both plants read these: the quasi-static plant (:mod:`dexmo.plants.quasistatic`) and the MuJoCo
+plant (:mod:`dexmo.plants.mujoco`). Where the two plants need different values for the same
+role (the stabilizer tolerance: geometry converges exactly, measured physics does not), both
+values are here, named for the plant, with the reason.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+SIDES = ("left", "right")
+"""Endpoint (arm) names, in the order of Table I's left/right controllers."""
+
+LEFT, RIGHT = -1, +1
+"""Side signs in the base frame of Fig. 4 (``x`` to the robot's right)."""
+
+SIDE_SIGN = {"left": LEFT, "right": RIGHT}
+
+
+@dataclass(frozen=True)
+class ControlParameters:
+    """Named parameters of the Table I controllers and the push-up."""
+
+    allowable_distance: float = 0.03
+    """Sec. IV-B: a motion converges when the COM projection strays this far from the active
+    stance's ZMP (3 cm)."""
+    stance_tilt: float = math.pi / 6
+    """Body tilt theta_1 of the quadruped and tripods (Sec. III-C)."""
+    stance_tilt_bound: float = 0.1
+    """A stance holds only while its body tilt is within this (rad) of :attr:`stance_tilt`."""
+    stabilizer_tolerance: float = 0.015
+    """MuJoCo plant: a stabilizer has converged when the measured |COM - ZMP| is below this
+    (m). Contact forces and servo compliance keep the measured COM moving by about 5 mm."""
+    geometric_stabilizer_tolerance: float = 1e-3
+    """Quasi-static plant: the same predicate on exact geometry (m); ten times the snap grid."""
+    minimum_margin: float = 0.01
+    """A motion also stops before the COM comes this close (m) to the edge of the active
+    stance's own support polygon, so that its free endpoint can still be lifted."""
+    zmp_margin: float = 0.02
+    """Quasi-static plant: a stance's ZMP is the point nearest the COM this far (m) inside its
+    support polygon (:mod:`dexmo.plants.quasistatic.plant`)."""
+    raised_height: float = 0.08
+    """How high (m) a raised endpoint's knuckle is lifted above its floor contact."""
+    support_load: float = 1.0
+    """A contact supports the robot when it carries more than this normal force (N)."""
+    control_period_steps: int = 10
+    """MuJoCo plant: physics steps per control update (20 ms at the model's 2 ms timestep)."""
+    max_base_speed: float = 0.05
+    """MuJoCo plant: largest commanded base speed (m/s) of a stabilizer or motion."""
+    max_turn_rate: float = 0.25
+    """MuJoCo plant: largest commanded turning rate (rad/s) of a stabilizer or motion."""
+
+    def __post_init__(self) -> None:
+        for name in (
+            "allowable_distance",
+            "stabilizer_tolerance",
+            "geometric_stabilizer_tolerance",
+            "raised_height",
+            "max_base_speed",
+            "max_turn_rate",
+        ):
+            if not getattr(self, name) > 0.0:
+                raise ValueError(f"ControlParameters.{name} must be positive")
+        if self.stabilizer_tolerance >= self.allowable_distance:
+            raise ValueError(
+                "ControlParameters: stabilizer_tolerance must be below allowable_distance, or "
+                "a converged stance would already count as moved"
+            )
+
+
+DEFAULT_CONTROL = ControlParameters()

@@ -1,0 +1,191 @@
+"""Raise and place endpoint on the MuJoCo uBot-5: controllers 8-11 of Table I in physics.
+
+* **raise** (:mod:`dexmo.controllers.raise_endpoint`): refused unless the remaining support
+  polygon contains the COM; then the knuckle's height objective lifts it by ``raised_height``
+  (a cosine profile over :data:`MOVE_S`) while, in the nullspace of the knuckle's position, the
+  arm climbs the gradient of its manipulability; the other knuckles stay at their contacts.
+* **place** (:mod:`dexmo.controllers.place_endpoint`): the raised knuckle is carried to above
+  the point where the resulting tripod's equal-load centroid has the COM's forward coordinate
+  (COM = ZMP), then set down until it takes load.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from dexmo.controllers import (
+    DEFAULT_CONTROL,
+    SIDE_SIGN,
+    ControlParameters,
+    forward_axis,
+    place_target,
+    remaining_support_margin,
+    to_base,
+    to_world,
+)
+from dexmo.plants.mujoco.checks import NearFallWatch, near_fall, slip_failure
+from dexmo.plants.mujoco.phase import Phase, PhaseMonitor
+from dexmo.plants.mujoco.stance import contact_points, loaded_knuckles
+from dexmo.plants.mujoco.tracker import StanceTracker
+from dexmo.ubot.physics import UBotPhysics
+
+HOLD_S = 1.0
+"""How long the tour holds a raised endpoint up before replacing it (s)."""
+
+MOVE_S = 0.6
+"""Duration of a knuckle's lift, carry or descent (s)."""
+
+CARRY_MIN = 0.005
+"""A place target closer than this (m) to the raised knuckle's ground point is reached by a
+straight descent, without a carry."""
+
+PRESS = 0.005
+"""A placed knuckle aims this far (m) below the floor, so that it takes load."""
+
+TOUCH_LOAD = 10.0
+"""A descending knuckle has touched down once it carries this normal force (N); its target then
+stays where it is, so the arm does not lever the body off a wheel (aiming PRESS below the floor
+to the end lifted the opposite wheel 13 mm)."""
+
+MANIPULABILITY_GAIN = 0.02
+"""Gradient-ascent gain (rad per unit of manipulability per control period) of the raise
+controller's nullspace objective."""
+
+
+def _move_knuckle(
+    physics: UBotPhysics,
+    side: str,
+    path: list[np.ndarray],
+    hold: float,
+    name: str,
+    params: ControlParameters,
+    manipulability: bool = False,
+    until_loaded: bool = False,
+) -> tuple[StanceTracker, PhaseMonitor, str | None]:
+    """Carry the ``side`` knuckle along the straight segments of ``path`` (world points), each
+    over :data:`MOVE_S` with a cosine profile, then hold ``hold`` s; the other loaded knuckles
+    stay put. Stops at a near-fall and returns its description."""
+    if len(path) < 2:
+        raise ValueError(f"{name}: a knuckle path needs at least two points")
+    tracker = StanceTracker(physics, params.stance_tilt)
+    if manipulability:
+        tracker.maximize_manipulability = {side: MANIPULABILITY_GAIN}
+    held = tuple(s for s in tracker.targets if s != side)
+    monitor = PhaseMonitor(physics, held=held)
+    move = int(MOVE_S / physics.timestep)
+    steps = move * (len(path) - 1) + int(hold / physics.timestep)
+    period = params.control_period_steps
+    touched: np.ndarray | None = None
+    watch = NearFallWatch(physics, params)
+    for k in range(steps):
+        if k % period == 0:
+            load = physics.support_forces().get(f"{side}_knuckle", 0.0)
+            if until_loaded and touched is None and load > TOUCH_LOAD:
+                touched = physics.knuckle_position(side).copy()
+            if touched is not None:
+                tracker.targets[side] = touched  # on the floor: stop pressing
+            else:
+                segment = min(k // move, len(path) - 2)
+                a = min(1.0, (k - segment * move + period) / move)
+                s = 0.5 - 0.5 * math.cos(math.pi * a)
+                tracker.targets[side] = path[segment] + s * (path[segment + 1] - path[segment])
+            tracker.move_base(0.0, 0.0)
+            tracker.command()
+            monitor.sample_slip()
+            fall = watch.check()
+            if fall is not None:
+                return tracker, monitor, fall
+        tracker.advance(monitor.peaks)
+    monitor.sample_slip()
+    return tracker, monitor, near_fall(physics, params)
+
+
+def raise_endpoint(
+    physics: UBotPhysics,
+    side: str,
+    hold: float = HOLD_S,
+    params: ControlParameters = DEFAULT_CONTROL,
+) -> Phase:
+    """Lift the ``side`` knuckle off the floor, guarded by the remaining support polygon."""
+    name = f"raise {side} endpoint"
+    others = [f"{s}_knuckle" for s in ("left", "right") if s != side]
+    remaining = contact_points(physics, ("left_wheel", "right_wheel", *others))
+    margin = remaining_support_margin(physics.com_ground(), remaining)
+    if margin < 0.0:
+        why = f"refused: COM {-margin * 100:.1f} cm outside the remaining support"
+        return Phase(name, False, 0.0, note=why, failures=[why])
+    start = physics.knuckle_position(side)
+    top = start + np.array([0.0, 0.0, params.raised_height])
+    _, monitor, fall = _move_knuckle(physics, side, [start, top], hold, name, params, True)
+    height = float(physics.knuckle_position(side)[2])
+    failures = [] if fall is None else [fall]
+    if height < physics.params.knuckle_radius + params.raised_height / 2:
+        failures.append(f"{name}: knuckle centre only {height:.3f} m up")
+    failures += slip_failure(monitor.slip)
+    zmp = physics.zmp()
+    return Phase(
+        name,
+        not failures,
+        monitor.elapsed,
+        com_zmp_distance_m=None
+        if zmp is None
+        else float(np.linalg.norm(physics.com_ground() - zmp)),
+        peak_torques_nm=monitor.peak_dict(),
+        fell=physics.body_on_floor(),
+        note="; ".join(failures)
+        or f"support margin {margin * 100:.1f} cm; knuckle centre {height:.3f} m up",
+        slip_m=monitor.slip,
+        failures=failures,
+    )
+
+
+def place_target_world(physics: UBotPhysics, side: str) -> np.ndarray:
+    """World floor point where the ``side`` knuckle's tripod has COM = ZMP (module docstring)."""
+    origin, forward = physics.axle_position()[:2], forward_axis(physics.heading())
+    com = to_base(physics.com_ground(), origin, forward)
+    wheels = [
+        to_base(w, origin, forward) for w in contact_points(physics, ("left_wheel", "right_wheel"))
+    ]
+    target = place_target(SIDE_SIGN[side], com, wheels, physics.params.shoulder_offset)
+    return to_world(target, origin, forward)
+
+
+def place_endpoint(
+    physics: UBotPhysics,
+    side: str,
+    params: ControlParameters = DEFAULT_CONTROL,
+    target: np.ndarray | None = None,
+) -> Phase:
+    """Carry the raised ``side`` knuckle above its place target and set it down. ``target``
+    (world floor point) overrides the COM = ZMP target of Table I's place controller: the
+    postural tour replaces a raised endpoint where it was lifted (Fig. 2's tripod excursion)."""
+    name = f"place {side} endpoint"
+    start = physics.knuckle_position(side)
+    ground = place_target_world(physics, side) if target is None else np.asarray(target)[:2]
+    above = np.array([ground[0], ground[1], start[2]])
+    down = np.array([ground[0], ground[1], physics.params.knuckle_radius - PRESS])
+    carry = float(np.linalg.norm(above[:2] - start[:2])) > CARRY_MIN
+    path = [start, above, down] if carry else [start, down]
+    _, monitor, fall = _move_knuckle(physics, side, path, 0.3, name, params, until_loaded=True)
+    failures = [] if fall is None else [fall]
+    if side not in loaded_knuckles(physics, params):
+        failures.append(f"{name}: the knuckle does not take load")
+    failures += slip_failure(monitor.slip)
+    placed = physics.knuckle_position(side)[:2]
+    miss = float(np.linalg.norm(placed - ground))
+    zmp = physics.zmp()
+    return Phase(
+        name,
+        not failures,
+        monitor.elapsed,
+        com_zmp_distance_m=None
+        if zmp is None
+        else float(np.linalg.norm(physics.com_ground() - zmp)),
+        peak_torques_nm=monitor.peak_dict(),
+        fell=physics.body_on_floor(),
+        note="; ".join(failures) or f"placed {miss * 100:.1f} cm from its target",
+        slip_m=monitor.slip,
+        failures=failures,
+    )

@@ -1,0 +1,153 @@
+r"""Stance stabilization on the MuJoCo uBot-5 (Sec. III-B): controllers 1-3 of Table I in physics.
+
+The stabilizer is :func:`dexmo.controllers.stance_stabilizer`, the one the quasi-static plant
+runs: :math:`\phi_T = |\sigma_{com} - \sigma_{zmp}|^2` over :math:`\tau = (y_z, \alpha)` with the
+Jacobian :math:`J_3`, the ZMP registered when the stabilizer starts and held world-fixed (the
+paper's assumption), the COM measured. Its output moves a desired base pose that a
+:class:`~dexmo.plants.mujoco.tracker.StanceTracker` realizes with the wheels and arms.
+
+**Which ZMP.** The stance's ZMP is taken with equal load shares over its support contacts (the
+centroid of the measured contact points), as in the quasi-static plant. Using the measured-force
+ZMP of the tripod's contacts as the reference instead (re-measured every control step) was tried:
+with MuJoCo's rigid contacts the load split of a four-point stance is erratic and no tour
+succeeded (0 of 10 seeds). The measured-force ZMP is still what the tour reports
+(:meth:`dexmo.ubot.physics.UBotPhysics.zmp`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from dexmo.controllers import (
+    DEFAULT_CONTROL,
+    STABILIZER_GAIN,
+    ControlParameters,
+    forward_axis,
+    limited_base_step,
+    stance_stabilizer,
+    to_base,
+)
+from dexmo.plants.mujoco.checks import (
+    STANCE_KNUCKLES,
+    NearFallWatch,
+    slip_failure,
+    stance_failures,
+)
+from dexmo.plants.mujoco.phase import Phase, PhaseMonitor
+from dexmo.plants.mujoco.tracker import StanceTracker
+from dexmo.ubot.physics import PARTS, UBotPhysics
+
+SETTLE_S = 0.3
+"""How long a converged stabilizer holds its stance before the phase ends (s)."""
+
+
+def contact_points(physics: UBotPhysics, parts: tuple[str, ...]) -> list[np.ndarray]:
+    """One floor point per loaded part of ``parts`` (the mean of its contact points: a wheel
+    touches the floor at several)."""
+    codes, positions, forces = physics.contact_arrays()
+    points: dict[str, list[np.ndarray]] = {}
+    for k, pos, f in zip(codes, positions, forces, strict=True):
+        if PARTS[k] in parts and f > 1e-6:
+            points.setdefault(PARTS[k], []).append(pos[:2])
+    return [np.mean(p, axis=0) for p in points.values()]
+
+
+def stance_parts(stance: str) -> tuple[str, ...]:
+    """The support parts of ``stance``: both wheels and its knuckles."""
+    return ("left_wheel", "right_wheel", *(f"{s}_knuckle" for s in STANCE_KNUCKLES[stance]))
+
+
+def stance_zmp(physics: UBotPhysics, stance: str) -> np.ndarray:
+    """The ZMP a stabilizer registers: equal load shares over the stance's contacts (module
+    docstring), world floor point."""
+    result: np.ndarray = np.mean(contact_points(physics, stance_parts(stance)), axis=0)
+    return result
+
+
+def loaded_knuckles(
+    physics: UBotPhysics, params: ControlParameters = DEFAULT_CONTROL
+) -> tuple[str, ...]:
+    forces = physics.support_forces()
+    return tuple(
+        s for s in ("left", "right") if forces.get(f"{s}_knuckle", 0.0) > params.support_load
+    )
+
+
+class PhysicsStance:
+    """The :class:`~dexmo.controllers.context.StanceContext` of the MuJoCo robot: the measured
+    COM and a registered world ZMP, both in the current base frame."""
+
+    def __init__(self, physics: UBotPhysics, zmp: np.ndarray) -> None:
+        self.physics = physics
+        self.zmp = np.asarray(zmp, dtype=float)
+
+    def _frame(self) -> tuple[np.ndarray, tuple[float, float]]:
+        p = self.physics
+        return p.axle_position()[:2], forward_axis(p.heading())
+
+    def com_base(self) -> np.ndarray:
+        origin, forward = self._frame()
+        return to_base(self.physics.com_ground(), origin, forward)
+
+    def zmp_base(self) -> np.ndarray:
+        origin, forward = self._frame()
+        return to_base(self.zmp, origin, forward)
+
+
+def stabilize(
+    physics: UBotPhysics,
+    stance: str,
+    max_time: float = 12.0,
+    params: ControlParameters = DEFAULT_CONTROL,
+) -> Phase:
+    """Run the stance's stabilizer until |COM - ZMP| < ``params.stabilizer_tolerance`` (or
+    ``max_time`` passes), hold it :data:`SETTLE_S`, and check that the stance holds."""
+    zmp = stance_zmp(physics, stance)
+    context = PhysicsStance(physics, zmp)
+    controller = stance_stabilizer(stance, params.stabilizer_tolerance, STABILIZER_GAIN["mujoco"])
+    tracker = StanceTracker(physics, params.stance_tilt)
+    monitor = PhaseMonitor(physics, held=tuple(tracker.targets))
+    dt = params.control_period_steps * physics.timestep
+    watch = NearFallWatch(physics, params)
+    fall = None
+    while monitor.elapsed < max_time:
+        out = controller.step(context)
+        if controller.predicate.converged:
+            break
+        forward, turn = limited_base_step(
+            out.delta_tau, params.max_base_speed * dt, params.max_turn_rate * dt
+        )
+        tracker.move_base(forward, turn)
+        tracker.command()
+        for _ in range(params.control_period_steps):
+            tracker.advance(monitor.peaks)
+        monitor.sample_slip()
+        fall = watch.check()
+        if fall is not None:
+            break
+    if fall is None:
+        tracker.command()
+        for _ in range(int(SETTLE_S / physics.timestep)):
+            tracker.advance(monitor.peaks)
+        monitor.sample_slip()
+    failures = (
+        []
+        if controller.predicate.converged
+        else [f"stabilize_{stance} did not converge in {max_time:.0f} s"]
+    )
+    if fall is not None:
+        failures.append(fall)
+    failures += stance_failures(physics, stance, zmp, params) + slip_failure(monitor.slip)
+    failures = list(dict.fromkeys(failures))
+    return Phase(
+        f"stabilize {stance.replace('_', ' ')}",
+        not failures,
+        monitor.elapsed,
+        theta1_error_rad=abs(physics.body_tilt() - params.stance_tilt),
+        com_zmp_distance_m=float(np.linalg.norm(physics.com_ground() - zmp)),
+        peak_torques_nm=monitor.peak_dict(),
+        fell=physics.body_on_floor(),
+        note="; ".join([*failures, watch.summary]).strip("; "),
+        slip_m=monitor.slip,
+        failures=failures,
+    )

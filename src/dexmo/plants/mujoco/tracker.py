@@ -1,0 +1,175 @@
+"""Stance tracking on the MuJoCo uBot-5: the base moves, the knuckles stay put.
+
+A postural controller (a stabilizer, a motion) commands the base; :class:`StanceTracker` turns
+that into wheel position references (differential drive) and arm joint references that keep
+every loaded knuckle at its world contact, by damped least-squares inverse kinematics of the
+desired body pose with joint-limit avoidance in the arm's nullspace.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import partial
+
+import mujoco
+import numpy as np
+
+from dexmo.controllers import DEFAULT_CONTROL, SIDES, manipulability_gradient
+from dexmo.plants.mujoco.wheels import WheelServo
+from dexmo.ubot.mjcf import ARM_JOINTS
+from dexmo.ubot.physics import UBotPhysics
+
+LIMIT_MARGIN = 0.3
+"""The arm IK keeps each joint this far (rad) inside its range where it can (below)."""
+LIMIT_GAIN = 0.5
+"""Fraction of the intrusion into the :data:`LIMIT_MARGIN` band that the IK's nullspace step
+removes per control period. Without it the fourth arm DOF drifts freely: after the right tripod
+the right elbow sat on its -0.3 rad stop, the IK asked for -1.3 rad, and the next quadruped
+stabilization failed on 14 of 100 seeds (0 of those 100 with it; chosen on seeds 100-139 from
+0.2 and 0.5)."""
+IK_ITERATIONS = 20
+IK_DAMPING = 1e-3
+IK_TOLERANCE = 1e-5
+"""The arm IK stops when each held knuckle is this close (m) to its target."""
+
+
+class StanceTracker:
+    """A desired planar base pose -> wheel references, and arm IK that holds the loaded knuckles
+    at their world contacts ("a change in y_z can be translated into position changes in each
+    wheel and corresponding changes in each endpoint position", Sec. III-B).
+
+    The desired pose is integrated from the commands, not reset to the measured pose: the arms'
+    position servos hold the body against gravity through the offset between their references
+    and the measured joints, and an IK solved at the measured pose would remove it (tried: the
+    body sags and every tour fails). The IK keeps the body at the stance tilt for the same
+    reason. What keeps the integration honest is the IK's joint-limit avoidance (below)."""
+
+    def __init__(self, physics: UBotPhysics, tilt: float = DEFAULT_CONTROL.stance_tilt) -> None:
+        self.physics = physics
+        self.tilt = tilt
+        m = physics.model
+        self.scratch = mujoco.MjData(m)
+        self.r = physics.params.wheel_radius
+        self.track = physics.params.track_width
+        self.wheels = WheelServo(physics)
+        self.arm_q = {
+            s: np.array([physics.joint_angle(f"{s}_{j}") for j in ARM_JOINTS]) for s in SIDES
+        }
+        self.arm_dofs = {
+            s: [int(m.jnt_dofadr[m.joint(f"{s}_{j}").id]) for j in ARM_JOINTS] for s in SIDES
+        }
+        self.arm_qpos = {
+            s: [int(m.jnt_qposadr[m.joint(f"{s}_{j}").id]) for j in ARM_JOINTS] for s in SIDES
+        }
+        self.site = {s: m.site(f"{s}_knuckle").id for s in SIDES}
+        self._arm_qpos_idx = {s: np.array(self.arm_qpos[s]) for s in SIDES}
+        self._arm_dof_idx = {s: np.array(self.arm_dofs[s]) for s in SIDES}
+        self._jac = np.zeros((3, m.nv))
+        self._damping = IK_DAMPING * np.eye(3)
+        self.maximize_manipulability: dict[str, float] = {}
+        """Per arm, the gain of the raise controller's nullspace objective (empty: none)."""
+        self._range = {s: m.jnt_range[[m.joint(f"{s}_{j}").id for j in ARM_JOINTS]] for s in SIDES}
+        self.targets = {
+            s: physics.knuckle_position(s)
+            for s in SIDES
+            if physics.support_forces().get(f"{s}_knuckle", 0) > DEFAULT_CONTROL.support_load
+        }
+        # axle-midpoint position of the free joint's origin, and heading
+        self.desired = np.array([physics.data.qpos[0], physics.data.qpos[1], physics.heading()])
+
+    def move_base(self, forward: float, turn: float) -> None:
+        """Roll the desired base ``forward`` metres and turn it ``turn`` rad (ccw)."""
+        half = self.track / 2.0
+        self.wheels.ref["left"] += (forward - turn * half) / self.r
+        self.wheels.ref["right"] += (forward + turn * half) / self.r
+        h = self.desired[2]
+        self.desired += np.array([forward * math.cos(h), forward * math.sin(h), turn])
+        self._solve_arms()
+
+    def _solve_arms(self) -> None:
+        """IK: the arm angles that keep each held knuckle at its world point with the body at
+        the desired pose (integrated from the commands, so measurement errors do not creep in)."""
+        p, m, d = self.physics, self.physics.model, self.scratch
+        d.qpos[:] = p.data.qpos
+        d.qpos[0], d.qpos[1] = self.desired[0], self.desired[1]
+        heading = float(self.desired[2])
+        # the desired body: moved and turned, at the stance's body tilt (the arms hold it there)
+        yaw = np.array([math.cos(heading / 2), 0.0, 0.0, math.sin(heading / 2)])
+        pitch = np.array([math.cos(self.tilt / 2), 0.0, math.sin(self.tilt / 2), 0.0])
+        quat = np.zeros(4)
+        mujoco.mju_mulQuat(quat, yaw, pitch)
+        d.qpos[3:7] = quat
+        jac = self._jac
+        for side, target in self.targets.items():
+            adrs, dofs, site = self._arm_qpos_idx[side], self._arm_dof_idx[side], self.site[side]
+            q = self.arm_q[side]
+            lo, hi = self._range[side][:, 0], self._range[side][:, 1]
+            d.qpos[adrs] = q
+            mujoco.mj_kinematics(m, d)
+            mujoco.mj_comPos(m, d)
+            mujoco.mj_jacSite(m, d, jac, None, site)
+            j = jac[:, dofs]
+            # joint-limit avoidance in the nullspace of the knuckle task: the arm's fourth DOF
+            # moves joints out of the LIMIT_MARGIN band without moving the knuckle (to first
+            # order); the Newton steps below then stay inside the joint ranges
+            pinv = j.T @ np.linalg.inv(j @ j.T + self._damping)
+            inner_lo, inner_hi = lo + LIMIT_MARGIN, hi - LIMIT_MARGIN
+            bias = LIMIT_GAIN * (np.maximum(0.0, inner_lo - q) - np.maximum(0.0, q - inner_hi))
+            gain = self.maximize_manipulability.get(side)
+            if gain is not None:
+                bias = bias + gain * manipulability_gradient(partial(self._jacobian, side), q)
+                d.qpos[adrs] = q
+                mujoco.mj_kinematics(m, d)
+                mujoco.mj_comPos(m, d)
+                mujoco.mj_jacSite(m, d, jac, None, site)
+                j = jac[:, dofs]
+                pinv = j.T @ np.linalg.inv(j @ j.T + self._damping)
+            d.qpos[adrs] = np.clip(q + bias - pinv @ (j @ bias), lo, hi)
+            for _ in range(IK_ITERATIONS):
+                mujoco.mj_kinematics(m, d)
+                error = target - d.site_xpos[site]
+                if float(error @ error) < IK_TOLERANCE**2:
+                    break
+                mujoco.mj_comPos(m, d)  # Jacobians need com-based quantities, not just poses
+                mujoco.mj_jacSite(m, d, jac, None, site)
+                j = jac[:, dofs]
+                # damped least squares, dq = J^T (J J^T + lambda I)^-1 e, the 3 x 3 system solved
+                # by MuJoCo's Cholesky (no NumPy linalg call overhead)
+                a = j @ j.T + self._damping
+                mujoco.mju_cholFactor(a, 0.0)
+                y = np.empty(3)
+                mujoco.mju_cholSolve(y, a, error)
+                d.qpos[adrs] = np.clip(d.qpos[adrs] + j.T @ y, lo, hi)
+            self.arm_q[side] = d.qpos[adrs].copy()
+
+    def _jacobian(self, side: str, q: np.ndarray) -> np.ndarray:
+        """The ``side`` knuckle's 3 x 4 position Jacobian over its arm joints at ``q`` (the
+        scratch body's current pose)."""
+        m, d = self.physics.model, self.scratch
+        d.qpos[self._arm_qpos_idx[side]] = q
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        mujoco.mj_jacSite(m, d, self._jac, None, self.site[side])
+        result: np.ndarray = self._jac[:, self._arm_dof_idx[side]].copy()
+        return result
+
+    def command(self) -> None:
+        p = self.physics
+        for side, q in self.arm_q.items():
+            for joint, value in zip(ARM_JOINTS, q, strict=True):
+                p.set_control(f"{side}_{joint}", float(value))
+
+    def wheel_pd(self) -> None:
+        self.wheels.apply()
+
+    def advance(self, peaks: np.ndarray) -> None:
+        """One physics step with the wheel servo, recording peak actuator torques."""
+        self.wheel_pd()
+        self.physics.step()
+        np.maximum(peaks, np.abs(self.physics.data.actuator_force), out=peaks)
+
+    def run(self, seconds: float) -> None:
+        self.command()
+        for _ in range(int(seconds / self.physics.timestep)):
+            self.wheel_pd()
+            self.physics.step()
