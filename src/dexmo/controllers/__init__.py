@@ -28,6 +28,7 @@ from dexmo.controllers.stabilizer import (
     STABILIZER_RESOURCE,
     STANCES,
     limited_base_step,
+    registered_zmp,
     stance_stabilizer,
     zmp_sensitivity,
 )
@@ -55,6 +56,7 @@ __all__ = [
     "manipulability_step",
     "motion_direction",
     "place_target",
+    "registered_zmp",
     "pushup_controller",
     "remaining_support_margin",
     "stance_stabilizer",

@@ -42,6 +42,11 @@ class ControlParameters:
     zmp_margin: float = 0.02
     """Quasi-static plant: a stance's ZMP is the point nearest the COM this far (m) inside its
     support polygon (:mod:`dexmo.plants.quasistatic.plant`)."""
+    mujoco_zmp_margin: float = 0.08
+    """MuJoCo plant: the same rule as :attr:`zmp_margin`, deeper. With 2 cm, 4 cm, 5 cm or 6 cm
+    the robot tipped onto its knuckles (a wheel 31 mm up) when it raised the right endpoint in
+    the left tripod (seed 0); 8 cm (the tripod's incircle is about 9.6 cm) or the equal-load
+    centroid hold it."""
     raised_height: float = 0.08
     """How high (m) a raised endpoint's knuckle is lifted above its floor contact."""
     support_load: float = 1.0

@@ -25,6 +25,7 @@ from dexmo.basis import (
     SensorResource,
 )
 from dexmo.controllers.context import StanceContext
+from dexmo.ubot.support import nearest_safe_point
 
 STANCES = ("quadruped", "left_tripod", "right_tripod")
 """Stances in the order of Table I's controllers 1-3."""
@@ -79,6 +80,18 @@ def stance_stabilizer(stance: str, tolerance: float, gain: float) -> Controller:
         gain=gain,
         predicate=ConvergencePredicate(phi_tolerance=tolerance**2, rate_tolerance=0.0),
     )
+
+
+def registered_zmp(com: np.ndarray, contacts: list[np.ndarray], margin: float | None) -> np.ndarray:
+    """The ZMP a stabilizer registers for a stance (both plants, same frame as the inputs): the
+    point nearest the COM that lies ``margin`` inside the polygon of the stance's contacts (the
+    COM itself when it is that safe already, so the stabilizer moves the base only as far as it
+    must), or, with ``margin`` None, the equal-load centroid of the contacts. The quasi-static
+    plant's docstring gives the reasons and the measured alternatives."""
+    if margin is None:
+        centroid: np.ndarray = np.mean(contacts, axis=0)
+        return centroid
+    return nearest_safe_point(np.asarray(com, dtype=float), contacts, margin)
 
 
 def limited_base_step(

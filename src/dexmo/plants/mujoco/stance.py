@@ -24,6 +24,7 @@ from dexmo.controllers import (
     ControlParameters,
     forward_axis,
     limited_base_step,
+    registered_zmp,
     stance_stabilizer,
     to_base,
 )
@@ -57,11 +58,13 @@ def stance_parts(stance: str) -> tuple[str, ...]:
     return ("left_wheel", "right_wheel", *(f"{s}_knuckle" for s in STANCE_KNUCKLES[stance]))
 
 
-def stance_zmp(physics: UBotPhysics, stance: str) -> np.ndarray:
-    """The ZMP a stabilizer registers: equal load shares over the stance's contacts (module
-    docstring), world floor point."""
-    result: np.ndarray = np.mean(contact_points(physics, stance_parts(stance)), axis=0)
-    return result
+def stance_zmp(physics: UBotPhysics, stance: str, margin: float | None = None) -> np.ndarray:
+    """The ZMP a stabilizer registers (world floor point), by
+    :func:`dexmo.controllers.registered_zmp`: with ``margin`` None (the tour) equal load shares
+    over the stance's contacts (module docstring); with a margin, as in the quasi-static plant,
+    the point nearest the COM that far inside the stance's polygon (the knuckle-walking plant)."""
+    points = contact_points(physics, stance_parts(stance))
+    return registered_zmp(physics.com_ground(), points, margin)
 
 
 def loaded_knuckles(
@@ -99,10 +102,12 @@ def stabilize(
     stance: str,
     max_time: float = 12.0,
     params: ControlParameters = DEFAULT_CONTROL,
+    zmp: np.ndarray | None = None,
 ) -> Phase:
     """Run the stance's stabilizer until |COM - ZMP| < ``params.stabilizer_tolerance`` (or
-    ``max_time`` passes), hold it :data:`SETTLE_S`, and check that the stance holds."""
-    zmp = stance_zmp(physics, stance)
+    ``max_time`` passes), hold it :data:`SETTLE_S`, and check that the stance holds. ``zmp`` is
+    the stance's registered world ZMP; by default it is registered now (:func:`stance_zmp`)."""
+    zmp = stance_zmp(physics, stance) if zmp is None else np.asarray(zmp, dtype=float)
     context = PhysicsStance(physics, zmp)
     controller = stance_stabilizer(stance, params.stabilizer_tolerance, STABILIZER_GAIN["mujoco"])
     tracker = StanceTracker(physics, params.stance_tilt)

@@ -142,6 +142,14 @@ class StanceTracker:
                 d.qpos[adrs] = np.clip(d.qpos[adrs] + j.T @ y, lo, hi)
             self.arm_q[side] = d.qpos[adrs].copy()
 
+    def joint_limit_distance(self) -> float:
+        """How close (rad) any held arm's joint reference is to its range (inf: none held)."""
+        closest = float("inf")
+        for side in self.targets:
+            q, r = self.arm_q[side], self._range[side]
+            closest = min(closest, float(np.min(q - r[:, 0])), float(np.min(r[:, 1] - q)))
+        return closest
+
     def _jacobian(self, side: str, q: np.ndarray) -> np.ndarray:
         """The ``side`` knuckle's 3 x 4 position Jacobian over its arm joints at ``q`` (the
         scratch body's current pose)."""

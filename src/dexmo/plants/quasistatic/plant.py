@@ -87,6 +87,7 @@ from dexmo.controllers import (
     limited_base_step,
     motion_direction,
     place_target,
+    registered_zmp,
     remaining_support_margin,
     stance_stabilizer,
 )
@@ -111,7 +112,6 @@ from dexmo.knuckle.tables import (
 from dexmo.knuckle.transitions import DEFAULT_RULES, TransitionRules
 from dexmo.plants.quasistatic.geometry import StanceGeometry, stability_margin
 from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
-from dexmo.ubot.support import nearest_safe_point
 
 SNAP = 1e-4
 """Grid (m, rad) to which configurations are snapped after a transition: 0.1 mm, a tenth of
@@ -272,11 +272,8 @@ class _Episode:
     def stance_zmp(self, stance: int) -> np.ndarray:
         """The ZMP of ``stance`` on its current contacts (base frame; module docstring)."""
         contacts = self.contacts_base(SUPPORT_OF[stance])
-        margin = self.cfg.zmp_margin
-        if margin is None:
-            return support_zmp(contacts)
         try:
-            return nearest_safe_point(self.geo.com, contacts, margin)
+            return registered_zmp(self.geo.com, contacts, self.cfg.zmp_margin)
         except ValueError as exc:
             raise self.fault(f"{CONTROLLERS[stance - 1]}: {exc}") from None
 

@@ -1,0 +1,253 @@
+"""The MuJoCo knuckle-walking plant: Table I actions run to convergence on the simulated uBot-5.
+
+:class:`MuJoCoPlant` implements :class:`dexmo.knuckle.plant.Plant`. An action's controllers run
+in the quasi-static plant's order: its stabilizer, its raise, its motions (concurrently, subject
+to the active stance), its place. Each runs in physics until its predicate converges or its
+documented stopping condition or timeout (:mod:`~dexmo.plants.mujoco.stance`,
+:mod:`~dexmo.plants.mujoco.motion`, :mod:`~dexmo.plants.mujoco.endpoints`).
+
+**State bits** are read from the controllers' predicates measured in physics, not copied from
+the transition rules:
+
+* stabilizer of the *active stance* (the last one stabilized, or the tripod a place formed):
+  1 while all its supports are loaded and the measured COM is within ``allowable_distance`` of
+  the stance's registered ZMP; the other two stabilizers 0;
+* a motion: 1 once it stopped at its stopping condition, held until the active stance's ZMP is
+  registered afresh (a place forms a new tripod), since its allowance is measured from it;
+* raise: 1 while the knuckle is above the floor by half the raised height or more;
+* place: 1 while the knuckle, put down by its place controller, carries load.
+
+**Falls** (the trunk, head or an arm link on the floor, a near-fall of
+:mod:`~dexmo.plants.mujoco.checks`, or a non-finite state) raise
+:class:`~dexmo.knuckle.exceptions.PlantFault` with the phase that fell; :meth:`reset` then
+restores the saved stable quadruped (a MuJoCo state snapshot taken once per plant).
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from dexmo.controllers import DEFAULT_CONTROL, ControlParameters, forward_axis, to_base
+from dexmo.knuckle.actions import Action, State
+from dexmo.knuckle.exceptions import PlantFault
+from dexmo.knuckle.plant import StepResult
+from dexmo.knuckle.tables import (
+    CONTROLLERS,
+    LEFT_TRIPOD,
+    MOTION,
+    N_CONTROLLERS,
+    PLACE_LEFT,
+    PLACE_RIGHT,
+    QUADRUPED,
+    RAISE_LEFT,
+    RAISE_RIGHT,
+    RIGHT_TRIPOD,
+    STABILITY,
+)
+from dexmo.knuckle.transitions import DEFAULT_RULES, TransitionRules
+from dexmo.plants.mujoco.endpoints import place_endpoint, raise_endpoint
+from dexmo.plants.mujoco.motion import run_motion
+from dexmo.plants.mujoco.phase import Phase
+from dexmo.plants.mujoco.stance import contact_points, stabilize, stance_parts, stance_zmp
+from dexmo.plants.mujoco.wheels import WheelServo
+from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
+from dexmo.ubot.physics import UBotPhysics
+from dexmo.ubot.posing import pose
+
+STANCE_OF = {QUADRUPED: "quadruped", LEFT_TRIPOD: "left_tripod", RIGHT_TRIPOD: "right_tripod"}
+SIDE_OF = {RAISE_LEFT: "left", RAISE_RIGHT: "right", PLACE_LEFT: "left", PLACE_RIGHT: "right"}
+TRIPOD_OF = {"left": "left_tripod", "right": "right_tripod"}
+
+INITIAL_NOISE = 0.01
+"""Std (rad) of the seeded perturbation of the initial arm angles."""
+
+SETTLE_S = 1.0
+"""How long the posed quadruped settles before its first stabilization (s)."""
+
+
+class MuJoCoPlant:
+    """Knuckle walking on the MuJoCo uBot-5; implements :class:`dexmo.knuckle.plant.Plant`."""
+
+    def __init__(
+        self,
+        seed: int = 0,
+        params: UBotParameters = DEFAULT_PARAMETERS,
+        control: ControlParameters = DEFAULT_CONTROL,
+        rules: TransitionRules = DEFAULT_RULES,
+    ) -> None:
+        if seed < 0:
+            raise ValueError(f"MuJoCoPlant: seed must be >= 0, got {seed}")
+        self.physics = UBotPhysics(params)
+        self.control = control
+        self.rules = rules
+        self.zmp_margin = control.mujoco_zmp_margin
+        self.phases: list[Phase] = []
+        """Every phase run since the last reset, in order."""
+        self._start_quadruped(np.random.default_rng(seed))
+        m = self.physics.model
+        spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        self._snapshot = np.zeros(mujoco.mj_stateSize(m, spec))
+        mujoco.mj_getState(m, self.physics.data, self._snapshot, spec)
+        self._snapshot_bookkeeping = self._bookkeeping()
+        self._origin = self._planar_pose()
+
+    # --- set-up ----------------------------------------------------------------------------
+    def _start_quadruped(self, rng: np.random.Generator) -> None:
+        p = self.physics
+        pose(p, "quadruped")
+        for side in ("left", "right"):
+            noises = rng.normal(0.0, INITIAL_NOISE, 2)
+            for joint, noise in zip(("shoulder_pitch", "elbow"), noises, strict=True):
+                name = f"{side}_{joint}"
+                p.set_control(name, p.joint_angle(name) + float(noise))
+        wheels = WheelServo(p)
+        for _ in range(int(SETTLE_S / p.timestep)):
+            wheels.apply()
+            p.step()
+        self.stance = "quadruped"
+        self.zmp = stance_zmp(p, "quadruped", self.zmp_margin)
+        self.motions: set[int] = set()
+        self.placed = {"left": False, "right": False}
+        phase = stabilize(p, "quadruped", params=self.control, zmp=self.zmp)
+        if not phase.success:
+            raise PlantFault(f"MuJoCoPlant: the initial quadruped does not hold: {phase.note}")
+
+    def _bookkeeping(self) -> tuple[str, np.ndarray, frozenset[int], tuple[bool, bool]]:
+        placed = (self.placed["left"], self.placed["right"])
+        return self.stance, self.zmp.copy(), frozenset(self.motions), placed
+
+    def _planar_pose(self) -> tuple[float, float, float]:
+        p = self.physics
+        a = p.axle_position()
+        return (float(a[0]), float(a[1]), p.heading())
+
+    # --- Plant -----------------------------------------------------------------------------
+    @property
+    def pose(self) -> tuple[float, float, float]:
+        """World ``(x, y, heading)`` of the axle midpoint, relative to where it started."""
+        x, y, h = self._planar_pose()
+        x0, y0, h0 = self._origin
+        return (x - x0, y - y0, h - h0)
+
+    def reset(self) -> State:
+        m = self.physics.model
+        mujoco.mj_setState(
+            m, self.physics.data, self._snapshot, mujoco.mjtState.mjSTATE_INTEGRATION
+        )
+        mujoco.mj_forward(m, self.physics.data)
+        stance, zmp, motions, placed = self._snapshot_bookkeeping
+        self.stance, self.zmp, self.motions = stance, zmp.copy(), set(motions)
+        self.placed = {"left": placed[0], "right": placed[1]}
+        self.phases = []
+        return self.state
+
+    def execute(self, action: Action) -> StepResult:
+        start = self._planar_pose()
+        ids = action.controllers
+        for c in ids:
+            if c in STABILITY:
+                stance = STANCE_OF[c]
+                if stance != self.stance or not self._zmp_valid():
+                    # registered, and held world-fixed while it stays inside the stance
+                    self.zmp = stance_zmp(self.physics, stance, self.zmp_margin)
+                self.stance = stance
+                self._run(stabilize(self.physics, stance, params=self.control, zmp=self.zmp))
+                if self.rules.stabilizers_reset_motion:
+                    self.motions = set()
+                self._base_moved()
+        for c in ids:
+            if c in (RAISE_LEFT, RAISE_RIGHT):
+                side = SIDE_OF[c]
+                self._run(raise_endpoint(self.physics, side, hold=0.0, params=self.control))
+                self.placed[side] = False
+        motions = tuple(c for c in ids if c in MOTION)
+        if motions:
+            names = tuple(CONTROLLERS[c - 1] for c in motions)
+            phase, predicate = run_motion(self.physics, names, self.stance, self.zmp, self.control)
+            self._run(phase)
+            if predicate.converged or "stopped" in phase.note:
+                self.motions = set(motions)
+            self._base_moved()
+        for c in ids:
+            if c in (PLACE_LEFT, PLACE_RIGHT):
+                side = SIDE_OF[c]
+                if self._knuckle_down(side) and self.rules.place_requires_raised:
+                    continue  # a loaded knuckle is held by friction: placing it does nothing
+                if self._knuckle_down(side):
+                    self._run(raise_endpoint(self.physics, side, hold=0.0, params=self.control))
+                self._run(place_endpoint(self.physics, side, params=self.control))
+                self.placed[side] = True
+                if self.rules.place_makes_stance:
+                    # the resulting tripod has COM = ZMP: the converged stance, its ZMP afresh
+                    self.stance = TRIPOD_OF[side]
+                    self.zmp = stance_zmp(self.physics, self.stance, self.zmp_margin)
+                    self.motions = set()
+        state = self.state
+        if not any(state[k - 1] for k in STABILITY):
+            raise PlantFault(
+                f"action {action.label} left no stability controller converged (state {state})"
+            )
+        x0, y0, h0 = start
+        x, y, h = self._planar_pose()
+        d = to_base(np.array([x, y]), np.array([x0, y0]), forward_axis(h0))
+        return StepResult(
+            state=state,
+            forward=float(d[1]),
+            translation=float(math.hypot(d[0], d[1])),
+            rotation_cw=float(-(h - h0)),
+            info={"simulated_s": sum(ph.duration_s for ph in self.phases)},
+        )
+
+    def _base_moved(self) -> None:
+        """Under base-relative rules a place target moves with the base: a stabilizer or motion
+        leaves both place controllers unconverged."""
+        if self.rules.base_motion_clears_placement:
+            self.placed = {"left": False, "right": False}
+
+    def _run(self, phase: Phase) -> None:
+        self.phases.append(phase)
+        if not np.all(np.isfinite(self.physics.data.qpos)):
+            raise PlantFault(f"{phase.name}: the simulation state is not finite")
+        if phase.fell or any("near-fall" in f for f in phase.failures):
+            raise PlantFault(f"{phase.name}: the robot fell ({phase.note})")
+
+    # --- predicates ------------------------------------------------------------------------
+    def _zmp_valid(self) -> bool:
+        """Is the active stance's registered ZMP still inside its support polygon?"""
+        from dexmo.ubot.support import stability_margin
+
+        points = contact_points(self.physics, stance_parts(self.stance))
+        return len(points) >= 3 and stability_margin(self.zmp, points) > 0.0
+
+    def _knuckle_down(self, side: str) -> bool:
+        loads = self.physics.support_forces()
+        return loads.get(f"{side}_knuckle", 0.0) > self.control.support_load
+
+    @property
+    def state(self) -> State:
+        """Every controller's predicate, measured now (module docstring)."""
+        p, c = self.physics, self.control
+        bits = [0] * N_CONTROLLERS
+        loads = p.support_forces()
+        parts = stance_parts(self.stance)
+        supported = all(loads.get(part, 0.0) > c.support_load for part in parts)
+        near = float(np.linalg.norm(p.com_ground() - self.zmp)) <= c.allowable_distance
+        stance_id = next(k for k, v in STANCE_OF.items() if v == self.stance)
+        bits[stance_id - 1] = int(supported and near)
+        for m in self.motions:
+            bits[m - 1] = 1
+        for side, raise_id, place_id in (
+            ("left", RAISE_LEFT, PLACE_LEFT),
+            ("right", RAISE_RIGHT, PLACE_RIGHT),
+        ):
+            height = float(p.knuckle_position(side)[2]) - p.params.knuckle_radius
+            bits[raise_id - 1] = int(height >= c.raised_height / 2)
+            bits[place_id - 1] = int(self.placed[side] and self._knuckle_down(side))
+        return tuple(bits)
+
+    def support_points(self) -> list[np.ndarray]:
+        """The active stance's contact points (world floor), for plots."""
+        return contact_points(self.physics, stance_parts(self.stance))
