@@ -1,38 +1,71 @@
-from dexmo.posture.graph import transition_graph
-from dexmo.posture.tour import N_PHASES, TOUR_ROUTE, edge_runners, run_tour, tour_summary
+import pytest
 
-SEEDS = range(10)
+from dexmo.plants.mujoco.checks import SLIP_LIMIT
+from dexmo.posture.graph import transition_graph
+from dexmo.posture.tour import (
+    N_PHASES,
+    TOUR_PHASES,
+    TOUR_ROUTE,
+    edge_runners,
+    run_tour,
+    tour_summary,
+)
+
+TUNING_SEEDS = range(10)
+UNSEEN_SEEDS = range(300, 310)
+"""A CI-sized sample of seeds no tuning used (the 100-seed run is ``benchmarks/tour.py``)."""
+MAX_SELF_PENETRATION = 0.005
 
 
 def test_every_edge_of_fig2_is_bound_to_physics_and_on_the_tour():
     edges = set(transition_graph().edges)
     assert set(edge_runners()) == edges
     assert set(zip(TOUR_ROUTE, TOUR_ROUTE[1:], strict=False)) == edges
+    assert len(TOUR_PHASES) == N_PHASES
 
 
-def test_every_edge_succeeds_from_ten_seeded_initial_conditions():
-    for seed in SEEDS:
-        summary = tour_summary(run_tour(seed))
-        phases = summary["phases"]
-        assert summary["success"], (seed, [(p["name"], p["success"]) for p in phases])
-        assert len(phases) == N_PHASES
-        assert not any(p["fell"] for p in phases)
-        names = [p["name"] for p in phases]
-        for expected in (
-            "stabilize left tripod",
-            "raise right endpoint",
-            "place right endpoint",
-            "stabilize right tripod",
-            "raise left endpoint",
-            "upright balancing (LQR, 5 s, push)",
-            "set-down (theta1_ref = pi/2)",
-        ):
-            assert expected in names
-        balance = phases[names.index("upright balancing (LQR, 5 s, push)")]
-        assert "push 40 N" in balance["note"]
-        for phase in phases:
-            if phase["name"].startswith("stabilize"):
-                assert phase["com_zmp_distance_m"] < 0.02
+def _self_penetration_probe():
+    worst = [0.0]
+
+    def probe(physics):
+        d = physics.data
+        floor = physics.model.geom("floor").id
+        for i in range(d.ncon):
+            c = d.contact[i]
+            if floor not in (c.geom1, c.geom2):
+                worst[0] = max(worst[0], -float(c.dist))
+
+    return probe, worst
+
+
+@pytest.mark.parametrize("seed", [*TUNING_SEEDS, *UNSEEN_SEEDS])
+def test_every_phase_holds_from_seeded_initial_conditions(seed):
+    probe, worst = _self_penetration_probe()
+    summary = tour_summary(run_tour(seed, on_step=probe))
+    phases = summary["phases"]
+    assert summary["success"], (seed, [(p["name"], p["note"]) for p in phases if not p["success"]])
+    assert [p["name"] for p in phases] == list(TOUR_PHASES)
+    assert summary["skipped"] == []
+    assert not any(p["fell"] for p in phases)
+    for phase in phases:
+        assert phase["failures"] == []
+        if phase["slip_m"] is not None:
+            assert phase["slip_m"] <= SLIP_LIMIT, phase["name"]
+        if phase["name"].startswith("stabilize"):
+            assert phase["com_zmp_distance_m"] < 0.02
+    balance = phases[TOUR_PHASES.index("upright balancing (LQR, 5 s, push)")]
+    assert "push 40 N" in balance["note"]
+    assert worst[0] <= MAX_SELF_PENETRATION  # arms collide with the wheels and trunk
+
+
+def test_a_failed_phase_lists_the_phases_that_did_not_run():
+    summary = tour_summary(run_tour(0, push_newton=400.0))
+    names = [p["name"] for p in summary["phases"]]
+    assert not summary["success"]
+    assert names[-1] == "upright balancing (LQR, 5 s, push)"
+    assert not summary["phases"][-1]["success"]
+    assert summary["skipped"] == list(TOUR_PHASES[len(names) :])
+    assert summary["skipped"][0] == "four-point brace, LQR off"
 
 
 def test_same_seed_same_tour():

@@ -40,7 +40,7 @@ def tour(
                 + ("  fell" if phase["fell"] else "")
             )
         if summary["skipped"]:
-            typer.echo(f"not executed in physics yet: {', '.join(summary['skipped'])}")
+            typer.echo(f"not run (an earlier phase failed): {', '.join(summary['skipped'])}")
     if not summary["success"]:
         raise typer.Exit(1)
 

@@ -35,7 +35,7 @@ its plane (``UBotParameters.wheel_half_width``), so a sweep without it rubs the 
 BRACE_PRESS = 0.01
 """How far below the floor (m) the brace aims its knuckles, so that both take load."""
 
-N_PHASES = 17
+N_PHASES = 17  # len(TOUR_PHASES)
 """Phases of the full tour: two per edge of TOUR_ROUTE, and three for quadruped -> balancing."""
 
 
@@ -336,11 +336,35 @@ def _brace_phase(physics: UBotPhysics) -> Phase:
     )
 
 
+TOUR_PHASES = (
+    "arms to push-up configuration",
+    "push-up to quadruped (theta1_ref = pi/6)",
+    "stabilize left tripod",
+    "raise right endpoint",
+    "place right endpoint",
+    "stabilize quadruped",
+    "stabilize right tripod",
+    "raise left endpoint",
+    "place left endpoint",
+    "stabilize quadruped",
+    "square the quadruped (theta1_ref = pi/6)",
+    "push-up to vertical (theta1_ref = 0)",
+    "upright balancing (LQR, 5 s, push)",
+    "four-point brace, LQR off",
+    "down to quadruped (theta1_ref = pi/6)",
+    "set-down (theta1_ref = pi/2)",
+    "arms back to prone",
+)
+"""The phases of :data:`TOUR_ROUTE`, in order (a test checks a full tour runs exactly these)."""
+
+
 def tour_summary(phases: list[Phase]) -> dict[str, Any]:
+    """The tour as JSON: every phase run, whether all succeeded, and the phases that did not
+    run because an earlier one failed (``skipped``)."""
     return {
         "phases": [asdict(p) for p in phases],
         "success": all(p.success for p in phases) and len(phases) == N_PHASES,
-        "skipped": [],
+        "skipped": list(TOUR_PHASES[len(phases) :]),
         "simulated_s": sum(p.duration_s for p in phases),
     }
 

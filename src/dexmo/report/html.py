@@ -298,7 +298,9 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
         if rate
         else ""
     )
-    skipped_html = f"<p>Not executed in physics yet: {html.escape(skipped)}.</p>" if skipped else ""
+    skipped_html = (
+        f"<p>Not run, because an earlier phase failed: {html.escape(skipped)}.</p>" if skipped else ""
+    )
     tour_rows = "".join(
         f"<tr><td>{html.escape(p['name'])}</td><td>{_yes_no(p['success'])}</td>"
         f"<td>{p['duration_s']:.2f}</td><td>{_num(p['theta1_error_rad'])}</td>"

@@ -87,6 +87,7 @@ class MuJoCoPlant:
         self.phases: list[Phase] = []
         """Every phase run since the last reset, in order."""
         self._start_quadruped(np.random.default_rng(seed))
+        self.physics.forward()  # sensors of this state, as reset() will compute them
         m = self.physics.model
         spec = mujoco.mjtState.mjSTATE_INTEGRATION
         self._snapshot = np.zeros(mujoco.mj_stateSize(m, spec))
@@ -137,7 +138,7 @@ class MuJoCoPlant:
         mujoco.mj_setState(
             m, self.physics.data, self._snapshot, mujoco.mjtState.mjSTATE_INTEGRATION
         )
-        mujoco.mj_forward(m, self.physics.data)
+        self.physics.forward()  # recompute, and invalidate the accessors cached at this time
         stance, zmp, motions, placed = self._snapshot_bookkeeping
         self.stance, self.zmp, self.motions = stance, zmp.copy(), set(motions)
         self.placed = {"left": placed[0], "right": placed[1]}
@@ -152,7 +153,7 @@ class MuJoCoPlant:
                 stance = STANCE_OF[c]
                 if stance != self.stance or not self._zmp_valid():
                     # registered, and held world-fixed while it stays inside the stance
-                    self.zmp = stance_zmp(self.physics, stance, self.zmp_margin)
+                    self.zmp = self._register(stance)
                 self.stance = stance
                 self._run(stabilize(self.physics, stance, params=self.control, zmp=self.zmp))
                 if self.rules.stabilizers_reset_motion:
@@ -183,7 +184,7 @@ class MuJoCoPlant:
                 if self.rules.place_makes_stance:
                     # the resulting tripod has COM = ZMP: the converged stance, its ZMP afresh
                     self.stance = TRIPOD_OF[side]
-                    self.zmp = stance_zmp(self.physics, self.stance, self.zmp_margin)
+                    self.zmp = self._register(self.stance)
                     self.motions = set()
         state = self.state
         if not any(state[k - 1] for k in STABILITY):
@@ -200,6 +201,16 @@ class MuJoCoPlant:
             rotation_cw=float(-(h - h0)),
             info={"simulated_s": sum(ph.duration_s for ph in self.phases)},
         )
+
+    def _register(self, stance: str) -> np.ndarray:
+        """Register ``stance``'s ZMP now; a stance without three loaded contacts has none."""
+        try:
+            return stance_zmp(self.physics, stance, self.zmp_margin)
+        except ValueError as exc:
+            loads = {k: round(v) for k, v in self.physics.support_forces().items()}
+            raise PlantFault(
+                f"stabilize_{stance}: cannot register its ZMP ({exc}; loads {loads} N)"
+            ) from None
 
     def _base_moved(self) -> None:
         """Under base-relative rules a place target moves with the base: a stabilizer or motion

@@ -1,0 +1,79 @@
+"""Each Table I controller on its own in the MuJoCo plant, from 10 randomized starts (the seed
+perturbs the initial arm angles; :class:`~dexmo.plants.mujoco.plant.MuJoCoPlant`)."""
+
+import numpy as np
+import pytest
+
+from dexmo.controllers import DEFAULT_CONTROL
+from dexmo.knuckle.actions import Action
+from dexmo.knuckle.transitions import DEFAULT_RULES
+from dexmo.plants.mujoco import place_endpoint
+from dexmo.plants.mujoco.checks import SLIP_LIMIT, stance_failures
+from dexmo.plants.mujoco.plant import MuJoCoPlant
+
+SEEDS = range(10)
+
+
+@pytest.fixture(scope="module")
+def plants():
+    return {}
+
+
+def plant_for(plants, seed):
+    if seed not in plants:
+        plants[seed] = MuJoCoPlant(seed)
+    plant = plants[seed]
+    plant.reset()
+    return plant
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_the_initial_quadruped_holds_and_reset_restores_it(plants, seed):
+    plant = plant_for(plants, seed)
+    assert plant.state == (1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0)
+    assert stance_failures(plant.physics, "quadruped", plant.zmp) == []
+    plant.execute(Action((4,)))
+    assert plant.reset() == (1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0)
+    assert plant.pose == pytest.approx((0.0, 0.0, 0.0), abs=1e-9)
+
+
+@pytest.mark.parametrize("motion", [4, 5, 6, 7])
+@pytest.mark.parametrize("seed", SEEDS)
+def test_each_motion_stops_with_the_com_3_cm_from_the_zmp(plants, seed, motion):
+    plant = plant_for(plants, seed)
+    result = plant.execute(Action((motion,)))
+    phase = plant.phases[-1]
+    distance = float(np.linalg.norm(plant.physics.com_ground() - plant.zmp))
+    assert phase.success, phase.note
+    assert DEFAULT_CONTROL.allowable_distance - 0.004 <= distance
+    assert distance <= DEFAULT_CONTROL.allowable_distance + 0.002
+    assert phase.slip_m <= SLIP_LIMIT
+    # the state the plant measures is the transition model's prediction
+    assert result.state == DEFAULT_RULES.next_state(plant.reset(), Action((motion,)))
+    # and the motion went the way it says
+    if motion in (4, 5):
+        assert (1 if motion == 4 else -1) * result.forward > 0.02
+        assert abs(result.rotation_cw) < 0.02
+    else:
+        assert (1 if motion == 6 else -1) * result.rotation_cw > 0.05
+
+
+@pytest.mark.parametrize("side", ["left", "right"])
+@pytest.mark.parametrize("seed", SEEDS)
+def test_tripod_stabilizer_then_raise_then_set_down(plants, seed, side):
+    plant = plant_for(plants, seed)
+    stance, free = (2, 9) if side == "left" else (3, 8)
+    other = "right" if side == "left" else "left"
+    start = plant.state
+    after_stance = plant.execute(Action((stance,))).state
+    assert after_stance == DEFAULT_RULES.next_state(start, Action((stance,)))
+    assert stance_failures(plant.physics, f"{side}_tripod", plant.zmp) == []
+    after_raise = plant.execute(Action((free,))).state
+    assert after_raise == DEFAULT_RULES.next_state(after_stance, Action((free,)))
+    raised = plant.physics.knuckle_position(other)
+    assert raised[2] > plant.physics.params.knuckle_radius + DEFAULT_CONTROL.raised_height / 2
+    assert plant.phases[-1].slip_m <= SLIP_LIMIT
+    # the tour's set-down: straight back down where the raised knuckle is
+    phase = place_endpoint(plant.physics, other, target=raised)
+    assert phase.success, phase.note
+    assert np.linalg.norm(plant.physics.knuckle_position(other)[:2] - raised[:2]) < 0.03
