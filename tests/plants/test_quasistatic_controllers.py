@@ -7,7 +7,6 @@ import pytest
 
 from dexmo.controllers import DEFAULT_CONTROL
 from dexmo.knuckle import KnuckleMDP
-from dexmo.knuckle.actions import Action
 from dexmo.knuckle.tables import MOTION, PLACE_LEFT, PLACE_RIGHT, RAISE_LEFT, RAISE_RIGHT
 from dexmo.plants.quasistatic import QuasiStaticPlant
 from dexmo.plants.quasistatic.plant import SNAP, _Episode
@@ -40,7 +39,8 @@ def single_actions(mdp, state, kinds):
     return [
         a
         for k, a in enumerate(mdp.actions)
-        if k in mdp.valid_action_indices(state) and len(a.controllers) == 1
+        if k in mdp.valid_action_indices(state)
+        and len(a.controllers) == 1
         and a.controllers[0] in kinds
     ]
 
@@ -94,10 +94,9 @@ def test_raise_and_place_do_what_they_are_defined_to(plant, mdp, seed):
             wheels_forward = 0.0
             centroid_forward = (2 * wheels_forward + endpoint[1]) / 3
             geo = plant.geometry
-            clamped = not geo.in_workspace(
-                -1 if side == "left" else 1,
-                np.array([(-1 if side == "left" else 1) * geo.shoulder_offset, 3 * geo.com_forward]),
-            )
+            sign = -1 if side == "left" else 1
+            target = np.array([sign * geo.shoulder_offset, 3 * geo.com_forward])
+            clamped = not geo.in_workspace(sign, target)
             if not clamped:
                 assert centroid_forward == pytest.approx(geo.com_forward, abs=2 * SNAP)
             assert plant.bits(after)[c - 1] == 1

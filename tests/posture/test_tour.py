@@ -15,6 +15,13 @@ TUNING_SEEDS = range(10)
 UNSEEN_SEEDS = range(300, 310)
 """A CI-sized sample of seeds no tuning used (the 100-seed run is ``benchmarks/tour.py``)."""
 MAX_SELF_PENETRATION = 0.005
+FORELIMB_BOUND = 0.08
+"""The README's bound on |theta4 - pi/2| for push-ups that start with the forelimb vertical."""
+VERTICAL_START_PUSHUPS = (
+    "push-up to quadruped (theta1_ref = pi/6)",
+    "push-up to vertical (theta1_ref = 0)",
+    "set-down (theta1_ref = pi/2)",
+)
 
 
 def test_every_edge_of_fig2_is_bound_to_physics_and_on_the_tour():
@@ -49,8 +56,10 @@ def test_every_phase_holds_from_seeded_initial_conditions(seed):
     assert not any(p["fell"] for p in phases)
     for phase in phases:
         assert phase["failures"] == []
-        if phase["slip_m"] is not None:
+        if phase["name"].startswith(("stabilize", "raise", "place")):
             assert phase["slip_m"] <= SLIP_LIMIT, phase["name"]
+        if phase["name"] in VERTICAL_START_PUSHUPS:
+            assert phase["worst_forelimb_deviation_rad"] <= FORELIMB_BOUND, phase["name"]
         if phase["name"].startswith("stabilize"):
             assert phase["com_zmp_distance_m"] < 0.02
     balance = phases[TOUR_PHASES.index("upright balancing (LQR, 5 s, push)")]

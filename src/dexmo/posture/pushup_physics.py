@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from dexmo.plants.mujoco.phase import KnuckleSlip
 from dexmo.plants.mujoco.wheels import WheelServo
 from dexmo.posture.pushup import pushup_controller
 from dexmo.ubot.physics import UBotPhysics, wrap_angle
@@ -43,6 +44,8 @@ class PushupRun:
     fell: bool
     samples: list[tuple[float, float, float]] = field(default_factory=list)
     """(time, measured theta1, measured theta4) at every control update."""
+    slip_m: float = 0.0
+    """Largest slide of a loaded knuckle over its contact (:class:`KnuckleSlip`)."""
 
 
 class _Encoders:
@@ -137,6 +140,7 @@ def run_pushup(
     r = physics.params.wheel_radius
     dt = CONTROL_PERIOD_STEPS * physics.timestep
     success = fell = False
+    slip = KnuckleSlip(physics)
     while physics.time - start < max_time:
         pose = encoders.read()
         plan = stack.plan(encoders, observe=True)
@@ -155,6 +159,7 @@ def run_pushup(
             servos.wheel_pd()
             physics.step()
             np.maximum(peak, np.abs(physics.data.actuator_force), out=peak)
+            slip.sample()  # every step: a knuckle that hops and lands elsewhere has not slipped
         theta1 = physics.body_tilt()
         theta4 = physics.forelimb_attitude("left")
         samples.append((physics.time - start, theta1, theta4))
@@ -176,4 +181,5 @@ def run_pushup(
         peaks,
         fell,
         samples,
+        slip.slip,
     )

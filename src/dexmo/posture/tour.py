@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from dexmo.plants.mujoco import Phase, place_endpoint, raise_endpoint, stabilize
+from dexmo.plants.mujoco.phase import KnuckleSlip
 from dexmo.posture.balance import DOCUMENTED_PUSH_N, BalanceController
 from dexmo.posture.pushup import QUADRUPED_TILT, SET_DOWN_TILT, VERTICAL_TILT
 from dexmo.posture.pushup_physics import SIDES, _Servos, arms_to_pushup, run_pushup
@@ -99,15 +100,23 @@ def _peaks(physics: UBotPhysics, peaks: dict[str, float]) -> None:
 
 def _pushup_phase(name: str, physics: UBotPhysics, ref: float) -> Phase:
     run = run_pushup(physics, ref)
+    failures = [] if run.success else [f"{name}: theta1 error {run.final_theta1_error_rad:.3f}"]
+    failures += ["fell"] if run.fell else []
+    # slip is reported, not judged: the push-up moves the wheels against the knuckles by the
+    # closed-chain model (squaring slid them up to 2.9 cm, seeds 100-199), and rising to
+    # vertical unloads them gradually (up to 7 cm while lightly loaded)
     return Phase(
         name,
-        run.success and not run.fell,
+        not failures,
         run.duration_s,
         run.final_theta1_error_rad,
         _com_zmp(physics),
         run.worst_forelimb_deviation_rad,
         run.peak_torques_nm,
         run.fell,
+        "; ".join(failures),
+        slip_m=run.slip_m,
+        failures=failures,
     )
 
 
@@ -321,18 +330,26 @@ def _brace_phase(physics: UBotPhysics) -> Phase:
     peaks = _move_arms(physics, target, theta3, 1.5, lqr.apply, SWEEP_ABDUCTION)
     braced = all(physics.support_forces().get(f"{s}_knuckle", 0.0) > 1.0 for s in SIDES)
     hold = _Servos(physics)
-    for _ in range(250):
+    slip = KnuckleSlip(physics)
+    for k in range(250):
         hold.wheel_pd()
         physics.step()
+        if k % 10 == 9:
+            slip.sample()
+    failures = [] if braced else ["four-point brace: a knuckle does not take load"]
+    failures += ["fell"] if _body_down(physics) else []
     return Phase(
         "four-point brace, LQR off",
-        braced and not _body_down(physics),
+        not failures,
         physics.time - t0,
         abs(physics.body_tilt() - VERTICAL_TILT),
         _com_zmp(physics),
         None,
         peaks,
         _body_down(physics),
+        "; ".join(failures),
+        slip_m=slip.slip,
+        failures=failures,
     )
 
 

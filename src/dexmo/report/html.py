@@ -299,7 +299,9 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
         else ""
     )
     skipped_html = (
-        f"<p>Not run, because an earlier phase failed: {html.escape(skipped)}.</p>" if skipped else ""
+        f"<p>Not run, because an earlier phase failed: {html.escape(skipped)}.</p>"
+        if skipped
+        else ""
     )
     tour_rows = "".join(
         f"<tr><td>{html.escape(p['name'])}</td><td>{_yes_no(p['success'])}</td>"

@@ -22,9 +22,12 @@ from dataclasses import dataclass, field, replace
 class ArmJointLimits:
     """Joint ranges of one arm (rad), in the joint conventions of :mod:`dexmo.ubot.sagittal`."""
 
-    shoulder_pitch: tuple[float, float] = (-6.0, 4.5)
-    """The shoulder turns through the overhead position: from prone the arms swing up and over
-    into the push-up configuration (elbows above the shoulders) and on to the quadruped."""
+    shoulder_pitch: tuple[float, float] = (-6.2, 0.6)
+    """1.08 turns (was 1.67). The shoulder turns through the overhead position: from prone
+    (0 rad, arms along the trunk) the arms swing backwards, up and over, into the push-up
+    configuration and on to the quadruped (-4.74 rad) and the upright arms (-5.93 rad); the
+    range is what the tour and the posed starts use (-5.95 to 0.35 rad) plus 0.25 rad. A stop
+    at the overhead position would make the push-up from prone impossible."""
     shoulder_roll: tuple[float, float] = (-0.6, 0.6)
     upper_arm_rotation: tuple[float, float] = (-1.6, 1.6)
     elbow: tuple[float, float] = (-0.3, 2.8)

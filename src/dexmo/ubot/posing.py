@@ -48,7 +48,8 @@ def pose(
     if posture == "quadruped":
         tilt = math.pi / 6
         theta2, theta3 = arm_angles_for(tilt, math.pi / 2, physics.params)
-        shoulder, elbow = math.pi - theta2, theta3
+        # the branch the push-up from prone reaches (the arms swung backwards over the top)
+        shoulder, elbow = math.pi - theta2 - 2.0 * math.pi, theta3
     elif posture == "prone":
         tilt = prone_tilt(physics)
         shoulder, elbow = PRONE_ARMS

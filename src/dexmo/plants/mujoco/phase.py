@@ -7,7 +7,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from dexmo.controllers import DEFAULT_CONTROL
 from dexmo.ubot.physics import UBotPhysics
+
+SUPPORT_LOAD = DEFAULT_CONTROL.support_load
+
+LIFT_OFF_S = 0.1
+"""A knuckle off the floor for longer than this (s) has lifted off: it lands at a new anchor."""
 
 
 @dataclass
@@ -25,10 +31,41 @@ class Phase:
     fell: bool = False
     note: str = ""
     slip_m: float | None = None
-    """Largest horizontal slide (m) of a knuckle that was loaded at the start of the phase and
-    was meant to stay put (stances, endpoint moves)."""
+    """Largest horizontal slide (m) of a loaded knuckle over its contact during the phase
+    (:class:`KnuckleSlip`; stances, endpoint moves, push-ups, the brace)."""
     failures: list[str] = field(default_factory=list)
     """Each end-of-phase check that failed, in words (:mod:`dexmo.plants.mujoco.checks`)."""
+
+
+class KnuckleSlip:
+    """The largest horizontal slide (m) of a loaded knuckle over its floor contact. Each
+    knuckle's anchor is where it was when it last took load after being off the floor for more
+    than :data:`LIFT_OFF_S`: a knuckle that lifts off and lands elsewhere has not slipped, and a
+    contact that flickers for a step or two under a rocking body keeps its anchor."""
+
+    def __init__(self, physics: UBotPhysics, sides: tuple[str, ...] = ("left", "right")) -> None:
+        self.physics = physics
+        self.sides = sides
+        self.anchors: dict[str, np.ndarray] = {}
+        self.unloaded_since: dict[str, float] = {}
+        self.slip = 0.0
+        self.sample()
+
+    def sample(self) -> None:
+        """Call at least once per control period."""
+        p = self.physics
+        forces = p.support_forces()
+        for side in self.sides:
+            if forces.get(f"{side}_knuckle", 0.0) > SUPPORT_LOAD:
+                self.unloaded_since.pop(side, None)
+                here = p.knuckle_position(side)[:2]
+                anchor = self.anchors.setdefault(side, here.copy())
+                d = here - anchor
+                self.slip = max(self.slip, float(np.hypot(d[0], d[1])))
+            else:
+                since = self.unloaded_since.setdefault(side, p.time)
+                if p.time - since > LIFT_OFF_S:
+                    self.anchors.pop(side, None)
 
 
 class PhaseMonitor:
@@ -38,18 +75,19 @@ class PhaseMonitor:
         self.physics = physics
         self.start = physics.time
         self.peaks = np.zeros(physics.model.nu)
-        self.anchors = {side: physics.knuckle_position(side)[:2].copy() for side in held}
-        self.slip = 0.0
+        self._slip = KnuckleSlip(physics, held)
 
     def step(self) -> None:
         """Call after every physics step."""
         np.maximum(self.peaks, np.abs(self.physics.data.actuator_force), out=self.peaks)
 
     def sample_slip(self) -> None:
-        """Call once per control period: the held knuckles' distance from their anchors."""
-        for side, anchor in self.anchors.items():
-            d = self.physics.knuckle_position(side)[:2] - anchor
-            self.slip = max(self.slip, float(np.hypot(d[0], d[1])))
+        """Call once per control period (:class:`KnuckleSlip`)."""
+        self._slip.sample()
+
+    @property
+    def slip(self) -> float:
+        return self._slip.slip
 
     @property
     def elapsed(self) -> float:

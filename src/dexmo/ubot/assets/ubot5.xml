@@ -42,7 +42,7 @@
         <geom name="upper_trunk" type="box" size="0.07 0.11 0.09" pos="0 0 0.39" mass="3.4"/>
         <geom name="head" type="sphere" size="0.07" pos="0 0 0.55" mass="1"/>
         <body name="left_shoulder" pos="0 0.19 0.36">
-          <joint name="left_shoulder_pitch" class="arm" axis="0 -1 0" range="-6 4.5" actuatorfrcrange="-16 16"/>
+          <joint name="left_shoulder_pitch" class="arm" axis="0 -1 0" range="-6.2 0.6" actuatorfrcrange="-16 16"/>
           <geom name="left_shoulder_bracket" class="arm" type="sphere" size="0.035" mass="0.4"/>
           <body name="left_upper_arm">
             <joint name="left_shoulder_roll" class="arm" axis="1 0 0" range="-0.6 0.6" actuatorfrcrange="-10 10"/>
@@ -57,7 +57,7 @@
           </body>
         </body>
         <body name="right_shoulder" pos="0 -0.19 0.36">
-          <joint name="right_shoulder_pitch" class="arm" axis="0 -1 0" range="-6 4.5" actuatorfrcrange="-16 16"/>
+          <joint name="right_shoulder_pitch" class="arm" axis="0 -1 0" range="-6.2 0.6" actuatorfrcrange="-16 16"/>
           <geom name="right_shoulder_bracket" class="arm" type="sphere" size="0.035" mass="0.4"/>
           <body name="right_upper_arm">
             <joint name="right_shoulder_roll" class="arm" axis="-1 0 0" range="-0.6 0.6" actuatorfrcrange="-10 10"/>
@@ -79,11 +79,11 @@
     <motor name="left_wheel" joint="left_wheel" ctrlrange="-10 10"/>
     <motor name="right_wheel" joint="right_wheel" ctrlrange="-10 10"/>
     <position name="trunk_rotation" joint="trunk_rotation" kp="60" ctrlrange="-1.5 1.5" forcerange="-10 10"/>
-    <position name="left_shoulder_pitch" joint="left_shoulder_pitch" kp="120" ctrlrange="-6 4.5" forcerange="-16 16"/>
+    <position name="left_shoulder_pitch" joint="left_shoulder_pitch" kp="120" ctrlrange="-6.2 0.6" forcerange="-16 16"/>
     <position name="left_shoulder_roll" joint="left_shoulder_roll" kp="60" ctrlrange="-0.6 0.6" forcerange="-10 10"/>
     <position name="left_upper_arm_rotation" joint="left_upper_arm_rotation" kp="20" ctrlrange="-1.6 1.6" forcerange="-5 5"/>
     <position name="left_elbow" joint="left_elbow" kp="80" ctrlrange="-0.3 2.8" forcerange="-8 8"/>
-    <position name="right_shoulder_pitch" joint="right_shoulder_pitch" kp="120" ctrlrange="-6 4.5" forcerange="-16 16"/>
+    <position name="right_shoulder_pitch" joint="right_shoulder_pitch" kp="120" ctrlrange="-6.2 0.6" forcerange="-16 16"/>
     <position name="right_shoulder_roll" joint="right_shoulder_roll" kp="60" ctrlrange="-0.6 0.6" forcerange="-10 10"/>
     <position name="right_upper_arm_rotation" joint="right_upper_arm_rotation" kp="20" ctrlrange="-1.6 1.6" forcerange="-5 5"/>
     <position name="right_elbow" joint="right_elbow" kp="80" ctrlrange="-0.3 2.8" forcerange="-8 8"/>
