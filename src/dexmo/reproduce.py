@@ -92,7 +92,8 @@ def run_reproduction(
         if progress is not None:
             progress(label)
 
-    from dexmo.posture.tour import record_tour, run_tour, tour_summary
+    from dexmo.posture.tour import run_tour, tour_summary
+    from dexmo.posture.tour_video import record_tour
     from dexmo.ubot.render import RenderingUnavailable
 
     runs = 3 if quick else 10

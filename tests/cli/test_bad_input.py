@@ -114,12 +114,13 @@ def test_render_camera_and_size_are_checked(tmp_path):
 )
 def test_tour_video_is_checked_before_any_simulation(tmp_path, name, message, monkeypatch):
     import dexmo.posture.tour as tour
+    import dexmo.posture.tour_video as tour_video
 
     def never(*_args, **_kwargs):
         raise AssertionError("the tour ran before the output path was checked")
 
     monkeypatch.setattr(tour, "run_tour", never)
-    monkeypatch.setattr(tour, "record_tour", never)
+    monkeypatch.setattr(tour_video, "record_tour", never)
     (tmp_path / "dir").mkdir()
     result = runner.invoke(app, ["tour", "--video", str(tmp_path / name)])
     assert message in no_traceback(result)

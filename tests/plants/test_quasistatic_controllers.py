@@ -9,7 +9,8 @@ from dexmo.controllers import DEFAULT_CONTROL
 from dexmo.knuckle import KnuckleMDP
 from dexmo.knuckle.tables import MOTION, PLACE_LEFT, PLACE_RIGHT, RAISE_LEFT, RAISE_RIGHT
 from dexmo.plants.quasistatic import QuasiStaticPlant
-from dexmo.plants.quasistatic.plant import SNAP, _Episode
+from dexmo.plants.quasistatic.config import SNAP
+from dexmo.plants.quasistatic.episode import Episode as _Episode
 
 SEEDS = range(10)
 SIDE = {RAISE_LEFT: "left", RAISE_RIGHT: "right", PLACE_LEFT: "left", PLACE_RIGHT: "right"}

@@ -18,7 +18,8 @@ def tour(
     """The Fig. 2 tour in MuJoCo: prone, quadruped, both tripods, balancing, back to prone."""
     if video is not None:
         check_output_file(video, "--video", (".mp4",))
-    from dexmo.posture.tour import record_tour, run_tour, tour_summary
+    from dexmo.posture.tour import run_tour, tour_summary
+    from dexmo.posture.tour_video import record_tour
 
     if video is not None:
         from dexmo.ubot.render import RenderingUnavailable

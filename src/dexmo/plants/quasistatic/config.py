@@ -1,0 +1,115 @@
+"""The quasi-static plant's parameters and its configuration: the robot relative to its own base
+frame (:mod:`dexmo.plants.quasistatic.plant` explains the model)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from dexmo.controllers import (
+    DEFAULT_CONTROL,
+)
+from dexmo.controllers.parameters import LEFT, RIGHT
+from dexmo.controllers.stabilizer import STABILIZER_GAIN
+from dexmo.knuckle.tables import (
+    LEFT_TRIPOD,
+    PLACE_LEFT,
+    PLACE_RIGHT,
+    QUADRUPED,
+    RAISE_LEFT,
+    RAISE_RIGHT,
+    RIGHT_TRIPOD,
+)
+from dexmo.knuckle.transitions import DEFAULT_RULES, TransitionRules
+
+SNAP = 1e-4
+"""Grid (m, rad) to which configurations are snapped after a transition: 0.1 mm, a tenth of
+the stabilizer tolerance, so equivalent configurations coincide and transitions are memoised."""
+
+STABILIZER_ROUNDS = 5
+"""Times a stabilizer may measure its ZMP afresh when knuckles that slid while it converged left
+the COM less than ``minimum_margin`` inside its stance's support polygon."""
+
+SIDE_NAME = {LEFT: "left", RIGHT: "right"}
+STANCE_NAME = {QUADRUPED: "quadruped", LEFT_TRIPOD: "left_tripod", RIGHT_TRIPOD: "right_tripod"}
+SIDE_OF = {RAISE_LEFT: LEFT, PLACE_LEFT: LEFT, RAISE_RIGHT: RIGHT, PLACE_RIGHT: RIGHT}
+SUPPORT_OF = {QUADRUPED: (LEFT, RIGHT), LEFT_TRIPOD: (LEFT,), RIGHT_TRIPOD: (RIGHT,)}
+
+Point = tuple[float, float]
+
+
+@dataclass(frozen=True)
+class QuasiStaticConfig:
+    """Named parameters of the quasi-static plant."""
+
+    allowable_distance: float = DEFAULT_CONTROL.allowable_distance
+    """Sec. IV-B: motions stop when the COM projection is this far from the ZMP (3 cm)."""
+    stabilizer_tolerance: float = DEFAULT_CONTROL.geometric_stabilizer_tolerance
+    """A stabilizer has converged when |COM - ZMP| is below this (m)."""
+    wheel_step: float = 0.002
+    """Forward/reverse reference velocity times the control period (m per control step)."""
+    turn_step: float = 0.01
+    """Rotation reference velocity times the control period (rad per control step)."""
+    stabilizer_gain: float = STABILIZER_GAIN["quasistatic"]
+    max_base_step: float = 0.02
+    """Largest base translation per stabilizer iteration (m)."""
+    max_turn_step: float = 0.05
+    """Largest base rotation per stabilizer iteration (rad)."""
+    raised_height: float = DEFAULT_CONTROL.raised_height
+    """Height of a raised endpoint above the floor (m)."""
+    minimum_margin: float = DEFAULT_CONTROL.minimum_margin
+    """Motions also stop before the COM comes this close to the edge of the active stance's
+    support polygon (m), so that the stance's free endpoint can always be lifted."""
+    max_iterations: int = 2000
+    zmp_margin: float | None = DEFAULT_CONTROL.zmp_margin
+    """A stance's ZMP is the nearest point to the COM this far inside its support polygon (m);
+    twice :attr:`minimum_margin`, so a stabilized stance leaves its motions room. 1.5 cm and 3 cm
+    give the same outcome (every converged policy of seeds 0-9 succeeds, in all four learning
+    configurations); the deeper stance makes the forward gait shorter (0.45 m in 50 actions
+    instead of 0.50). ``None``: the equal-load centroid of the contacts (module docstring): its
+    tripod stabilizers swing the heading about 0.46 rad each way, and then 5/10 forward and 0/10
+    rotate policies succeed."""
+    rules: TransitionRules = DEFAULT_RULES
+    """The transition rules this plant implements physically (module docstring and
+    :mod:`dexmo.knuckle.transitions`): the MDP that learns on it must use the same ones."""
+
+    def __post_init__(self) -> None:
+        if self.zmp_margin is not None and self.zmp_margin < self.minimum_margin:
+            raise ValueError(
+                f"QuasiStaticConfig: zmp_margin ({self.zmp_margin} m) must be at least "
+                f"minimum_margin ({self.minimum_margin} m), or a stabilized stance could not move"
+            )
+
+
+@dataclass(frozen=True)
+class Configuration:
+    """The robot relative to its own base frame: invariant to where it stands in the world."""
+
+    left: Point | None
+    right: Point | None
+    stance: int
+    motions: frozenset[int] = frozenset()
+    placed: tuple[bool, bool] = (False, False)
+    zmps: tuple[tuple[int, Point], ...] = ()
+    """The registered ZMP of each stance that has one, ``(stance, point)`` sorted by stance (base
+    frame): held world-fixed until an endpoint of that stance's support set is raised or placed."""
+
+    def endpoint(self, side: int) -> Point | None:
+        return self.left if side == LEFT else self.right
+
+    def snapped(self) -> Configuration:
+        def snap(p: Point) -> Point:
+            return (round(p[0] / SNAP) * SNAP, round(p[1] / SNAP) * SNAP)
+
+        def maybe(p: Point | None) -> Point | None:
+            return None if p is None else snap(p)
+
+        zmps = tuple((k, snap(z)) for k, z in self.zmps)
+        return replace(self, left=maybe(self.left), right=maybe(self.right), zmps=zmps)
+
+
+def support_zmp(contacts: list[np.ndarray]) -> np.ndarray:
+    """ZMP of a support set with the load shared equally by its contacts (module docstring)."""
+    result: np.ndarray = np.mean(contacts, axis=0)
+    return result
