@@ -14,6 +14,7 @@ from dexmo.basis import (
     prioritized_update,
     subject_to,
 )
+from dexmo.basis.linalg import DEFAULT_ATOL, DEFAULT_RCOND
 from tests.basis.helpers import control, linear_controller
 
 elements = st.floats(-2, 2, allow_nan=False)
@@ -187,11 +188,28 @@ def test_the_fast_update_is_the_planned_update(depth, n, data):
     stack = PriorityStack(random_stack(data, depth, n))
     tau = data.draw(arrays(float, n, elements=elements), label="tau")
     plan = stack.plan(tau)
+    # where a projected row or singular value sits at the rank threshold, either decision is
+    # right and the two paths may take different ones (diag(1, 1e-9) has rank 1 by the
+    # pseudoinverse's relative threshold and 2 by Gram-Schmidt's per-row one): compare the
+    # paths where the rank is unambiguous
+    assume(not any(_rank_ambiguous(level) for level in plan.levels))
     fast = stack.update(tau)
     # round-off of either projector is relative to the largest update it is applied to (a tiny
     # Jacobian makes a huge one, see the test below)
     scale = 1.0 + max(float(np.abs(level.output.delta_tau).max()) for level in plan.levels)
     np.testing.assert_allclose(fast, plan.delta_tau, atol=1e-7 * scale, rtol=1e-7)
+
+
+def _rank_ambiguous(level, margin=1e3):
+    task = level.output.task_jacobian @ level.projector
+    values = [*np.linalg.svd(task, compute_uv=False), *np.linalg.norm(task, axis=1)]
+    top = max(values)
+    scales = [
+        DEFAULT_ATOL,
+        DEFAULT_RCOND * top,
+        *(DEFAULT_RCOND * np.linalg.norm(r) for r in level.output.task_jacobian),
+    ]
+    return any(t / margin < v < t * margin for v in values for t in scales if v > 0.0)
 
 
 def test_the_fast_update_steps_every_predicate():

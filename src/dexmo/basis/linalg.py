@@ -77,15 +77,29 @@ def project_out(
     \cdots \triangleleft c_1`).
     """
     jn = jacobian @ projector
+    floor = atol
     if jn.shape[0] == 1:
         row = jn[0]
         norm2 = float(row @ row)
-        if norm2 <= atol * atol:
+        if norm2 <= floor * floor:
             return projector
-        result: FloatArray = projector - np.outer(row, row) / norm2
-        return result
-    reduced: FloatArray = projector - pseudoinverse(jn, rcond=rcond, atol=atol) @ jn
-    return reduced
+        return _clean_projector(projector - np.outer(row, row) / norm2)
+    return _clean_projector(projector - pseudoinverse(jn, rcond=rcond, atol=floor) @ jn)
+
+
+def _clean_projector(projector: FloatArray) -> FloatArray:
+    """The orthogonal projector nearest ``projector``: its eigenvalues rounded to 0 or 1.
+
+    After an ill-conditioned step (a singular value near the threshold) the computed projector
+    is off by about eps / sigma_min (1e-9 for sigma_min = 5e-8): left alone, the error grows
+    with every level of a cascade, until a row that the exact projector annihilates keeps a
+    remainder long enough to count (found by hypothesis: a five-level stack whose fourth level
+    then moved what the exact nullspace, and :class:`NullspaceBasis`, leave still)."""
+    symmetric = 0.5 * (projector + projector.T)
+    values, vectors = np.linalg.eigh(symmetric)
+    kept = vectors[:, values > 0.5]
+    result: FloatArray = kept @ kept.T
+    return result
 
 
 class NullspaceBasis:
