@@ -159,7 +159,7 @@ def run_pushup(
             servos.wheel_pd()
             physics.step()
             np.maximum(peak, np.abs(physics.data.actuator_force), out=peak)
-            slip.sample()  # every step: a knuckle that hops and lands elsewhere has not slipped
+        slip.sample()
         theta1 = physics.body_tilt()
         theta4 = physics.forelimb_attitude("left")
         samples.append((physics.time - start, theta1, theta4))

@@ -375,6 +375,12 @@ class UBotPhysics:
         wrenches = [*self._wrenches(), self._body_wrench()]
         return {PARTS[k]: max(wrenches[k][0], 0.0) for k, n in enumerate(self._found()) if n > 0}
 
+    def support_force(self, part: str) -> float:
+        """Normal force (N) of one support part's floor contacts (``left_wheel``,
+        ``right_wheel``, ``left_knuckle``, ``right_knuckle``): :meth:`support_forces` for one
+        part, without building the dict (per-step monitors call it)."""
+        return self._wrenches()[QUADRUPED_SUPPORT.index(part)][0]
+
     def _wrenches(self) -> list[tuple[float, float, float]]:
         """Per support part (:data:`QUADRUPED_SUPPORT`): (normal force, x * force, y * force)
         of its floor contacts.

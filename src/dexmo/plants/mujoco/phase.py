@@ -54,9 +54,8 @@ class KnuckleSlip:
     def sample(self) -> None:
         """Call at least once per control period."""
         p = self.physics
-        forces = p.support_forces()
         for side in self.sides:
-            if forces.get(f"{side}_knuckle", 0.0) > SUPPORT_LOAD:
+            if p.support_force(f"{side}_knuckle") > SUPPORT_LOAD:
                 self.unloaded_since.pop(side, None)
                 here = p.knuckle_position(side)[:2]
                 anchor = self.anchors.setdefault(side, here.copy())

@@ -105,26 +105,17 @@ class StanceTracker:
             q = self.arm_q[side]
             lo, hi = self._range[side][:, 0], self._range[side][:, 1]
             d.qpos[adrs] = q
-            mujoco.mj_kinematics(m, d)
-            mujoco.mj_comPos(m, d)
-            mujoco.mj_jacSite(m, d, jac, None, site)
-            j = jac[:, dofs]
             # joint-limit avoidance in the nullspace of the knuckle task: the arm's fourth DOF
             # moves joints out of the LIMIT_MARGIN band without moving the knuckle (to first
             # order); the Newton steps below then stay inside the joint ranges
-            pinv = j.T @ np.linalg.inv(j @ j.T + self._damping)
             inner_lo, inner_hi = lo + LIMIT_MARGIN, hi - LIMIT_MARGIN
             bias = LIMIT_GAIN * (np.maximum(0.0, inner_lo - q) - np.maximum(0.0, q - inner_hi))
             gain = self.maximize_manipulability.get(side)
             if gain is not None:
                 bias = bias + gain * manipulability_gradient(partial(self._jacobian, side), q)
-                d.qpos[adrs] = q
-                mujoco.mj_kinematics(m, d)
-                mujoco.mj_comPos(m, d)
-                mujoco.mj_jacSite(m, d, jac, None, site)
-                j = jac[:, dofs]
-                pinv = j.T @ np.linalg.inv(j @ j.T + self._damping)
-            d.qpos[adrs] = np.clip(q + bias - pinv @ (j @ bias), lo, hi)
+            if bias.any():
+                j = self._jacobian(side, q)
+                d.qpos[adrs] = np.clip(q + bias - j.T @ self._solve(j, j @ bias), lo, hi)
             for _ in range(IK_ITERATIONS):
                 mujoco.mj_kinematics(m, d)
                 error = target - d.site_xpos[site]
@@ -135,12 +126,17 @@ class StanceTracker:
                 j = jac[:, dofs]
                 # damped least squares, dq = J^T (J J^T + lambda I)^-1 e, the 3 x 3 system solved
                 # by MuJoCo's Cholesky (no NumPy linalg call overhead)
-                a = j @ j.T + self._damping
-                mujoco.mju_cholFactor(a, 0.0)
-                y = np.empty(3)
-                mujoco.mju_cholSolve(y, a, error)
-                d.qpos[adrs] = np.clip(d.qpos[adrs] + j.T @ y, lo, hi)
+                d.qpos[adrs] = np.clip(d.qpos[adrs] + j.T @ self._solve(j, error), lo, hi)
             self.arm_q[side] = d.qpos[adrs].copy()
+
+    def _solve(self, j: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+        """``(J J^T + lambda I)^-1 rhs`` for the 3 x 3 system, by MuJoCo's Cholesky (no NumPy
+        linalg call overhead): with ``J^T`` in front, the damped pseudoinverse applied."""
+        a = j @ j.T + self._damping
+        mujoco.mju_cholFactor(a, 0.0)
+        y = np.empty(3)
+        mujoco.mju_cholSolve(y, a, np.ascontiguousarray(rhs, dtype=float))
+        return y
 
     def joint_limit_distance(self) -> float:
         """How close (rad) any held arm's joint reference is to its range (inf: none held)."""
