@@ -22,6 +22,7 @@ SECTIONS = (
     "model-based learners",
     "figures 6-8",
     "postural tour in physics",
+    "joint torques of the forward gait",
     "report",
 )
 """The sections of a reproduction, in order, as its progress reports them."""
@@ -156,5 +157,16 @@ def run_reproduction(
         "rate": sum(outcomes) / len(outcomes),
     }
     step(SECTIONS[6])
+    from dexmo.analysis.gait import analyze_gait
+    from dexmo.report.torque_figure import torque_figure
+    from dexmo.ubot.params import DEFAULT_PARAMETERS
+
+    analyses = [
+        analyze_gait("forward", seed=seed, reel_kg=kg)
+        for kg in (0.0, DEFAULT_PARAMETERS.reel_offload)
+    ]
+    results["torques"] = {f"reel_{a.reel_kg:g}kg": a.to_dict() for a in analyses}
+    media["torques"] = torque_figure(analyses, out / "torques_forward.png")
+    step(SECTIONS[7])
     write_report(out, results, media)
     return results

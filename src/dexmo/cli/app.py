@@ -31,7 +31,15 @@ def root(
 
 
 def _register() -> None:
-    from dexmo.cli import demo_cmd, knuckle_cmd, model_cmd, reproduce_cmd, sweep_cmd, tour_cmd
+    from dexmo.cli import (
+        demo_cmd,
+        knuckle_cmd,
+        model_cmd,
+        reproduce_cmd,
+        sweep_cmd,
+        torques_cmd,
+        tour_cmd,
+    )
 
     demo_cmd.register(app)
     knuckle_cmd.register(app)
@@ -39,6 +47,7 @@ def _register() -> None:
     reproduce_cmd.register(app)
     sweep_cmd.register(app)
     tour_cmd.register(app)
+    torques_cmd.register(app)
 
 
 _register()

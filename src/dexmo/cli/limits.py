@@ -3,3 +3,16 @@
 MAX_RUNS = 10_000
 """Experiments one ``dexmo learn`` or ``dexmo sweep`` may ask for: about 15 minutes of
 quasi-static learning on one core with the paper's learner, far beyond the paper's 10."""
+
+MAX_CYCLES = 100_000
+"""Gait cycles ``dexmo torques`` may integrate the drives' windings over (about a week)."""
+
+
+def check_reel(reel_kg: float) -> None:
+    """``--reel-kg`` must be below the robot's mass (a reel cannot carry more than all of it)."""
+    from dexmo.cli.paths import fail
+    from dexmo.ubot.params import DEFAULT_PARAMETERS
+
+    total = DEFAULT_PARAMETERS.total_mass
+    if not 0.0 <= reel_kg < total:
+        raise fail(f"--reel-kg {reel_kg:g}: must be at least 0 and below the robot's {total:g} kg")

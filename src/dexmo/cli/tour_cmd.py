@@ -7,6 +7,7 @@ from pathlib import Path
 
 import typer
 
+from dexmo.cli.limits import check_reel
 from dexmo.cli.paths import check_output_file
 
 
@@ -14,8 +15,12 @@ def tour(
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
     video: Path | None = typer.Option(None, "--video", help="Also record an MP4 here."),
     seed: int = typer.Option(0, min=0, help="Seed of the perturbed initial condition."),
+    reel_kg: float = typer.Option(
+        0.0, "--reel-kg", min=0.0, help="Weight (kg) the inertial reel of Fig. 9 carries."
+    ),
 ) -> None:
     """The Fig. 2 tour in MuJoCo: prone, quadruped, both tripods, balancing, back to prone."""
+    check_reel(reel_kg)
     if video is not None:
         check_output_file(video, "--video", (".mp4",))
     from dexmo.posture.tour import run_tour, tour_summary
@@ -25,12 +30,12 @@ def tour(
         from dexmo.ubot.render import RenderingUnavailable
 
         try:
-            summary = record_tour(seed, video)
+            summary = record_tour(seed, video, reel_kg=reel_kg)
         except RenderingUnavailable as exc:
             typer.echo(f"error: {exc}", err=True)
             raise typer.Exit(3) from exc
     else:
-        summary = tour_summary(run_tour(seed))
+        summary = tour_summary(run_tour(seed, reel_kg=reel_kg))
     if as_json:
         typer.echo(json.dumps(summary))
     else:

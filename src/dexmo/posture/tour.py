@@ -147,10 +147,12 @@ def run_tour(
     *,
     push_newton: float = DOCUMENTED_PUSH_N,
     on_step: Callable[[UBotPhysics], None] | None = None,
+    reel_kg: float = 0.0,
 ) -> list[Phase]:
-    """Run :data:`TOUR_ROUTE` from a seeded, slightly perturbed prone start."""
+    """Run :data:`TOUR_ROUTE` from a seeded, slightly perturbed prone start (with the inertial
+    reel of Fig. 9 carrying ``reel_kg``, :func:`dexmo.ubot.mjcf.reel_gravcomp`)."""
     rng = np.random.default_rng(seed)
-    physics = UBotPhysics()
+    physics = UBotPhysics(reel_kg=reel_kg)
     pose(physics, "prone")
     physics.data.qvel[4] = rng.normal(0.0, INITIAL_TILT_NOISE)
     if on_step is not None:

@@ -12,7 +12,12 @@ from dexmo.ubot.physics import UBotPhysics
 
 
 def record_tour(
-    seed: int, video: Path, fps: int = 25, strip: Path | None = None, strip_frames: int = 6
+    seed: int,
+    video: Path,
+    fps: int = 25,
+    strip: Path | None = None,
+    strip_frames: int = 6,
+    reel_kg: float = 0.0,
 ) -> dict[str, Any]:
     """Run the tour while recording an MP4 (and, optionally, a Fig. 5 style strip of frames)."""
     import imageio.v2 as imageio
@@ -30,7 +35,7 @@ def record_tour(
         recorder["r"].maybe_capture()
 
     try:
-        summary = tour_summary(run_tour(seed, on_step=capture))
+        summary = tour_summary(run_tour(seed, on_step=capture, reel_kg=reel_kg))
     except BaseException:
         if "r" in recorder:
             recorder["r"].abort()

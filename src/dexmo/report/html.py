@@ -213,6 +213,53 @@ def _learner_rows(results: dict[str, Any]) -> list[str]:
     return rows
 
 
+def _torques_section(results: dict[str, Any], media: dict[str, Path]) -> str:
+    """Sec. IV's static torque analysis: per arm drive with and without the reel, the drives
+    near their thermal limit, and the uBot-6 specification."""
+    analyses = results.get("torques")
+    if not analyses:
+        return ""
+    plain, reel = analyses[min(analyses)], analyses[max(analyses)]
+    by_reel = {j["name"]: j for j in reel["joints"]}
+    rows = "".join(
+        f"<tr><td>{html.escape(j['name'].replace('_', ' '))}</td>"
+        f"<td>{j['static_min_nm']:.2f} to {j['static_max_nm']:.2f}</td>"
+        f"<td>{j['rms_nm']:.2f}</td><td>{by_reel[j['name']]['rms_nm']:.2f}</td>"
+        f"<td>{_num(j['dynamic_peak_nm'])}</td><td>{j['continuous_rating_nm']:.1f}</td>"
+        f"<td>{j['peak_rating_nm']:.1f}</td><td>{j['thermal_fraction']:.2f}</td>"
+        f"<td>{by_reel[j['name']]['thermal_fraction']:.2f}</td>"
+        f"<td>{j['final_winding_c']:.0f}</td></tr>"
+        for j in plain["joints"]
+    )
+    spec = "".join(
+        f"<tr><td>{html.escape(r['joint'].replace('_', ' '))}</td>"
+        f"<td>{r['needed_continuous_nm']:.2f}</td><td>{r['ubot5_continuous_nm']:.1f}</td>"
+        f"<td>{r['needed_peak_nm']:.2f}</td><td>{r['ubot5_peak_nm']:.1f}</td></tr>"
+        for r in plain["ubot6_specification"]
+    )
+    near = ", ".join(plain["near_thermal_limit"]) or "none"
+    near_reel = ", ".join(reel["near_thermal_limit"]) or "none"
+    notes = "".join(f"<li>{html.escape(n)}</li>" for n in plain["notes"])
+    figure = (
+        _figure(
+            media["torques"],
+            "Static torque of each left-arm drive over one forward gait cycle, without and with "
+            f"the {reel['reel_kg']:g} kg inertial reel (Fig. 9), against its continuous rating.",
+            "torques",
+        )
+        if "torques" in media
+        else ""
+    )
+    return f"""<h2>Joint torques of the forward gait (Sec. IV, Fig. 9)</h2>
+<p>Every configuration of the learned forward gait ({html.escape(" ".join(plain["cycle"]))}) posed in MuJoCo and held; the torques that hold it statically, with the measured contact forces (dexmo.analysis). Winding temperatures after {plain["cycles"]} cycles from {plain["ambient_c"]:.0f} °C, limit {plain["winding_limit_c"]:.0f} °C. Near the thermal limit: <b>{html.escape(near)}</b> without the reel, {html.escape(near_reel)} with it.</p>
+{figure}
+<table id="torques"><thead><tr><th>drive</th><th>static range [N m]</th><th>RMS [N m]</th><th>RMS with reel</th><th>dynamic peak</th><th>continuous rating</th><th>peak rating</th><th>RMS / continuous</th><th>with reel</th><th>winding [°C]</th></tr></thead>
+<tbody>{rows}</tbody></table>
+<table id="ubot6"><thead><tr><th>uBot-6 drive (both arms)</th><th>continuous needed [N m] (×{plain["spec_margin"]})</th><th>uBot-5 continuous</th><th>peak needed [N m]</th><th>uBot-5 peak</th></tr></thead>
+<tbody>{spec}</tbody></table>
+<ul class="notes">{notes}</ul>"""
+
+
 def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> Path:
     """Write ``out/report.html`` from ``results`` (the results.json dictionary) and media files."""
     states = results["knuckle_states"]
@@ -311,6 +358,7 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
         f"<td>{html.escape(p['note'])}</td></tr>"
         for p in tour["phases"]
     )
+    torques_html = _torques_section(results, media)
     body = f"""<!doctype html>
 <html lang="en"><head><meta charset="utf-8"><title>dexmo reproduction report</title>
 <style>{CSS}</style></head><body>
@@ -335,6 +383,8 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
 <tbody>{tour_rows}</tbody></table>
 {rate_html}
 {skipped_html}
+
+{torques_html}
 
 <h2>Learned policies</h2>
 <div class="grid">

@@ -64,8 +64,23 @@ def _arm(p: UBotParameters, side: str, indent: str) -> str:
 {indent}</body>"""
 
 
-def robot_xml(p: UBotParameters = DEFAULT_PARAMETERS) -> str:
-    """The robot MJCF for a parameter set."""
+def reel_gravcomp(p: UBotParameters, reel_kg: float) -> float:
+    """The inertial reel of Fig. 9 as MuJoCo's gravity compensation of the upper trunk: an
+    upward force of ``reel_kg`` * g applied at the centre of mass of the upper trunk and head
+    (``upper_body``), which follows the robot wherever it goes (``gravcomp`` is that force as a
+    multiple of the body's own weight; above 1 it lifts). The real reel pulls the robot up by a
+    cable from above, attached at the top; a constant upward force there is that reel with a
+    long cable. Up to the robot's mass."""
+    if not 0.0 <= reel_kg < p.total_mass:
+        raise ValueError(
+            f"reel_kg must be at least 0 and below the robot's {p.total_mass:g} kg, got {reel_kg:g}"
+        )
+    return reel_kg / (p.upper_trunk_mass + p.head_mass)
+
+
+def robot_xml(p: UBotParameters = DEFAULT_PARAMETERS, reel_kg: float = 0.0) -> str:
+    """The robot MJCF for a parameter set; ``reel_kg`` > 0 adds the inertial reel of Fig. 9
+    (:func:`reel_gravcomp`)."""
     upper_mass = p.upper_trunk_mass
     lower_mass = p.trunk_mass - upper_mass
     z_upper = (p.trunk_rotation_height + p.trunk_height) / 2.0
@@ -80,6 +95,7 @@ def robot_xml(p: UBotParameters = DEFAULT_PARAMETERS) -> str:
         return " ".join(_f(m * (y * y + z * z) / 3.0) for y, z in ((b, c), (a, c), (a, b)))
 
     wheel_z = _f(p.wheel_radius)
+    reel = f' gravcomp="{_f(reel_gravcomp(p, reel_kg))}"' if reel_kg > 0.0 else ""
     tq = p.torques
     actuators = [
         f'    <motor name="{w}_wheel" joint="{w}_wheel" ctrlrange="{_f(-tq.wheel)} {_f(tq.wheel)}"/>'
@@ -154,7 +170,7 @@ def robot_xml(p: UBotParameters = DEFAULT_PARAMETERS) -> str:
         <joint name="right_wheel" class="wheel"/>
         <geom name="right_wheel" class="wheel" euler="1.5707963 0 0" mass="{_f(p.wheel_mass)}"/>
       </body>
-      <body name="upper_body" pos="0 0 0">
+      <body name="upper_body" pos="0 0 0"{reel}>
         <joint name="trunk_rotation" axis="0 0 1" range="-1.5 1.5" actuatorfrcrange="{_f(-tq.trunk_rotation)} {_f(tq.trunk_rotation)}"/>
         <geom name="upper_trunk" type="box" size="{_f(hx)} {_f(hy)} {_f(upper_half)}" pos="0 0 {_f(z_upper)}" mass="{_f(upper_mass)}"/>
         <geom name="head" type="sphere" size="{_f(p.head_radius)}" pos="0 0 {_f(p.trunk_height + p.head_radius)}" mass="{_f(p.head_mass)}"/>

@@ -48,6 +48,35 @@ class TorqueLimits:
 
 
 @dataclass(frozen=True)
+class MotorRating:
+    """One arm joint's drive (output side of the gearbox), for the thermal analysis of
+    :mod:`dexmo.analysis.thermal`. Estimates: no uBot-5 motor data is published."""
+
+    continuous_nm: float
+    """Torque the drive can hold indefinitely: its winding then settles at the limit."""
+    peak_nm: float
+    """Largest torque it can give at all (the actuator's force limit in the model)."""
+    thermal_time_constant_s: float
+
+
+@dataclass(frozen=True)
+class MotorModel:
+    """How the drives heat (:mod:`dexmo.analysis.thermal`); their peak torques are
+    :class:`TorqueLimits`. Estimates: no uBot-5 motor data is published."""
+
+    continuous_fraction: float = 0.4
+    """Continuous rating as a fraction of peak torque, every drive: small geared DC motors stall
+    at 2.5-4 times their continuous torque; 0.4 is the middle of that range, not fitted to the
+    paper's finding."""
+    thermal_time_constant_s: float = 30.0
+    """Winding time constant of the first-order thermal model (small DC motors: 10-40 s)."""
+    ambient_c: float = 25.0
+    winding_limit_c: float = 125.0
+    """Winding temperature limit (deg C): class F insulation less a margin, as small DC motors
+    are rated (Maxon RE: 125 deg C)."""
+
+
+@dataclass(frozen=True)
 class UBotParameters:
     """Geometry, masses, limits and contact properties of the uBot-5 (see module docstring)."""
 
@@ -103,10 +132,12 @@ class UBotParameters:
     upper_arm_mass: float = 0.8
     forearm_mass: float = 0.6
     reel_offload: float = 5.0
-    """Fig. 9: the inertial reel reduced the effective mass by 5 kg."""
+    """Fig. 9: the inertial reel reduced the effective mass by 5 kg (the analyses' default
+    reel, ``--reel-kg 5``; the model carries no reel unless asked, :class:`UBotPhysics`)."""
 
     # --- actuation, contact ---------------------------------------------------------------
     torques: TorqueLimits = field(default_factory=TorqueLimits)
+    motors: MotorModel = field(default_factory=MotorModel)
     limits: ArmJointLimits = field(default_factory=ArmJointLimits)
     wheel_friction: float = 1.0
     """Rubber on a hard floor."""
@@ -117,6 +148,16 @@ class UBotParameters:
     def total_mass(self) -> float:
         arm = self.shoulder_mass + self.upper_arm_mass + self.forearm_mass
         return self.trunk_mass + self.head_mass + 2.0 * self.wheel_mass + 2.0 * arm
+
+    def motor_rating(self, joint: str) -> MotorRating:
+        """The drive of ``joint`` (``shoulder_pitch`` ... ``elbow``, with or without a side
+        prefix): peak from :class:`TorqueLimits`, continuous from :class:`MotorModel`."""
+        name = joint.removeprefix("left_").removeprefix("right_")
+        peak = getattr(self.torques, name, None)
+        if not isinstance(peak, float):
+            raise KeyError(f"no drive named {joint!r}")
+        m = self.motors
+        return MotorRating(m.continuous_fraction * peak, peak, m.thermal_time_constant_s)
 
     @property
     def arm_mass(self) -> float:

@@ -59,9 +59,11 @@ class Contact:
     normal_force: float
 
 
-def load_model(params: UBotParameters = DEFAULT_PARAMETERS) -> mujoco.MjModel:
-    """Compile ``scene.xml`` with the robot written from ``params``."""
-    return mujoco.MjModel.from_xml_string(SCENE, assets={"ubot5.xml": robot_xml(params).encode()})
+def load_model(params: UBotParameters = DEFAULT_PARAMETERS, reel_kg: float = 0.0) -> mujoco.MjModel:
+    """Compile ``scene.xml`` with the robot written from ``params`` (and the inertial reel
+    carrying ``reel_kg``, :func:`dexmo.ubot.mjcf.reel_gravcomp`)."""
+    xml = robot_xml(params, reel_kg).encode()
+    return mujoco.MjModel.from_xml_string(SCENE, assets={"ubot5.xml": xml})
 
 
 Point2 = tuple[float, float]
@@ -99,9 +101,11 @@ def _centre(force: float, x_moment: float, y_moment: float) -> Point2 | None:
 class UBotPhysics:
     """MuJoCo model and data of the uBot-5 scene, with named accessors."""
 
-    def __init__(self, params: UBotParameters = DEFAULT_PARAMETERS) -> None:
+    def __init__(self, params: UBotParameters = DEFAULT_PARAMETERS, reel_kg: float = 0.0) -> None:
         self.params = params
-        self.model = load_model(params)
+        self.reel_kg = reel_kg
+        """Weight (kg) the inertial reel of Fig. 9 carries; 0: no reel."""
+        self.model = load_model(params, reel_kg)
         self.data = mujoco.MjData(self.model)
         m = self.model
         self._root = m.body("lower_body").id

@@ -77,10 +77,11 @@ class MuJoCoPlant:
         params: UBotParameters = DEFAULT_PARAMETERS,
         control: ControlParameters = DEFAULT_CONTROL,
         rules: TransitionRules = DEFAULT_RULES,
+        reel_kg: float = 0.0,
     ) -> None:
         if seed < 0:
             raise ValueError(f"MuJoCoPlant: seed must be >= 0, got {seed}")
-        self.physics = UBotPhysics(params)
+        self.physics = UBotPhysics(params, reel_kg=reel_kg)
         self.control = control
         self.rules = rules
         self.zmp_margin = control.mujoco_zmp_margin
