@@ -26,6 +26,7 @@ from dexmo.posture.pushup import QUADRUPED_TILT, SET_DOWN_TILT, VERTICAL_TILT
 from dexmo.posture.pushup_physics import arms_to_pushup
 from dexmo.ubot.physics import UBotPhysics
 from dexmo.ubot.posing import pose
+from dexmo.ubot.statics import static_torques
 
 INITIAL_TILT_NOISE = 0.01
 """Std of the random perturbation of the initial body tilt and arm angles (rad) per seed."""
@@ -136,6 +137,8 @@ def run_route(
         if edge not in runners:
             raise ValueError(f"the transition graph has no edge {edge[0]} -> {edge[1]}")
         done = runners[edge](physics, rng)
+        # the configuration each edge ends in, held statically (Sec. IV's analysis)
+        done[-1].static_torques_nm = static_torques(physics)
         phases.extend(done)
         if not all(p.success for p in done):
             break

@@ -35,6 +35,9 @@ class Phase:
     (:class:`KnuckleSlip`; stances, endpoint moves, push-ups, the brace)."""
     failures: list[str] = field(default_factory=list)
     """Each end-of-phase check that failed, in words (:mod:`dexmo.plants.mujoco.checks`)."""
+    static_torques_nm: dict[str, float] = field(default_factory=dict)
+    """The torques that hold the configuration the phase ended in
+    (:func:`dexmo.ubot.statics.static_torques`), where the route records them."""
 
 
 class KnuckleSlip:
