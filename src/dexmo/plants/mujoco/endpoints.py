@@ -123,22 +123,8 @@ def raise_endpoint(
     failures = [] if fall is None else [fall]
     if height < physics.params.knuckle_radius + params.raised_height / 2:
         failures.append(f"{name}: knuckle centre only {height:.3f} m up")
-    failures += slip_failure(monitor.slip)
-    zmp = physics.zmp()
-    return Phase(
-        name,
-        not failures,
-        monitor.elapsed,
-        com_zmp_distance_m=None
-        if zmp is None
-        else float(np.linalg.norm(physics.com_ground() - zmp)),
-        peak_torques_nm=monitor.peak_dict(),
-        fell=physics.body_on_floor(),
-        note="; ".join(failures)
-        or f"support margin {margin * 100:.1f} cm; knuckle centre {height:.3f} m up",
-        slip_m=monitor.slip,
-        failures=failures,
-    )
+    note = f"support margin {margin * 100:.1f} cm; knuckle centre {height:.3f} m up"
+    return _endpoint_phase(physics, name, monitor, failures, note)
 
 
 def place_target_world(physics: UBotPhysics, side: str) -> np.ndarray:
@@ -172,20 +158,26 @@ def place_endpoint(
     failures = [] if fall is None else [fall]
     if side not in loaded_knuckles(physics, params):
         failures.append(f"{name}: the knuckle does not take load")
-    failures += slip_failure(monitor.slip)
-    placed = physics.knuckle_position(side)[:2]
-    miss = float(np.linalg.norm(placed - ground))
+    miss = float(np.linalg.norm(physics.knuckle_position(side)[:2] - ground))
+    note = f"placed {miss * 100:.1f} cm from its target"
+    return _endpoint_phase(physics, name, monitor, failures, note)
+
+
+def _endpoint_phase(
+    physics: UBotPhysics, name: str, monitor: PhaseMonitor, failures: list[str], note: str
+) -> Phase:
+    """The phase of an endpoint move: its failures and the held knuckles' slip, or ``note``."""
+    failures = failures + slip_failure(monitor.slip)
     zmp = physics.zmp()
+    distance = None if zmp is None else float(np.linalg.norm(physics.com_ground() - zmp))
     return Phase(
         name,
         not failures,
         monitor.elapsed,
-        com_zmp_distance_m=None
-        if zmp is None
-        else float(np.linalg.norm(physics.com_ground() - zmp)),
+        com_zmp_distance_m=distance,
         peak_torques_nm=monitor.peak_dict(),
         fell=physics.body_on_floor(),
-        note="; ".join(failures) or f"placed {miss * 100:.1f} cm from its target",
+        note="; ".join(failures) or note,
         slip_m=monitor.slip,
         failures=failures,
     )

@@ -21,7 +21,7 @@ from dexmo.controllers import (
 )
 from dexmo.plants.mujoco.checks import NearFallWatch, slip_failure
 from dexmo.plants.mujoco.phase import Phase, PhaseMonitor
-from dexmo.plants.mujoco.stance import contact_points, stance_parts
+from dexmo.plants.mujoco.stance import contact_points, control_period, stance_parts
 from dexmo.plants.mujoco.tracker import StanceTracker
 from dexmo.ubot.physics import UBotPhysics
 from dexmo.ubot.support import stability_margin
@@ -79,11 +79,7 @@ def run_motion(
             stop = f"COM {margin * 100:.1f} cm from the edge of the {stance} support polygon"
             break
         tracker.move_base(step_forward, step_turn)
-        tracker.command()
-        for _ in range(params.control_period_steps):
-            tracker.advance(monitor.peaks)
-        monitor.sample_slip()
-        fall = watch.check()
+        fall = control_period(tracker, monitor, watch, params.control_period_steps)
         if fall is not None:
             break
     failures = ([] if fall is None else [fall]) + slip_failure(monitor.slip)

@@ -97,6 +97,18 @@ class PhysicsStance:
         return to_base(self.zmp, origin, forward)
 
 
+def control_period(
+    tracker: StanceTracker, monitor: PhaseMonitor, watch: NearFallWatch, steps: int
+) -> str | None:
+    """Send the tracker's references and run one control period of ``steps`` physics steps;
+    the near-fall it ends in, if any."""
+    tracker.command()
+    for _ in range(steps):
+        tracker.advance(monitor.peaks)
+    monitor.sample_slip()
+    return watch.check()
+
+
 def stabilize(
     physics: UBotPhysics,
     stance: str,
@@ -123,11 +135,7 @@ def stabilize(
             out.delta_tau, params.max_base_speed * dt, params.max_turn_rate * dt
         )
         tracker.move_base(forward, turn)
-        tracker.command()
-        for _ in range(params.control_period_steps):
-            tracker.advance(monitor.peaks)
-        monitor.sample_slip()
-        fall = watch.check()
+        fall = control_period(tracker, monitor, watch, params.control_period_steps)
         if fall is not None:
             break
     if fall is None:
