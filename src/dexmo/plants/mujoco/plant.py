@@ -17,6 +17,15 @@ the transition rules:
 * raise: 1 while the knuckle is above the floor by half the raised height or more;
 * place: 1 while the knuckle, put down by its place controller, carries load.
 
+**Rules.** ``rules`` (:mod:`dexmo.knuckle.transitions`) are implemented as the quasi-static
+plant implements them: whether a stabilizer clears the motions, whether a base motion clears the
+place bits, whether placing a loaded endpoint does anything, whether a place forms its tripod.
+
+**Status.** Every controller runs on its own from 10 randomized starts (tested); setting down a
+knuckle carried to the COM = ZMP target after a tripod stabilization does not yet work (the
+stance arm, stretched by the stabilizer's rotation, loses its knuckle when the carried one lands),
+so learned gaits fault at their first place (issue 12).
+
 **Falls** (the trunk, head or an arm link on the floor, a near-fall of
 :mod:`~dexmo.plants.mujoco.checks`, or a non-finite state) raise
 :class:`~dexmo.knuckle.exceptions.PlantFault` with the phase that fell; :meth:`reset` then

@@ -6,8 +6,11 @@ Jacobian :math:`J_3`, the ZMP registered when the stabilizer starts and held wor
 paper's assumption), the COM measured. Its output moves a desired base pose that a
 :class:`~dexmo.plants.mujoco.tracker.StanceTracker` realizes with the wheels and arms.
 
-**Which ZMP.** The stance's ZMP is taken with equal load shares over its support contacts (the
-centroid of the measured contact points), as in the quasi-static plant. Using the measured-force
+**Which ZMP.** The ZMP is registered by :func:`dexmo.controllers.registered_zmp`, the rule the
+quasi-static plant uses, on the measured contact points. The postural tour takes it with equal
+load shares over the stance's contacts (their centroid, ``margin`` None); the knuckle-walking
+:class:`~dexmo.plants.mujoco.plant.MuJoCoPlant` takes the point nearest the COM
+``mujoco_zmp_margin`` (8 cm) inside the stance's polygon. Using the measured-force
 ZMP of the tripod's contacts as the reference instead (re-measured every control step) was tried:
 with MuJoCo's rigid contacts the load split of a four-point stance is erratic and no tour
 succeeded (0 of 10 seeds). The measured-force ZMP is still what the tour reports
