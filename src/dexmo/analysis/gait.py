@@ -39,7 +39,7 @@ from dexmo.plants.mujoco.endpoints import raise_endpoint
 from dexmo.plants.mujoco.stance import stabilize, stance_zmp
 from dexmo.plants.mujoco.tracker import StanceTracker
 from dexmo.plants.mujoco.wheels import WheelServo
-from dexmo.plants.quasistatic import QuasiStaticPlant
+from dexmo.plants.quasistatic import QuasiStaticPlant, StanceGeometry
 from dexmo.plants.quasistatic.config import Configuration
 from dexmo.ubot.mjcf import ARM_JOINTS
 from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
@@ -177,15 +177,14 @@ def learned_gait(task: str, seed: int) -> tuple[list[Action], list[Configuration
     result = learn(plant, task, seed=seed)
     if not result.converged:
         raise ValueError(f"Q-learning did not fix a {task} policy for seed {seed}")
-    state = plant.reset()
+    plant.reset()
     actions, configurations = [], []
     by_label = {a.label: a for a in result.actions}
     for label in result.greedy_trace.actions:
         action = by_label[label]
-        state = plant.execute(action).state
+        plant.execute(action)
         actions.append(action)
         configurations.append(plant.configuration)
-    del state
     return actions, configurations
 
 
@@ -203,7 +202,7 @@ def pose_configuration(
     physics.model.body_gravcomp[lower] = 0.0
     pose(physics, "quadruped")
     tracker = StanceTracker(physics, DEFAULT_CONTROL.stance_tilt)
-    geometry = QuasiStaticPlant(params).geometry
+    geometry = StanceGeometry.from_parameters(params)
     axle = physics.axle_position()[:2]
     raised = []
     for side, point, sign in (("left", config.left, -1), ("right", config.right, 1)):

@@ -10,7 +10,7 @@ from collections.abc import Callable
 import numpy as np
 
 from dexmo.plants.mujoco import Phase
-from dexmo.plants.mujoco.phase import KnuckleSlip
+from dexmo.plants.mujoco.phase import KnuckleSlip, PhaseMonitor
 from dexmo.posture.balance import BalanceController
 from dexmo.posture.pushup import VERTICAL_TILT
 from dexmo.posture.pushup_physics import SIDES, _Servos, run_pushup
@@ -52,6 +52,7 @@ def move_arms(
     seconds: float,
     each_step: Callable[[], object],
     abduct: float = 0.0,
+    monitor: PhaseMonitor | None = None,
 ) -> dict[str, float]:
     """Move both arms' shoulder pitch and elbow to the targets (cosine profile), and bring the
     out-of-plane joints (shoulder roll, upper-arm rotation) that tripod IK may have used back to
@@ -66,7 +67,7 @@ def move_arms(
         for joint in ("shoulder_roll", "upper_arm_rotation")
     }
     steps = int(seconds / physics.timestep)
-    peaks: dict[str, float] = {}
+    monitor = PhaseMonitor(physics) if monitor is None else monitor
     for k in range(steps):
         a = 0.5 - 0.5 * math.cos(math.pi * min(1.0, (k + 1) / steps))
         servos.shoulder = start_s + a * (shoulder - start_s)
@@ -77,16 +78,8 @@ def move_arms(
             physics.set_control(name, (1.0 - a) * start + (bump if "roll" in name else 0.0))
         each_step()
         physics.step()
-        track_peaks(physics, peaks)
-    return peaks
-
-
-def track_peaks(physics: UBotPhysics, peaks: dict[str, float]) -> None:
-    if not peaks:
-        peaks.update({physics.model.actuator(i).name: 0.0 for i in range(physics.model.nu)})
-    for name, force in zip(peaks, np.abs(physics.data.actuator_force), strict=True):
-        if force > peaks[name]:
-            peaks[name] = float(force)
+        monitor.step()
+    return monitor.peak_dict()
 
 
 def pushup_phase(name: str, physics: UBotPhysics, ref: float) -> Phase:
@@ -145,7 +138,8 @@ def balance_phase(physics: UBotPhysics, push_newton: float) -> Phase:
     lqr.x_ref = float(lqr.state()[0])
     shoulder = physics.joint_angle("left_shoulder_pitch")
     target = UPRIGHT_ARMS[0] + 2 * math.pi * round((shoulder - UPRIGHT_ARMS[0]) / (2 * math.pi))
-    peaks = move_arms(physics, target, UPRIGHT_ARMS[1], 1.0, lqr.apply, SWEEP_ABDUCTION)
+    monitor = PhaseMonitor(physics)
+    move_arms(physics, target, UPRIGHT_ARMS[1], 1.0, lqr.apply, SWEEP_ABDUCTION, monitor)
     trunk = physics.model.body("upper_body").id
     worst = 0.0
     fell = False
@@ -157,12 +151,13 @@ def balance_phase(physics: UBotPhysics, push_newton: float) -> Phase:
         )
         lqr.apply()
         physics.step()
-        track_peaks(physics, peaks)
+        monitor.step()
         worst = max(worst, abs(physics.body_tilt()))
         if physics.body_on_floor() or knuckle_on_floor(physics):
             fell = True
             break
     physics.data.xfrc_applied[trunk] = 0.0
+    peaks = monitor.peak_dict()
     knuckles_free = all(physics.knuckle_position(s)[2] > 0.05 for s in SIDES)
     return Phase(
         "upright balancing (LQR, 5 s, push)",

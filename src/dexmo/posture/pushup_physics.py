@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from dexmo.plants.mujoco.phase import KnuckleSlip
+from dexmo.plants.mujoco.phase import KnuckleSlip, PhaseMonitor
 from dexmo.plants.mujoco.wheels import WheelServo
 from dexmo.posture.pushup import pushup_controller
 from dexmo.ubot.physics import UBotPhysics, wrap_angle
@@ -105,7 +105,7 @@ def arms_to_pushup(
     target_elbow += offsets[1]
     start_s, start_e = servos.shoulder, servos.elbow
     steps = int(duration / physics.timestep)
-    peak = np.zeros(physics.model.nu)
+    monitor = PhaseMonitor(physics)
     for k in range(steps + int(0.3 / physics.timestep)):
         a = 0.5 - 0.5 * math.cos(math.pi * min(1.0, (k + 1) / steps))
         servos.shoulder = start_s + a * (target_shoulder - start_s)
@@ -113,8 +113,8 @@ def arms_to_pushup(
         servos.command_arms()
         servos.wheel_pd()
         physics.step()
-        np.maximum(peak, np.abs(physics.data.actuator_force), out=peak)
-    return {physics.model.actuator(i).name: float(v) for i, v in enumerate(peak)}
+        monitor.step()
+    return monitor.peak_dict()
 
 
 def run_pushup(
@@ -134,8 +134,7 @@ def run_pushup(
     servos = _Servos(physics)
     start = physics.time
     worst = 0.0
-    names = [physics.model.actuator(i).name for i in range(physics.model.nu)]
-    peak = np.zeros(physics.model.nu)
+    monitor = PhaseMonitor(physics)
     samples = []
     r = physics.params.wheel_radius
     dt = CONTROL_PERIOD_STEPS * physics.timestep
@@ -158,7 +157,7 @@ def run_pushup(
         for _ in range(CONTROL_PERIOD_STEPS):
             servos.wheel_pd()
             physics.step()
-            np.maximum(peak, np.abs(physics.data.actuator_force), out=peak)
+            monitor.step()
         slip.sample()
         theta1 = physics.body_tilt()
         theta4 = physics.forelimb_attitude("left")
@@ -171,7 +170,7 @@ def run_pushup(
         if converged and abs(theta1 - theta1_ref) < tolerance:
             success = True
             break
-    peaks = {name: float(v) for name, v in zip(names, peak, strict=True)}
+    peaks = monitor.peak_dict()
     return PushupRun(
         theta1_ref,
         success,

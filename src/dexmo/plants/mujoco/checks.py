@@ -47,11 +47,17 @@ def near_fall(physics: UBotPhysics, params: ControlParameters = DEFAULT_CONTROL)
     """Why the robot, standing on its knuckles with the LQR off, is falling or about to, judged
     on this instant (None if it is not): part of the body on the floor, a wheel lifted more than
     :data:`WHEEL_LIFT`, or the body tilting toward upright."""
+    lifted = [w for w in ("left_wheel", "right_wheel") if wheel_lift(physics, w) > WHEEL_LIFT]
+    if lifted and not physics.body_on_floor():
+        return f"near-fall: {' and '.join(lifted)} off the floor"
+    return _body_down_or_tipping(physics, params)
+
+
+def _body_down_or_tipping(physics: UBotPhysics, params: ControlParameters) -> str | None:
+    """The near-falls that end a phase at once: part of the body on the floor, or the body
+    tipping toward upright."""
     if physics.body_on_floor():
         return "near-fall: the trunk, head or an arm link touches the floor"
-    lifted = [w for w in ("left_wheel", "right_wheel") if wheel_lift(physics, w) > WHEEL_LIFT]
-    if lifted:
-        return f"near-fall: {' and '.join(lifted)} off the floor"
     tilt = physics.body_tilt()
     if tilt < params.stance_tilt - NEAR_UPRIGHT:
         return (
@@ -92,10 +98,7 @@ class NearFallWatch:
             return f"near-fall: a wheel {lift * 1000:.0f} mm off the floor (tipping over)"
         if self.lifted_since is not None and now - self.lifted_since > WHEEL_LIFT_PERSIST_S:
             return f"near-fall: a wheel off the floor for {now - self.lifted_since:.1f} s"
-        fall = near_fall(p, self.params)
-        if fall is not None and "wheel" not in fall:
-            return fall
-        return None
+        return _body_down_or_tipping(p, self.params)
 
     @property
     def summary(self) -> str:

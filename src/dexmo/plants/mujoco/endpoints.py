@@ -63,7 +63,7 @@ def _move_knuckle(
     params: ControlParameters,
     manipulability: bool = False,
     until_loaded: bool = False,
-) -> tuple[StanceTracker, PhaseMonitor, str | None]:
+) -> tuple[PhaseMonitor, str | None]:
     """Carry the ``side`` knuckle along the straight segments of ``path`` (world points), each
     over :data:`MOVE_S` with a cosine profile, then hold ``hold`` s; the other loaded knuckles
     stay put. Stops at a near-fall and returns its description."""
@@ -96,10 +96,10 @@ def _move_knuckle(
             monitor.sample_slip()
             fall = watch.check()
             if fall is not None:
-                return tracker, monitor, fall
+                return monitor, fall
         tracker.advance(monitor.peaks)
     monitor.sample_slip()
-    return tracker, monitor, near_fall(physics, params)
+    return monitor, near_fall(physics, params)
 
 
 def raise_endpoint(
@@ -118,7 +118,7 @@ def raise_endpoint(
         return Phase(name, False, 0.0, note=why, failures=[why])
     start = physics.knuckle_position(side)
     top = start + np.array([0.0, 0.0, params.raised_height])
-    _, monitor, fall = _move_knuckle(physics, side, [start, top], hold, name, params, True)
+    monitor, fall = _move_knuckle(physics, side, [start, top], hold, name, params, True)
     height = float(physics.knuckle_position(side)[2])
     failures = [] if fall is None else [fall]
     if height < physics.params.knuckle_radius + params.raised_height / 2:
@@ -154,7 +154,7 @@ def place_endpoint(
     down = np.array([ground[0], ground[1], physics.params.knuckle_radius - PRESS])
     carry = float(np.linalg.norm(above[:2] - start[:2])) > CARRY_MIN
     path = [start, above, down] if carry else [start, down]
-    _, monitor, fall = _move_knuckle(physics, side, path, 0.3, name, params, until_loaded=True)
+    monitor, fall = _move_knuckle(physics, side, path, 0.3, name, params, until_loaded=True)
     failures = [] if fall is None else [fall]
     if side not in loaded_knuckles(physics, params):
         failures.append(f"{name}: the knuckle does not take load")

@@ -60,7 +60,13 @@ from dexmo.knuckle.transitions import DEFAULT_RULES, TransitionRules
 from dexmo.plants.mujoco.endpoints import place_endpoint, raise_endpoint
 from dexmo.plants.mujoco.motion import run_motion
 from dexmo.plants.mujoco.phase import Phase
-from dexmo.plants.mujoco.stance import contact_points, stabilize, stance_parts, stance_zmp
+from dexmo.plants.mujoco.stance import (
+    contact_points,
+    loaded_knuckles,
+    stabilize,
+    stance_parts,
+    stance_zmp,
+)
 from dexmo.plants.mujoco.wheels import WheelServo
 from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
 from dexmo.ubot.physics import UBotPhysics
@@ -244,8 +250,7 @@ class MuJoCoPlant:
         return len(points) >= 3 and stability_margin(self.zmp, points) > 0.0
 
     def _knuckle_down(self, side: str) -> bool:
-        loads = self.physics.support_forces()
-        return loads.get(f"{side}_knuckle", 0.0) > self.control.support_load
+        return side in loaded_knuckles(self.physics, self.control)
 
     @property
     def state(self) -> State:
