@@ -9,6 +9,7 @@ from dexmo.knuckle.actions import Action
 from dexmo.knuckle.transitions import DEFAULT_RULES
 from dexmo.plants.mujoco import place_endpoint
 from dexmo.plants.mujoco.checks import SLIP_LIMIT, stance_failures
+from dexmo.plants.mujoco.motion import HEADROOM
 from dexmo.plants.mujoco.plant import MuJoCoPlant
 
 SEEDS = range(10)
@@ -39,14 +40,14 @@ def test_the_initial_quadruped_holds_and_reset_restores_it(plants, seed):
 
 @pytest.mark.parametrize("motion", [4, 5, 6, 7])
 @pytest.mark.parametrize("seed", SEEDS)
-def test_each_motion_stops_with_the_com_3_cm_from_the_zmp(plants, seed, motion):
+def test_each_motion_stops_with_the_com_its_headroom_short_of_3_cm(plants, seed, motion):
     plant = plant_for(plants, seed)
     result = plant.execute(Action((motion,)))
     phase = plant.phases[-1]
     distance = float(np.linalg.norm(plant.physics.com_ground() - plant.zmp))
     assert phase.success, phase.note
-    assert DEFAULT_CONTROL.allowable_distance - 0.004 <= distance
-    assert distance <= DEFAULT_CONTROL.allowable_distance + 0.002
+    stop = DEFAULT_CONTROL.allowable_distance - HEADROOM
+    assert stop - 0.004 <= distance <= stop + 0.002
     assert phase.slip_m <= SLIP_LIMIT
     # the state the plant measures is the transition model's prediction
     assert result.state == DEFAULT_RULES.next_state(plant.reset(), Action((motion,)))

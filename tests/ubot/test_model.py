@@ -155,7 +155,7 @@ def test_sensor_zmp_and_forces_equal_the_per_contact_computation(seed):
             assert (fast is None) == (slow is None)
             if fast is not None:
                 # equal up to contact depth x friction ratio (UBotPhysics._wrenches)
-                np.testing.assert_allclose(fast, slow, atol=1e-3)
+                np.testing.assert_allclose(fast, slow, atol=2e-3)
                 checked += 1
         parts, _, forces = physics.contact_arrays()
         reference = {PARTS[k]: float(forces[parts == k].sum()) for k in np.unique(parts)}

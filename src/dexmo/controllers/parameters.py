@@ -42,11 +42,24 @@ class ControlParameters:
     zmp_margin: float = 0.02
     """Quasi-static plant: a stance's ZMP is the point nearest the COM this far (m) inside its
     support polygon (:mod:`dexmo.plants.quasistatic.plant`)."""
-    mujoco_zmp_margin: float = 0.08
-    """MuJoCo plant: the same rule as :attr:`zmp_margin`, deeper. With 2 cm, 4 cm, 5 cm or 6 cm
-    the robot tipped onto its knuckles (a wheel 31 mm up) when it raised the right endpoint in
-    the left tripod (seed 0); 8 cm (the tripod's incircle is about 9.6 cm) or the equal-load
-    centroid hold it."""
+    mujoco_zmp_margin: float = 0.04
+    """MuJoCo plant: the same rule as :attr:`zmp_margin`, deeper, for the compliance of a real
+    body: with the registered ZMP 2 cm inside a tripod the stabilizer converges (within its
+    1.5 cm tolerance) with the COM only 1.4 cm inside, and raising the free knuckle from there
+    tipped the robot (seed 0). 4 cm was chosen from 2, 3 and 4 cm on seed 0's forward gait.
+    (It was 8 cm, nearly the tripod's 9.6 cm incircle, before the trunk drive was stiffened and
+    the arm IK stopped following the trunk's measured twist; the stabilizer then turned the base
+    0.3 rad, which stretched the stance arm to its singularity.)"""
+    place_lateral: float = 0.08
+    """MuJoCo plant: lateral distance (m) from the body mid-plane at which a place controller
+    puts its knuckle (:func:`~dexmo.controllers.place_endpoint.place_target`). The quadruped's
+    knuckles sit under the shoulders, 0.19 m out, outside the 0.15 m wheel contacts: a tripod
+    over one of them holds the COM only 1.5-2 cm inside its support polygon, and raising the
+    other knuckle from there tipped the robot. Placed 0.08 m out, inside the wheel track, the
+    tripod a place forms holds the COM 6-7 cm inside (seed 0) and the learned forward gait walks
+    in physics. Chosen from 0.08 and 0.10 on seed 0; the knuckles stay 0.16 m apart. The
+    quasi-static plant keeps the shoulder line
+    (:attr:`dexmo.plants.quasistatic.QuasiStaticConfig.place_lateral` says why)."""
     raised_height: float = 0.08
     """How high (m) a raised endpoint's knuckle is lifted above its floor contact."""
     support_load: float = 1.0

@@ -30,7 +30,7 @@ ACTUATED_JOINTS = (
 """The 11 actuated degrees of freedom, in actuator order."""
 
 POSITION_GAINS = {
-    "trunk_rotation": 60.0,
+    "trunk_rotation": 300.0,
     "shoulder_pitch": 120.0,
     "shoulder_roll": 60.0,
     "upper_arm_rotation": 20.0,

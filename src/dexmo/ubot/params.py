@@ -39,7 +39,7 @@ class TorqueLimits:
     the knuckle-walking gait compares its static torques against these."""
 
     wheel: float = 10.0
-    trunk_rotation: float = 10.0
+    trunk_rotation: float = 20.0
     shoulder_pitch: float = 16.0
     shoulder_roll: float = 10.0
     upper_arm_rotation: float = 5.0

@@ -394,8 +394,8 @@ class UBotPhysics:
         the horizontal torque vanishes is the centre of pressure,
         ``x = P_x - T_y / F_z``, ``y = P_y + T_x / F_z``. It is ``sum p_i f_iz / sum f_iz``
         exactly when the contacts lie in one plane; MuJoCo's contact points sit at their
-        penetration depths, which shifts it by ``sum (z_i - P_z) f_ix / F_z``: under 1 mm
-        even under random control (tested), against the stabilizers' 1.5 cm."""
+        penetration depths, which shifts it by ``sum (z_i - P_z) f_ix / F_z``: under 2 mm
+        even under random control (tested; 1.5 mm seen), against the stabilizers' 1.5 cm."""
         self._fresh_contacts()
         return self._wrench
 

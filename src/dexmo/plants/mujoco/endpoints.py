@@ -72,6 +72,7 @@ def _move_knuckle(
     tracker = StanceTracker(physics, params.stance_tilt)
     if manipulability:
         tracker.maximize_manipulability = {side: MANIPULABILITY_GAIN}
+    tracker.moving = {side}
     held = tuple(s for s in tracker.targets if s != side)
     monitor = PhaseMonitor(physics, held=held)
     move = int(MOVE_S / physics.timestep)
@@ -127,14 +128,16 @@ def raise_endpoint(
     return _endpoint_phase(physics, name, monitor, failures, note)
 
 
-def place_target_world(physics: UBotPhysics, side: str) -> np.ndarray:
+def place_target_world(
+    physics: UBotPhysics, side: str, params: ControlParameters = DEFAULT_CONTROL
+) -> np.ndarray:
     """World floor point where the ``side`` knuckle's tripod has COM = ZMP (module docstring)."""
     origin, forward = physics.axle_position()[:2], forward_axis(physics.heading())
     com = to_base(physics.com_ground(), origin, forward)
     wheels = [
         to_base(w, origin, forward) for w in contact_points(physics, ("left_wheel", "right_wheel"))
     ]
-    target = place_target(SIDE_SIGN[side], com, wheels, physics.params.shoulder_offset)
+    target = place_target(SIDE_SIGN[side], com, wheels, params.place_lateral)
     return to_world(target, origin, forward)
 
 
@@ -149,7 +152,7 @@ def place_endpoint(
     postural tour replaces a raised endpoint where it was lifted (Fig. 2's tripod excursion)."""
     name = f"place {side} endpoint"
     start = physics.knuckle_position(side)
-    ground = place_target_world(physics, side) if target is None else np.asarray(target)[:2]
+    ground = place_target_world(physics, side, params) if target is None else np.asarray(target)[:2]
     above = np.array([ground[0], ground[1], start[2]])
     down = np.array([ground[0], ground[1], physics.params.knuckle_radius - PRESS])
     carry = float(np.linalg.norm(above[:2] - start[:2])) > CARRY_MIN

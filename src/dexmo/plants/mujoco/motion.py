@@ -35,6 +35,11 @@ MOTION_TURN_RATE = 0.15
 REACH_MARGIN = 0.05
 """A motion stops before any held arm's joint comes this close (rad) to its range."""
 
+HEADROOM = 0.005
+"""A motion stops this far (m) short of the allowance: raising an endpoint afterwards shifts
+the measured COM by up to a few millimetres (the lifted arm, the body settling on three
+contacts), which would otherwise end the stance's convergence that the motion ran under."""
+
 MAX_MOTION_S = 6.0
 """A motion that has not met its stopping condition after this long stops (reported)."""
 
@@ -62,7 +67,7 @@ def run_motion(
         distance = float(np.linalg.norm(physics.com_ground() - zmp))
         # stop at the last control period that does not overrun the allowance (as the
         # quasi-static plant does): the next period would add about as much as the last one
-        ahead = distance + max(0.0, distance - last)
+        ahead = distance + max(0.0, distance - last) + HEADROOM
         last = distance
         predicate.observe(distance)
         if predicate.converged or predicate.would_converge(ahead):

@@ -9,6 +9,8 @@ desired body pose with joint-limit avoidance in the arm's nullspace.
 from __future__ import annotations
 
 import math
+import weakref
+from dataclasses import dataclass
 from functools import partial
 
 import mujoco
@@ -27,10 +29,38 @@ removes per control period. Without it the fourth arm DOF drifts freely: after t
 the right elbow sat on its -0.3 rad stop, the IK asked for -1.3 rad, and the next quadruped
 stabilization failed on 14 of 100 seeds (0 of those 100 with it; chosen on seeds 100-139 from
 0.2 and 0.5)."""
+SAG_GAIN = 0.1
+"""Sag compensation: while one arm alone holds its knuckle (a tripod), its references gain
+this fraction of the measured joint error (IK solution minus measured angle) per control period,
+an integral action that removes the position servos' steady deflection under load. Without it
+the stance arm of a tripod gave way when the other knuckle was raised: the body pitched 0.026
+rad nose-down and the COM moved 0.5 cm forward, out of the stance's 3 cm allowance. With it,
+0.005 rad and 0.2 cm (seed 0). Not applied while two arms share the load: against the floor the
+two would fight (a knuckle slid 7 cm in the tour's quadruped)."""
+SAG_LIMIT = 0.15
+"""Largest sag compensation of a joint (rad)."""
+SAG_DECAY = 0.05
+"""Fraction of the sag compensation released per control period while it is not applied."""
 IK_ITERATIONS = 20
 IK_DAMPING = 1e-3
 IK_TOLERANCE = 1e-5
 """The arm IK stops when each held knuckle is this close (m) to its target."""
+
+
+@dataclass
+class _References:
+    """What a tracker last commanded, and the simulation time it commanded it at."""
+
+    time: float
+    wheels: dict[str, float]
+    desired: np.ndarray
+    arm_q: dict[str, np.ndarray]
+    targets: dict[str, np.ndarray]
+    sag: dict[str, np.ndarray]
+
+
+_LAST: weakref.WeakKeyDictionary[UBotPhysics, _References] = weakref.WeakKeyDictionary()
+"""Per simulated robot, the references of the tracker that stepped it last."""
 
 
 class StanceTracker:
@@ -42,7 +72,14 @@ class StanceTracker:
     position servos hold the body against gravity through the offset between their references
     and the measured joints, and an IK solved at the measured pose would remove it (tried: the
     body sags and every tour fails). The IK keeps the body at the stance tilt for the same
-    reason. What keeps the integration honest is the IK's joint-limit avoidance (below)."""
+    reason. What keeps the integration honest is the IK's joint-limit avoidance (below).
+
+    For the same reason a tracker that takes over from the one that stepped the robot last (the
+    next controller of an action, the next action) starts from its references, not from the
+    measured wheel and joint angles: restarting from the measurement drops the servos' holding
+    torques at once, and in a tripod the robot rocked onto its raised side (a wheel off the
+    floor, the heading 0.08 rad off) at the start of every place. After anything else has
+    stepped the robot, a tracker starts from the measurement."""
 
     def __init__(self, physics: UBotPhysics, tilt: float = DEFAULT_CONTROL.stance_tilt) -> None:
         self.physics = physics
@@ -64,8 +101,14 @@ class StanceTracker:
         self.site = {s: m.site(f"{s}_knuckle").id for s in SIDES}
         self._arm_qpos_idx = {s: np.array(self.arm_qpos[s]) for s in SIDES}
         self._arm_dof_idx = {s: np.array(self.arm_dofs[s]) for s in SIDES}
+        self._trunk_qpos = int(m.jnt_qposadr[m.joint("trunk_rotation").id])
+        self._trunk_ctrl = int(m.actuator("trunk_rotation").id)
         self._jac = np.zeros((3, m.nv))
         self._damping = IK_DAMPING * np.eye(3)
+        self._solved: dict[str, tuple[float, ...]] = {}
+        self.sag: dict[str, np.ndarray] = {}
+        self.moving: set[str] = set()
+        """Arms whose knuckle target a controller moves (raise, place): not holding a contact."""
         self.maximize_manipulability: dict[str, float] = {}
         """Per arm, the gain of the raise controller's nullspace objective (empty: none)."""
         self._range = {s: m.jnt_range[[m.joint(f"{s}_{j}").id for j in ARM_JOINTS]] for s in SIDES}
@@ -76,6 +119,15 @@ class StanceTracker:
         }
         # axle-midpoint position of the free joint's origin, and heading
         self.desired = np.array([physics.data.qpos[0], physics.data.qpos[1], physics.heading()])
+        last = _LAST.get(physics)
+        if last is not None and last.time == physics.data.time:
+            self.wheels.ref = dict(last.wheels)
+            self.desired = last.desired.copy()
+            self.arm_q = {s: q.copy() for s, q in last.arm_q.items()}
+            self.sag = {s: o.copy() for s, o in last.sag.items()}
+            for side in self.targets:
+                if side in last.targets:
+                    self.targets[side] = last.targets[side].copy()
 
     def move_base(self, forward: float, turn: float) -> None:
         """Roll the desired base ``forward`` metres and turn it ``turn`` rad (ccw)."""
@@ -92,6 +144,10 @@ class StanceTracker:
         p, m, d = self.physics, self.physics.model, self.scratch
         d.qpos[:] = p.data.qpos
         d.qpos[0], d.qpos[1] = self.desired[0], self.desired[1]
+        # the trunk at its reference, not its measured twist: following the twist that a
+        # one-arm stance's yaw torque gives the trunk (0.17 rad on the old 10 N m drive) made the
+        # stance arm's references jump 0.7 rad when the carried knuckle landed
+        d.qpos[self._trunk_qpos] = p.data.ctrl[self._trunk_ctrl]
         heading = float(self.desired[2])
         # the desired body: moved and turned, at the stance's body tilt (the arms hold it there)
         yaw = np.array([math.cos(heading / 2), 0.0, 0.0, math.sin(heading / 2)])
@@ -101,6 +157,10 @@ class StanceTracker:
         d.qpos[3:7] = quat
         jac = self._jac
         for side, target in self.targets.items():
+            key = (*self.desired, *target)
+            if side not in self.maximize_manipulability and self._solved.get(side) == key:
+                continue  # nothing moved: keep the references, without nullspace drift
+            self._solved[side] = key
             adrs, dofs, site = self._arm_qpos_idx[side], self._arm_dof_idx[side], self.site[side]
             q = self.arm_q[side]
             lo, hi = self._range[side][:, 0], self._range[side][:, 1]
@@ -160,6 +220,17 @@ class StanceTracker:
     def command(self) -> None:
         p = self.physics
         for side, q in self.arm_q.items():
+            offset = self.sag.get(side)
+            held = [s for s in self.targets if s not in self.moving]
+            if held == [side]:
+                measured = p.data.qpos[self._arm_qpos_idx[side]]
+                offset = self.sag.setdefault(side, np.zeros(len(ARM_JOINTS)))
+                offset += SAG_GAIN * (q - measured)
+                np.clip(offset, -SAG_LIMIT, SAG_LIMIT, out=offset)
+            elif offset is not None:
+                offset *= 1.0 - SAG_DECAY  # shared or no load: release the compensation
+            if offset is not None:
+                q = q + offset
             for joint, value in zip(ARM_JOINTS, q, strict=True):
                 p.set_control(f"{side}_{joint}", float(value))
 
@@ -171,9 +242,22 @@ class StanceTracker:
         self.wheel_pd()
         self.physics.step()
         np.maximum(peaks, np.abs(self.physics.data.actuator_force), out=peaks)
+        self._remember()
+
+    def _remember(self) -> None:
+        """Leave this tracker's references for the one that takes over (class docstring)."""
+        last = _LAST.get(self.physics)
+        if last is None:
+            last = _References(0.0, {}, self.desired, self.arm_q, self.targets, self.sag)
+            _LAST[self.physics] = last
+        last.time = float(self.physics.data.time)
+        last.wheels = self.wheels.ref
+        last.desired, last.arm_q, last.targets = self.desired, self.arm_q, self.targets
+        last.sag = self.sag
 
     def run(self, seconds: float) -> None:
         self.command()
         for _ in range(int(seconds / self.physics.timestep)):
             self.wheel_pd()
             self.physics.step()
+        self._remember()

@@ -22,6 +22,7 @@ from dexmo.knuckle.tables import (
     RIGHT_TRIPOD,
 )
 from dexmo.knuckle.transitions import DEFAULT_RULES, TransitionRules
+from dexmo.ubot.params import DEFAULT_PARAMETERS
 
 SNAP = 1e-4
 """Grid (m, rad) to which configurations are snapped after a transition: 0.1 mm, a tenth of
@@ -61,6 +62,15 @@ class QuasiStaticConfig:
     minimum_margin: float = DEFAULT_CONTROL.minimum_margin
     """Motions also stop before the COM comes this close to the edge of the active stance's
     support polygon (m), so that the stance's free endpoint can always be lifted."""
+    place_lateral: float = DEFAULT_PARAMETERS.shoulder_offset
+    """Lateral distance of a placed knuckle from the mid-plane (m): on the shoulder line, where
+    the quadruped's knuckles are. The MuJoCo plant places them
+    :attr:`~dexmo.controllers.parameters.ControlParameters.place_lateral` (0.08 m) out, inside
+    the wheel track, because a real body tips from the thin tripods the shoulder line makes.
+    Here, on exact geometry, 0.08 m left the paper's Q-learning as it was (forward 10/10, rotate
+    9/10 converged policies succeed on seeds 0-9, rotating 2.2 rad instead of 1.1) but made the
+    model-based learners fix arcing gaits (Dyna: forward 6/10, rotate 2/10, against 10/10), so
+    this plant keeps the shoulder line and its recorded numbers."""
     max_iterations: int = 2000
     zmp_margin: float | None = DEFAULT_CONTROL.zmp_margin
     """A stance's ZMP is the nearest point to the COM this far inside its support polygon (m);

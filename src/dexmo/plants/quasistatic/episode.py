@@ -295,7 +295,7 @@ class Episode:
             self._check_remaining_support(side, name)
             start = self.to_base(self.down.pop(side))
         wheels = [self.geo.wheel(LEFT), self.geo.wheel(RIGHT)]
-        target = place_target(side, self.geo.com, wheels, self.geo.shoulder_offset)
+        target = place_target(side, self.geo.com, wheels, self.cfg.place_lateral)
         target = self.geo.clamp_to_workspace(side, target)
         final = _drive_to(self, f"{name}.position", start, target)
         self.down[side] = self.to_start(final)

@@ -38,7 +38,7 @@
         <geom name="right_wheel" class="wheel" euler="1.5707963 0 0" mass="1"/>
       </body>
       <body name="upper_body" pos="0 0 0">
-        <joint name="trunk_rotation" axis="0 0 1" range="-1.5 1.5" actuatorfrcrange="-10 10"/>
+        <joint name="trunk_rotation" axis="0 0 1" range="-1.5 1.5" actuatorfrcrange="-20 20"/>
         <geom name="upper_trunk" type="box" size="0.07 0.11 0.09" pos="0 0 0.39" mass="3.4"/>
         <geom name="head" type="sphere" size="0.07" pos="0 0 0.55" mass="1"/>
         <body name="left_shoulder" pos="0 0.19 0.36">
@@ -78,7 +78,7 @@
   <actuator>
     <motor name="left_wheel" joint="left_wheel" ctrlrange="-10 10"/>
     <motor name="right_wheel" joint="right_wheel" ctrlrange="-10 10"/>
-    <position name="trunk_rotation" joint="trunk_rotation" kp="60" ctrlrange="-1.5 1.5" forcerange="-10 10"/>
+    <position name="trunk_rotation" joint="trunk_rotation" kp="300" ctrlrange="-1.5 1.5" forcerange="-20 20"/>
     <position name="left_shoulder_pitch" joint="left_shoulder_pitch" kp="120" ctrlrange="-6.2 0.6" forcerange="-16 16"/>
     <position name="left_shoulder_roll" joint="left_shoulder_roll" kp="60" ctrlrange="-0.6 0.6" forcerange="-10 10"/>
     <position name="left_upper_arm_rotation" joint="left_upper_arm_rotation" kp="20" ctrlrange="-1.6 1.6" forcerange="-5 5"/>
