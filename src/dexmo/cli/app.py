@@ -39,6 +39,7 @@ def _register() -> None:
         sweep_cmd,
         torques_cmd,
         tour_cmd,
+        walk_cmd,
     )
 
     demo_cmd.register(app)
@@ -48,6 +49,7 @@ def _register() -> None:
     sweep_cmd.register(app)
     tour_cmd.register(app)
     torques_cmd.register(app)
+    walk_cmd.register(app)
 
 
 _register()

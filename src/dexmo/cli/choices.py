@@ -13,3 +13,6 @@ RULES = ("stepping", "base-relative", "paper-count")
 
 EPISODE_LENGTH = 25
 """Mirrors :data:`dexmo.learn.experiment.EPISODE_LENGTH`."""
+
+PLANTS = ("quasistatic", "mujoco")
+"""The plants ``--plant`` names: :mod:`dexmo.plants.quasistatic` and :mod:`dexmo.plants.mujoco`."""

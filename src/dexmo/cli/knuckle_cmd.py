@@ -11,7 +11,7 @@ from rich.progress import Progress
 
 from dexmo.cli.choices import EPISODE_LENGTH, LEARNERS, RULES, TASKS
 from dexmo.cli.limits import MAX_RUNS
-from dexmo.cli.paths import check_output_dir, fail
+from dexmo.cli.paths import check_output_dir, check_output_file, fail
 
 if TYPE_CHECKING:
     from dexmo.knuckle.transitions import TransitionRules
@@ -86,12 +86,23 @@ def learn_cmd(
     rules: str = typer.Option(
         "stepping", help=f"Transition rules: {', '.join(RULES)} (dexmo.knuckle.transitions)."
     ),
+    plant: str = typer.Option(
+        "quasistatic", help="quasistatic (geometric, fast) or mujoco (physics, Sec. IV's robot)."
+    ),
+    reel_kg: float = typer.Option(
+        0.0, "--reel-kg", min=0.0, help="Weight (kg) the inertial reel of Fig. 9 carries (mujoco)."
+    ),
+    save_policy: Path | None = typer.Option(
+        None, "--save-policy", help="Write the first run's greedy policy here (JSON, for walk)."
+    ),
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ) -> None:
-    """On-line learning on the quasi-static plant (Sec. IV-C), Q-learning or model-based.
+    """On-line learning (Sec. IV-C) on the quasi-static plant or in physics, Q-learning or
+    model-based.
 
     ``--learner q`` is the paper's Q-learning; dyna, prioritized and rmax learn a model on-line
-    (dexmo.learn.model_based)."""
+    (dexmo.learn.model_based). ``--plant mujoco`` learns on the simulated uBot-5, falls
+    included (each is penalized and followed by a reset)."""
     if task not in TASKS:
         typer.echo(f"error: unknown task {task!r}; choose one of {', '.join(TASKS)}", err=True)
         raise typer.Exit(2)
@@ -100,11 +111,17 @@ def learn_cmd(
             f"error: unknown learner {learner!r}; choose one of {', '.join(LEARNERS)}", err=True
         )
         raise typer.Exit(2)
+    from dexmo.cli.plant_choice import check_plant, plant_factory
+
+    check_plant(plant, reel_kg)
+    if save_policy is not None:
+        check_output_file(save_policy, "--save-policy", (".json",))
     from dexmo.learn.runner import run_experiments
 
     chosen = _rules(rules)
+    factory = plant_factory(plant, chosen, reel_kg)
     with Progress(transient=True, disable=as_json) as progress:
-        progress.add_task(f"learning {task} ({learner})", total=None)
+        bar = progress.add_task(f"learning {task} ({learner}) on the {plant} plant", total=None)
         summary = run_experiments(
             task,
             runs,
@@ -113,16 +130,24 @@ def learn_cmd(
             steps=steps or None,
             episode_length=episode_length or None,
             learner=learner,
-            rules=chosen,
+            plant=factory,
+            on_step=lambda _step: progress.advance(bar),
         )
+    if save_policy is not None:
+        from dexmo.knuckle.reachability import KnuckleMDP
+        from dexmo.learn.policy_file import PolicyFile
+
+        mdp = KnuckleMDP(rules=chosen, concurrency=not no_concurrency)
+        PolicyFile.from_result(summary.results[0], mdp).write(save_policy)
     data = summary.to_dict()
     if as_json:
         typer.echo(json.dumps(data))
         return
     typer.echo(
-        f"{task} ({learner}): {data['mean']:.1f} ± {data['std']:.1f} steps "
+        f"{task} ({learner}, {plant} plant): {data['mean']:.1f} ± {data['std']:.1f} steps "
         f"(paper: {data['paper_mean']}); "
-        f"{sum(data['succeeded'])}/{runs} policies succeed ({data['success_criterion']})"
+        f"{sum(data['succeeded'])}/{runs} policies succeed ({data['success_criterion']}); "
+        f"{sum(data['falls'])} falls while learning"
     )
     for s, n, t, r, ok in zip(
         data["seeds"],

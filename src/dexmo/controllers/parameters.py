@@ -39,6 +39,11 @@ class ControlParameters:
     minimum_margin: float = 0.01
     """A motion also stops before the COM comes this close (m) to the edge of the active
     stance's own support polygon, so that its free endpoint can still be lifted."""
+    mujoco_minimum_margin: float = 0.025
+    """MuJoCo plant: the same stopping rule, deeper. A tripod whose COM a rotation had brought
+    1.2 cm from its edge tipped when its free knuckle was raised (the stance's margin fell to
+    0.3 cm and the COM left its allowance; seed 0, the quasi-static plant's rotate gait); from
+    2 cm it holds. 2.5 cm leaves room for the raise's few millimetres."""
     zmp_margin: float = 0.02
     """Quasi-static plant: a stance's ZMP is the point nearest the COM this far (m) inside its
     support polygon (:mod:`dexmo.plants.quasistatic.plant`)."""

@@ -8,6 +8,12 @@ from dataclasses import dataclass, field
 from typing import Protocol
 
 from dexmo.knuckle.actions import Action, State
+from dexmo.knuckle.tables import N_CONTROLLERS
+from dexmo.knuckle.transitions import TransitionRules
+
+FALLEN: State = (0,) * N_CONTROLLERS
+"""The state a learner is shown after a fall: no controller converged, so no action is valid
+(a dead end, :func:`dexmo.knuckle.validity.is_stable`); the episode ends and the plant is reset."""
 
 
 @dataclass(frozen=True)
@@ -37,3 +43,19 @@ class Plant(Protocol):
     @property
     def pose(self) -> tuple[float, float, float]:
         """World ground-plane pose ``(x, y, heading)`` of the axle midpoint."""
+
+
+class PlantFactory(Protocol):
+    """Builds a fresh plant per experiment from its seed; picklable, so process pools and Ray
+    can build plants on their workers (the learner never imports a plant's simulator)."""
+
+    @property
+    def name(self) -> str:
+        """``quasistatic`` or ``mujoco``: what reports call the plant."""
+
+    @property
+    def rules(self) -> TransitionRules:
+        """The transition rules the plant implements (the MDP must use the same)."""
+
+    def __call__(self, seed: int) -> Plant:
+        """A plant whose randomized initial conditions (if any) come from ``seed``."""

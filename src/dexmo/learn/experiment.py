@@ -10,6 +10,12 @@ current state's greedy action; a model-based learner's planning can change many)
 the one statement of the protocol; every learner (:data:`~dexmo.learn.model_based.LEARNERS`)
 runs under it. The converged greedy policy is then executed (without exploration) for
 :data:`EVALUATION_ACTIONS` actions from the quadruped to measure what it achieves.
+
+**Falls.** A plant that falls (or loses its stance) raises
+:class:`~dexmo.knuckle.exceptions.PlantFault`. The learner is then shown :data:`FALL_REWARD`
+and the dead-end state :data:`~dexmo.knuckle.plant.FALLEN` (no valid action, so the update
+does not bootstrap), the episode ends and the plant is reset to the stable quadruped. The
+falls are counted, while learning and in the greedy evaluation.
 """
 
 from __future__ import annotations
@@ -22,7 +28,8 @@ from typing import Protocol
 import numpy as np
 
 from dexmo.knuckle.actions import Action, State
-from dexmo.knuckle.plant import Plant
+from dexmo.knuckle.exceptions import PlantFault
+from dexmo.knuckle.plant import FALLEN, Plant, StepResult
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.knuckle.validity import require_valid
 from dexmo.learn.model_based import make_learner
@@ -35,6 +42,11 @@ STABLE_STEPS = 50
 
 MAX_STEPS = 20_000
 """Give up (and report no convergence) after this many learning steps."""
+
+FALL_REWARD = -1.0
+"""The reward of an action that ends in a fall: twenty actions' cost (:data:`~dexmo.learn.tasks.
+ACTION_COST`), or more than three full forward motions' pay. The quasi-static plant never
+falls (it refuses unsafe raises); in the MuJoCo plant a fall ends the episode."""
 
 EVALUATION_ACTIONS = 50
 """Actions of the converged greedy policy executed to measure translation and rotation."""
@@ -62,7 +74,10 @@ class Trace:
     states: list[State]
     actions: list[str]
     displacement: float = 0.0
-    """Distance (m) from the axle's start to where it ends (the footprint of Fig. 7)."""
+    """Distance (m) from the axle's start to where it ends (the footprint of Fig. 7; after a
+    fall, from the reset)."""
+    falls: int = 0
+    """Actions that ended in a fall (each followed by a reset to the stable quadruped)."""
 
 
 @dataclass
@@ -79,6 +94,9 @@ class ExperimentResult:
     """The converged greedy policy executed for :data:`EVALUATION_ACTIONS` from the quadruped."""
     learner: str = "q"
     """Which learner (:data:`~dexmo.learn.model_based.LEARNERS`); ``q`` is the paper's."""
+    falls: int = 0
+    """Falls while learning (module docstring)."""
+    plant: str = "quasistatic"
 
     @property
     def greedy_translation_m(self) -> float:
@@ -90,36 +108,55 @@ class ExperimentResult:
 
     @property
     def succeeded(self) -> bool:
-        """Does the converged greedy policy do the task (:mod:`dexmo.learn.success`)?"""
+        """Does the converged greedy policy do the task (:mod:`dexmo.learn.success`), without
+        a fall?"""
         t = self.greedy_trace
-        return succeeded(self.task, t.forward[-1], t.rotation[-1], t.displacement)
+        return t.falls == 0 and succeeded(self.task, t.forward[-1], t.rotation[-1], t.displacement)
 
 
 def run_policy(
-    plant: Plant, mdp: KnuckleMDP, choose: Callable[[State, tuple[int, ...]], int], n: int
+    plant: Plant,
+    mdp: KnuckleMDP,
+    choose: Callable[[State, tuple[int, ...]], int],
+    n: int,
+    on_action: Callable[[Action, StepResult | None, str], None] | None = None,
 ) -> Trace:
-    """Execute ``n`` actions chosen by ``choose(state, valid)`` from the stable quadruped."""
+    """Execute ``n`` actions chosen by ``choose(state, valid)`` from the stable quadruped; a
+    fall is counted and followed by a reset (module docstring). ``on_action(action, result,
+    fault)`` is called after each action: ``result`` None and ``fault`` the plant's message
+    after a fall."""
     state = plant.reset()
     x0, y0, _ = plant.pose
     forward, rotation, states, labels = [], [], [state], []
     total_f = total_r = 0.0
+    falls = 0
     for _ in range(n):
         valid = mdp.valid_action_indices(state)
         k = choose(state, valid)
         action = mdp.actions[k]
         require_valid(state, action, mdp.tables)
-        result = plant.execute(action)
-        # net forward translation in the body frame (what the forward reward pays for) and net
-        # clockwise rotation; the world pose is kept in plant.pose
-        total_f += result.forward
-        total_r += result.rotation_cw
+        try:
+            result = plant.execute(action)
+        except PlantFault as exc:
+            falls += 1
+            if on_action is not None:
+                on_action(action, None, str(exc))
+            state = plant.reset()
+            x0, y0, _ = plant.pose
+        else:
+            if on_action is not None:
+                on_action(action, result, "")
+            # net forward translation in the body frame (what the forward reward pays for) and
+            # net clockwise rotation; the world pose is kept in plant.pose
+            total_f += result.forward
+            total_r += result.rotation_cw
+            state = result.state
         forward.append(total_f)
         rotation.append(total_r)
-        state = result.state
         states.append(state)
         labels.append(action.label)
     x, y, _ = plant.pose
-    return Trace(forward, rotation, states, labels, math.hypot(x - x0, y - y0))
+    return Trace(forward, rotation, states, labels, math.hypot(x - x0, y - y0), falls)
 
 
 class Session(Protocol):
@@ -140,6 +177,9 @@ class PlantSession:
         self.mdp = mdp
         self.reward_of = get_task(task).reward
         self.state: State = plant.reset()
+        self.falls = 0
+        """Actions that ended in a fall (module docstring)."""
+        self.last_fault = ""
 
     def reset(self) -> tuple[State, tuple[int, ...]]:
         self.state = self.plant.reset()
@@ -148,7 +188,13 @@ class PlantSession:
     def step(self, k: int) -> tuple[float, State, tuple[int, ...]]:
         action = self.mdp.actions[k]
         require_valid(self.state, action, self.mdp.tables)  # never execute an invalid action
-        result = self.plant.execute(action)
+        try:
+            result = self.plant.execute(action)
+        except PlantFault as exc:
+            self.falls += 1
+            self.last_fault = str(exc)
+            self.state = FALLEN
+            return FALL_REWARD, FALLEN, ()
         self.state = result.state
         return self.reward_of(result), self.state, self.mdp.valid_action_indices(self.state)
 
@@ -188,8 +234,8 @@ def learning_loop(
             if steps is None:
                 return True, step
         state, valid = nxt, next_valid
-        if episode_length is not None and step % episode_length == 0:
-            state, valid = session.reset()
+        if not valid or (episode_length is not None and step % episode_length == 0):
+            state, valid = session.reset()  # a fall (a dead end) ends the episode too
     if first_converged is not None:
         return True, first_converged
     return False, total
@@ -224,8 +270,9 @@ def learn(
         epsilon=epsilon,
         initial_value=initial_value,
     )
+    session = PlantSession(plant, mdp, task)
     converged, convergence = learning_loop(
-        PlantSession(plant, mdp, task),
+        session,
         agent,
         max_steps=max_steps,
         on_step=on_step,
@@ -248,4 +295,6 @@ def learn(
         agent.q,
         trace,
         learner,
+        session.falls,
+        str(getattr(plant, "name", type(plant).__name__)),
     )

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import statistics
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from dexmo.knuckle.plant import PlantFactory
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.knuckle.transitions import DEFAULT_RULES, TransitionRules
 from dexmo.learn.experiment import (
@@ -17,7 +19,7 @@ from dexmo.learn.experiment import (
     run_policy,
 )
 from dexmo.learn.success import criterion
-from dexmo.plants.quasistatic import QuasiStaticConfig, QuasiStaticPlant
+from dexmo.plants.quasistatic import QuasiStaticConfig, QuasiStaticFactory, QuasiStaticPlant
 
 PAPER_CONVERGENCE_STEPS = {"forward": 282.1, "rotate": 292.2}
 """Sec. IV-C: mean steps to a fixed greedy policy over 10 experiments."""
@@ -34,11 +36,13 @@ class Summary:
     learner: str = "q"
     rules: str = "stepping"
     """The name of the transition rules (:data:`~dexmo.knuckle.transitions.RULE_SETS`)."""
+    plant: str = "quasistatic"
 
     def to_dict(self) -> dict[str, Any]:
         steps = [r.convergence_steps for r in self.results]
         return {
             "task": self.task,
+            "plant": self.plant,
             "learner": self.learner,
             "rules": self.rules,
             "concurrency": self.concurrency,
@@ -63,7 +67,9 @@ class Summary:
             "greedy_rotation_rad": [r.greedy_rotation_rad for r in self.results],
             "greedy_displacement_m": [r.greedy_trace.displacement for r in self.results],
             "succeeded": [r.succeeded for r in self.results],
-            "success_criterion": criterion(self.task),
+            "success_criterion": criterion(self.task) + ", without a fall",
+            "falls": [r.falls for r in self.results],
+            "greedy_falls": [r.greedy_trace.falls for r in self.results],
         }
 
 
@@ -77,16 +83,25 @@ def run_experiments(
     episode_length: int | None = EPISODE_LENGTH,
     learner: str = "q",
     rules: TransitionRules = DEFAULT_RULES,
+    plant: PlantFactory | None = None,
+    on_step: Callable[[int], None] | None = None,
 ) -> Summary:
-    """``runs`` independent trials with seeds ``seed, seed + 1, ...`` on one quasi-static plant
-    (its transition memo is shared; results do not depend on it), each by a fresh ``learner``
-    (:data:`~dexmo.learn.model_based.LEARNERS`; ``q`` is the paper's), the plant and the MDP
-    under the same transition ``rules``."""
-    plant = QuasiStaticPlant(config=QuasiStaticConfig(rules=rules))
+    """``runs`` independent trials with seeds ``seed, seed + 1, ...``, each by a fresh
+    ``learner`` (:data:`~dexmo.learn.model_based.LEARNERS`; ``q`` is the paper's) on the plant
+    ``plant`` builds for its seed: by default the quasi-static plant under ``rules`` (one plant,
+    its transition memo shared; results do not depend on it). The MDP uses the plant's rules.
+    ``on_step(step)`` is called after every learning step of every run."""
+    factory = plant or QuasiStaticFactory(QuasiStaticConfig(rules=rules))
+    if plant is not None and rules != DEFAULT_RULES and plant.rules != rules:
+        raise ValueError(
+            f"run_experiments: rules {rules.name!r} differ from the {plant.name} plant's "
+            f"{plant.rules.name!r}; give the plant the rules"
+        )
+    rules = factory.rules
     mdp = KnuckleMDP(rules=rules, concurrency=concurrency)
     results = [
         learn(
-            plant,
+            factory(seed + k),
             task,
             seed=seed + k,
             concurrency=concurrency,
@@ -94,10 +109,13 @@ def run_experiments(
             steps=steps,
             episode_length=episode_length,
             learner=learner,
+            on_step=on_step,
         )
         for k in range(runs)
     ]
-    return Summary(task, concurrency, results, steps, episode_length, learner, rules.name)
+    return Summary(
+        task, concurrency, results, steps, episode_length, learner, rules.name, factory.name
+    )
 
 
 def learn_all(

@@ -1,7 +1,9 @@
 """Sweeps: many independent learning experiments on a local process pool or on Ray.
 
-Each run is :func:`dexmo.learn.experiment.learn` on a fresh quasi-static plant with its own seed,
-so a row depends only on (task, seed, concurrency): both backends give identical rows for the
+Each run is :func:`dexmo.learn.experiment.learn` on the plant its
+:class:`~dexmo.knuckle.plant.PlantFactory` builds for its seed (by default the quasi-static
+plant; :class:`dexmo.plants.mujoco.MuJoCoFactory` for physics, built on the worker), so a row
+depends only on (plant, task, seed, concurrency): both backends give identical rows for the
 same seeds.
 
 Nothing already computed is lost and nothing already on disk is destroyed: rows are appended
@@ -24,16 +26,19 @@ import tempfile
 import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from dexmo.atomic import atomic_path, temporary_sibling, write_text
+from dexmo.knuckle.plant import PlantFactory
 from dexmo.learn.runner import PAPER_CONVERGENCE_STEPS
 from dexmo.learn.tasks import TASKS
+from dexmo.plants.quasistatic import QuasiStaticFactory
 
 BACKENDS = ("local", "ray")
 ROW_FIELDS = (
+    "plant",
     "task",
     "seed",
     "concurrency",
@@ -42,6 +47,7 @@ ROW_FIELDS = (
     "greedy_translation_m",
     "greedy_rotation_rad",
     "succeeded",
+    "falls",
 )
 RAY_CONNECT_TIMEOUT_S = 5.0
 """How long a Ray address may take to accept a TCP connection before the sweep gives up."""
@@ -67,15 +73,20 @@ class RunSpec:
     task: str
     seed: int
     concurrency: bool = True
+    plant: PlantFactory = field(default_factory=QuasiStaticFactory)
 
 
 def run_one(spec: RunSpec) -> dict[str, Any]:
     """One experiment as a CSV row (module-level so process pools and Ray can ship it)."""
+    from dexmo.knuckle.reachability import KnuckleMDP
     from dexmo.learn.experiment import learn
-    from dexmo.plants.quasistatic import QuasiStaticPlant
 
-    result = learn(QuasiStaticPlant(), spec.task, seed=spec.seed, concurrency=spec.concurrency)
+    mdp = KnuckleMDP(rules=spec.plant.rules, concurrency=spec.concurrency)
+    result = learn(
+        spec.plant(spec.seed), spec.task, seed=spec.seed, concurrency=spec.concurrency, mdp=mdp
+    )
     return {
+        "plant": spec.plant.name,
         "task": spec.task,
         "seed": spec.seed,
         "concurrency": spec.concurrency,
@@ -84,6 +95,7 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
         "greedy_translation_m": round(result.greedy_translation_m, 9),
         "greedy_rotation_rad": round(result.greedy_rotation_rad, 9),
         "succeeded": result.succeeded,
+        "falls": result.falls,
     }
 
 
@@ -195,12 +207,15 @@ def sweep(
     address: str | None = None,
     concurrency: bool = True,
     on_row: Callable[[dict[str, Any]], None] | None = None,
+    plant: PlantFactory | None = None,
 ) -> dict[str, Any]:
-    """Run ``runs`` experiments with seeds ``seed .. seed + runs - 1``; write rows and summary."""
+    """Run ``runs`` experiments with seeds ``seed .. seed + runs - 1`` on ``plant``'s plants
+    (default: quasi-static); write rows and summary."""
     check_inputs(task, backend, out)
     if runs < 1:
         raise SweepError(f"runs must be >= 1, got {runs}")
-    specs = [RunSpec(task, seed + k, concurrency) for k in range(runs)]
+    factory = plant or QuasiStaticFactory()
+    specs = [RunSpec(task, seed + k, concurrency, factory) for k in range(runs)]
     rows: list[dict[str, Any]] = []
     start = time.perf_counter()
     partial = temporary_sibling(out)
@@ -249,6 +264,7 @@ def _summary(
     steps = [r["convergence_steps"] for r in rows]
     summary = {
         "task": task,
+        "plant": rows[0]["plant"] if rows else None,
         "backend": backend,
         "runs_requested": requested,
         "runs_finished": len(rows),
@@ -256,6 +272,7 @@ def _summary(
         "std_convergence_steps": statistics.pstdev(steps) if steps else None,
         "paper_mean_convergence_steps": PAPER_CONVERGENCE_STEPS.get(task),
         "converged_fraction": sum(r["converged"] for r in rows) / len(rows) if rows else None,
+        "falls": sum(r["falls"] for r in rows),
         "wall_s": wall,
         "rows": str(out),
     }

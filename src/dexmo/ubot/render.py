@@ -128,8 +128,11 @@ class VideoRecorder:
         self._next_thumbnail = 0.0
 
     def maybe_capture(self) -> None:
-        """Capture a frame if simulated time has reached the next frame time."""
+        """Capture a frame if simulated time has reached the next frame time (after a reset
+        that put the clock back, at once)."""
         t = self.camera.physics.time
+        if t + 1.0 / self.fps < self._next:  # the clock went back: a reset
+            self._next = self._next_thumbnail = t
         if t + 1e-9 < self._next:
             return
         frame = self.camera.frame()

@@ -5,7 +5,7 @@ a :class:`~dexmo.plants.mujoco.tracker.StanceTracker` keeps every loaded knuckle
 which is how a motion runs subject to its stance. It stops when its predicate converges (the
 COM has strayed ``allowable_distance`` from the active stance's registered ZMP), or earlier when
 an arm can no longer hold its knuckle (a joint within :data:`REACH_MARGIN` of its range), when
-the COM comes within ``minimum_margin`` of the edge of the stance's support polygon, or after
+the COM comes within ``mujoco_minimum_margin`` of the edge of the stance's support polygon, or after
 :data:`MAX_MOTION_S`; all of these are its stopping condition, as in the quasi-static plant.
 """
 
@@ -80,7 +80,7 @@ def run_motion(
             stop = "an arm reached the edge of its workspace"
             break
         margin = stability_margin(physics.com_ground(), contact_points(physics, parts))
-        if margin < params.minimum_margin:
+        if margin < params.mujoco_minimum_margin:
             stop = f"COM {margin * 100:.1f} cm from the edge of the {stance} support polygon"
             break
         tracker.move_base(step_forward, step_turn)

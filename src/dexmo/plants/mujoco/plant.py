@@ -86,6 +86,8 @@ SETTLE_S = 1.0
 class MuJoCoPlant:
     """Knuckle walking on the MuJoCo uBot-5; implements :class:`dexmo.knuckle.plant.Plant`."""
 
+    name = "mujoco"
+
     def __init__(
         self,
         seed: int = 0,
@@ -163,6 +165,7 @@ class MuJoCoPlant:
 
     def execute(self, action: Action) -> StepResult:
         start = self._planar_pose()
+        first = len(self.phases)
         ids = action.controllers
         for c in ids:
             if c in STABILITY:
@@ -215,8 +218,18 @@ class MuJoCoPlant:
             forward=float(d[1]),
             translation=float(math.hypot(d[0], d[1])),
             rotation_cw=float(-(h - h0)),
-            info={"simulated_s": sum(ph.duration_s for ph in self.phases)},
+            info=self._action_info(self.phases[first:]),
         )
+
+    def _action_info(self, phases: list[Phase]) -> dict[str, float]:
+        """An action's simulated duration (s) and, per actuator, its peak |torque| (N m) under
+        ``peak_nm.<actuator>``."""
+        info = {"simulated_s": sum(ph.duration_s for ph in phases)}
+        for ph in phases:
+            for name, value in (ph.peak_torques_nm or {}).items():
+                key = f"peak_nm.{name}"
+                info[key] = max(info.get(key, 0.0), float(value))
+        return info
 
     def _register(self, stance: str) -> np.ndarray:
         """Register ``stance``'s ZMP now; a stance without three loaded contacts has none."""

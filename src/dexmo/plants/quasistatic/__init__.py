@@ -11,6 +11,7 @@ from dexmo.plants.quasistatic.config import (
     QuasiStaticConfig,
     support_zmp,
 )
+from dexmo.plants.quasistatic.factory import QuasiStaticFactory
 from dexmo.plants.quasistatic.geometry import StanceGeometry
 from dexmo.plants.quasistatic.plant import QuasiStaticPlant
 
@@ -20,6 +21,7 @@ __all__ = [
     "SUPPORT_OF",
     "Configuration",
     "QuasiStaticConfig",
+    "QuasiStaticFactory",
     "QuasiStaticPlant",
     "StanceGeometry",
     "support_zmp",

@@ -69,6 +69,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 
@@ -101,6 +102,7 @@ from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
 class QuasiStaticPlant:
     """The knuckle-walking plant of Fig. 4; implements :class:`dexmo.knuckle.plant.Plant`."""
 
+    name: ClassVar[str] = "quasistatic"
     params: UBotParameters = DEFAULT_PARAMETERS
     config: QuasiStaticConfig = field(default_factory=QuasiStaticConfig)
 

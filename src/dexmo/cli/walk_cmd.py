@@ -1,0 +1,120 @@
+"""``dexmo walk``: a greedy knuckle-walking gait run in physics, action by action (Sec. IV)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import typer
+
+from dexmo.cli.choices import TASKS
+from dexmo.cli.paths import check_output_file, fail
+from dexmo.cli.plant_choice import check_plant
+
+MAX_ACTIONS = 10_000
+"""Actions one walk may ask for (about two hours of simulated walking)."""
+
+
+def _policy(path: Path | None, task: str | None, seed: int) -> Any:
+    """The policy file at ``path``, or the greedy policy learned now on the quasi-static plant."""
+    from dexmo.learn.policy_file import PolicyFile, PolicyFileError
+
+    if path is not None:
+        try:
+            policy = PolicyFile.read(path)
+        except PolicyFileError as exc:
+            raise fail(str(exc)) from None
+        if task is not None and task != policy.task:
+            raise fail(f"--task {task}: the policy in {path} was learned for {policy.task}")
+        return policy
+    from dexmo.knuckle.reachability import KnuckleMDP
+    from dexmo.learn.experiment import learn
+    from dexmo.plants.quasistatic import QuasiStaticPlant
+
+    mdp = KnuckleMDP()
+    return PolicyFile.from_result(learn(QuasiStaticPlant(), task or "forward", seed=seed), mdp)
+
+
+def walk_cmd(
+    task: str | None = typer.Option(
+        None, help=f"One of: {', '.join(TASKS)} (default: the policy file's, else forward)."
+    ),
+    plant: str = typer.Option("mujoco", help="mujoco (physics) or quasistatic."),
+    policy: Path | None = typer.Option(
+        None,
+        "--policy",
+        help="Policy JSON (dexmo learn --save-policy); default: learn one now "
+        "on the quasi-static plant with --seed.",
+    ),
+    actions: int = typer.Option(50, min=1, max=MAX_ACTIONS, help="Actions to run."),
+    seed: int = typer.Option(0, min=0, help="Seed of the randomized initial quadruped."),
+    reel_kg: float = typer.Option(
+        0.0, "--reel-kg", min=0.0, help="Weight (kg) the inertial reel of Fig. 9 carries."
+    ),
+    video: Path | None = typer.Option(None, "--video", help="Also record an MP4 here."),
+    as_json: bool = typer.Option(False, "--json", help="Print JSON."),
+) -> None:
+    """Run a greedy gait from the stable quadruped and report every action; exit 1 if it fell."""
+    if task is not None and task not in TASKS:
+        raise fail(f"--task {task!r}: choose one of {', '.join(TASKS)}")
+    check_plant(plant, reel_kg)
+    if video is not None:
+        if plant != "mujoco":
+            raise fail("--video needs --plant mujoco")
+        check_output_file(video, "--video", (".mp4",))
+    chosen = _policy(policy, task, seed)
+    from dexmo.cli.plant_choice import plant_factory
+    from dexmo.knuckle.transitions import get_rules
+    from dexmo.learn.walk import walk
+
+    mdp = chosen.mdp()
+    robot = plant_factory(plant, get_rules(chosen.rules), reel_kg)(seed)
+
+    def run() -> Any:
+        return walk(robot, mdp, chosen.chooser(mdp), actions, task=chosen.task, seed=seed)
+
+    if video is not None:
+        from dexmo.report.walk_video import recording
+        from dexmo.ubot.render import RenderingUnavailable
+
+        try:
+            with recording(robot.physics, video):  # type: ignore[attr-defined]
+                result = run()
+        except RenderingUnavailable as exc:
+            typer.echo(f"error: {exc}", err=True)
+            raise typer.Exit(3) from exc
+    else:
+        result = run()
+    data = result.to_dict()
+    data["policy"] = {
+        "file": str(policy) if policy else None,
+        "learned_on": chosen.plant,
+        "seed": chosen.seed,
+        "states_not_in_policy": chosen.unseen,
+    }
+    if as_json:
+        typer.echo(json.dumps(data))
+    else:
+        _print(data)
+    if data["falls"]:
+        raise typer.Exit(1)
+
+
+def _print(data: dict[str, Any]) -> None:
+    for k, step in enumerate(data["actions"], 1):
+        what = f"FELL: {step['fault']}" if step["fell"] else step["state"]
+        typer.echo(
+            f"{k:4d}  {step['action']:<10} {step['duration_s']:5.2f} s  "
+            f"{step['forward_m'] * 100:+6.1f} cm  {step['rotation_rad']:+6.3f} rad  {what}"
+        )
+    typer.echo(
+        f"{data['task']} on the {data['plant']} plant, seed {data['seed']}: "
+        f"{data['translation_m']:+.3f} m, {data['rotation_rad']:+.3f} rad clockwise, axle "
+        f"{data['axle_displacement_m']:.3f} m from its start, {data['falls']} falls, "
+        f"{data['simulated_s']:.0f} s simulated"
+    )
+
+
+def register(app: typer.Typer) -> None:
+    app.command("walk")(walk_cmd)

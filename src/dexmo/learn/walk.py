@@ -1,0 +1,137 @@
+"""A greedy gait run for a number of actions, reported action by action (``dexmo walk``).
+
+:func:`walk` executes a policy (learned in either plant, :mod:`dexmo.learn.policy_file`) on any
+:class:`~dexmo.knuckle.plant.Plant` from the stable quadruped and records per action what the
+issue's ``dexmo walk`` reports: the action, its simulated duration, the body's translation and
+rotation, whether it fell, and the drives' peak torques (from a plant that measures them).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+from dexmo.knuckle.actions import Action, State
+from dexmo.knuckle.plant import Plant, StepResult
+from dexmo.knuckle.reachability import KnuckleMDP
+from dexmo.learn.experiment import Trace, run_policy
+
+PEAK_PREFIX = "peak_nm."
+
+
+@dataclass(frozen=True)
+class WalkStep:
+    """One executed action."""
+
+    action: str
+    duration_s: float
+    """Simulated time it took (0 on a plant without time)."""
+    forward_m: float
+    """Translation along the heading it started with."""
+    translation_m: float
+    rotation_rad: float
+    """Clockwise rotation."""
+    state: str
+    """The state bits it ended in (empty after a fall)."""
+    fell: bool = False
+    fault: str = ""
+    peak_torques_nm: dict[str, float] = field(default_factory=dict)
+
+
+@dataclass
+class WalkResult:
+    """A walk: its per-action steps and the issue's summary keys."""
+
+    task: str
+    plant: str
+    seed: int
+    steps: list[WalkStep]
+    trace: Trace
+
+    @property
+    def translation_m(self) -> float:
+        """Net forward translation, summed in each action's starting body frame."""
+        return self.trace.forward[-1] if self.trace.forward else 0.0
+
+    @property
+    def rotation_rad(self) -> float:
+        """Net clockwise rotation."""
+        return self.trace.rotation[-1] if self.trace.rotation else 0.0
+
+    @property
+    def falls(self) -> int:
+        return self.trace.falls
+
+    def peak_torques_nm(self) -> dict[str, float]:
+        """Per drive, the largest |torque| over the walk."""
+        peaks: dict[str, float] = {}
+        for step in self.steps:
+            for name, value in step.peak_torques_nm.items():
+                peaks[name] = max(peaks.get(name, 0.0), value)
+        return peaks
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "task": self.task,
+            "plant": self.plant,
+            "seed": self.seed,
+            "translation_m": self.translation_m,
+            "rotation_rad": self.rotation_rad,
+            "axle_displacement_m": self.trace.displacement,
+            "falls": self.falls,
+            "simulated_s": sum(s.duration_s for s in self.steps),
+            "peak_torques_nm": self.peak_torques_nm(),
+            "actions": [asdict(s) for s in self.steps],
+        }
+
+
+def _bits(state: State) -> str:
+    return "".join(str(b) for b in state)
+
+
+def walk(
+    plant: Plant,
+    mdp: KnuckleMDP,
+    choose: Callable[[State, tuple[int, ...]], int],
+    n_actions: int,
+    *,
+    task: str = "forward",
+    seed: int = 0,
+    on_step: Callable[[WalkStep], None] | None = None,
+) -> WalkResult:
+    """Run ``n_actions`` actions chosen by ``choose(state, valid)`` from the stable quadruped
+    (:func:`~dexmo.learn.experiment.run_policy`: a fall is counted, then the plant is reset)."""
+    if n_actions < 1:
+        raise ValueError(f"walk: n_actions must be >= 1, got {n_actions}")
+    steps: list[WalkStep] = []
+
+    def record(action: Action, result: StepResult | None, fault: str) -> None:
+        if result is None:
+            step = WalkStep(action.label, 0.0, 0.0, 0.0, 0.0, "", fell=True, fault=fault)
+        else:
+            info = result.info
+            peaks = {
+                k[len(PEAK_PREFIX) :]: round(v, 4)
+                for k, v in info.items()
+                if k.startswith(PEAK_PREFIX)
+            }
+            step = WalkStep(
+                action.label,
+                float(info.get("simulated_s", 0.0)),
+                result.forward,
+                result.translation,
+                result.rotation_cw,
+                _bits(result.state),
+                peak_torques_nm=peaks,
+            )
+        steps.append(step)
+        if on_step is not None:
+            on_step(step)
+
+    trace = run_policy(plant, mdp, choose, n_actions, on_action=record)
+    name = str(getattr(plant, "name", type(plant).__name__))
+    if math.isnan(trace.displacement):
+        raise ValueError("walk: the plant reported a non-finite pose")
+    return WalkResult(task, name, seed, steps, trace)

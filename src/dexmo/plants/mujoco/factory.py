@@ -1,0 +1,33 @@
+"""MuJoCo plants for experiments (:class:`dexmo.knuckle.plant.PlantFactory`)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from dexmo.controllers import DEFAULT_CONTROL, ControlParameters
+from dexmo.knuckle.transitions import DEFAULT_RULES, TransitionRules
+from dexmo.plants.mujoco.plant import MuJoCoPlant
+from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
+
+
+@dataclass(frozen=True)
+class MuJoCoFactory:
+    """A fresh :class:`~dexmo.plants.mujoco.plant.MuJoCoPlant` per experiment, its initial
+    quadruped randomized by the experiment's seed, with the inertial reel of Fig. 9 carrying
+    ``reel_kg`` (0: none)."""
+
+    reel_kg: float = 0.0
+    rules: TransitionRules = DEFAULT_RULES
+    params: UBotParameters = field(default=DEFAULT_PARAMETERS, repr=False)
+    control: ControlParameters = field(default=DEFAULT_CONTROL, repr=False)
+    name: str = "mujoco"
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.reel_kg < self.params.total_mass:
+            raise ValueError(
+                f"MuJoCoFactory: reel_kg must be in [0, {self.params.total_mass:.1f}) kg "
+                f"(the robot's mass), got {self.reel_kg}"
+            )
+
+    def __call__(self, seed: int) -> MuJoCoPlant:
+        return MuJoCoPlant(seed, self.params, self.control, self.rules, self.reel_kg)
