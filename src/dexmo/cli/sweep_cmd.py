@@ -20,12 +20,23 @@ def sweep_cmd(
     workers: int = typer.Option(2, min=1, help="Local processes, or CPUs of a local Ray."),
     address: str = typer.Option("", help="Ray cluster address (host:port); empty: start Ray here."),
     no_concurrency: bool = typer.Option(False, "--no-concurrency", help="Single controllers only."),
+    plant: str = typer.Option("quasistatic", help="quasistatic or mujoco (physics)."),
+    reel_kg: float = typer.Option(
+        0.0, "--reel-kg", min=0.0, help="Weight (kg) the inertial reel of Fig. 9 carries (mujoco)."
+    ),
+    steps: int = typer.Option(0, min=0, help="Learn exactly N steps (0: stop at convergence)."),
     out: Path = typer.Option(Path("sweep.csv"), help="CSV of one row per run."),
 ) -> None:
     """Run independent learning experiments and write one row per run plus a summary."""
+    from dexmo.cli.plant_choice import check_plant
+
+    check_plant(plant, reel_kg)
     check_output_file(out, "--out", (".csv",))
+    from dexmo.cli.plant_choice import plant_factory
+    from dexmo.knuckle.transitions import DEFAULT_RULES
     from dexmo.learn.sweep import SweepError, SweepInterrupted, check_inputs, sweep
 
+    factory = plant_factory(plant, DEFAULT_RULES, reel_kg)
     try:
         check_inputs(task, backend, out)
         with Progress(
@@ -34,7 +45,7 @@ def sweep_cmd(
             MofNCompleteColumn(),
             TimeElapsedColumn(),
         ) as progress:
-            bar = progress.add_task(f"{task} on {backend}", total=runs)
+            bar = progress.add_task(f"{task} on the {plant} plant, {backend}", total=runs)
             summary = sweep(
                 task,
                 runs,
@@ -45,6 +56,8 @@ def sweep_cmd(
                 address=address or None,
                 concurrency=not no_concurrency,
                 on_row=lambda _row: progress.advance(bar),
+                plant=factory,
+                steps=steps or None,
             )
     except SweepError as exc:
         typer.echo(f"error: {exc}", err=True)

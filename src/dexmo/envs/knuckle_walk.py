@@ -8,19 +8,24 @@
   action raises :class:`~dexmo.knuckle.exceptions.InvalidActionError` naming the table entries
   that forbid it: it is never silently ignored;
 * reward: the task's (``forward``, ``rotate``, ``reverse``, ``ccw``; :mod:`dexmo.learn.tasks`);
-* the task never terminates (``terminated`` is always False); ``gymnasium.make`` truncates it
-  every 25 steps, as dexmo's learning protocol puts the robot back in the stable quadruped
-  (:data:`~dexmo.learn.experiment.EPISODE_LENGTH`); ``gymnasium.make(...,
+* an episode terminates only when the robot falls (the physics plant;
+  :data:`~dexmo.learn.experiment.FALL_REWARD`, the fall's message in ``info["fault"]``, the
+  observation :data:`~dexmo.knuckle.plant.FALLEN` with no valid action); ``gymnasium.make``
+  truncates it every 25 steps, as dexmo's learning protocol puts the robot back in the stable
+  quadruped (:data:`~dexmo.learn.experiment.EPISODE_LENGTH`); ``gymnasium.make(...,
   max_episode_steps=-1)`` gives one continuing episode (``None`` means "the registered
   default" to Gymnasium 1.x).
 
-The plant is a constructor option: ``plant="quasistatic"`` (default) or any zero-argument callable
-returning a :class:`~dexmo.knuckle.plant.Plant` (the physics plant slots in here).
+The plant is a constructor option: ``plant="quasistatic"`` (default), ``plant="mujoco"`` (the
+simulated uBot-5, :class:`~dexmo.plants.mujoco.plant.MuJoCoPlant`, with ``reel_kg`` on the
+inertial reel of Fig. 9 and its initial quadruped randomized by ``reset(seed=...)``), or any
+zero-argument callable returning a :class:`~dexmo.knuckle.plant.Plant`.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from functools import partial
 from typing import Any
 
 import gymnasium as gym
@@ -28,14 +33,17 @@ import numpy as np
 from gymnasium import spaces
 
 from dexmo.knuckle.actions import State
-from dexmo.knuckle.plant import Plant
+from dexmo.knuckle.exceptions import PlantFault
+from dexmo.knuckle.plant import FALLEN, Plant
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.knuckle.tables import N_CONTROLLERS
 from dexmo.knuckle.validity import require_valid
+from dexmo.learn.experiment import FALL_REWARD
 from dexmo.learn.tasks import TASKS, get_task
 from dexmo.plants.quasistatic import QuasiStaticPlant
 
-PLANTS: dict[str, Callable[[], Plant]] = {"quasistatic": QuasiStaticPlant}
+PLANTS = ("quasistatic", "mujoco")
+"""The plants ``plant=`` names."""
 
 
 class ValidActionSpace(spaces.Discrete):
@@ -56,11 +64,13 @@ class ValidActionSpace(spaces.Discrete):
 class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
     """The knuckle-walking MDP (module docstring).
 
-    Seeding: the plant is deterministic, so an episode is a function of the actions alone;
-    ``reset(seed=...)`` seeds ``self.np_random`` (Gymnasium's convention) and
-    ``action_space.seed(...)`` seeds :meth:`ValidActionSpace.sample`. ``render_mode="rgb_array"``
-    makes :meth:`render` return the ground plane of Fig. 4 in the current configuration
-    (:func:`dexmo.report.ground_view.ground_view`; quasi-static plant)."""
+    Seeding: the quasi-static plant is deterministic, so an episode is a function of the actions
+    alone; ``reset(seed=...)`` seeds ``self.np_random`` (Gymnasium's convention) and, with
+    ``plant="mujoco"``, builds the robot from that seed's randomized quadruped (the same seed,
+    the same episode); ``action_space.seed(...)`` seeds :meth:`ValidActionSpace.sample`.
+    ``render_mode="rgb_array"`` makes :meth:`render` return the ground plane of Fig. 4 in the
+    current configuration (:func:`dexmo.report.ground_view.ground_view`) on the quasi-static
+    plant, and the tracking camera's view of the simulated robot on the MuJoCo plant."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
 
@@ -70,6 +80,7 @@ class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
         concurrency: bool = True,
         plant: str | Callable[[], Plant] = "quasistatic",
         render_mode: str | None = None,
+        reel_kg: float = 0.0,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
@@ -78,11 +89,22 @@ class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
             )
         self.render_mode = render_mode
         self.task = get_task(task)
+        self._factory: Callable[[int], Plant] | None = None
+        self._plant_seed = 0
         if isinstance(plant, str):
             if plant not in PLANTS:
                 raise ValueError(f"unknown plant {plant!r}; choose one of {', '.join(PLANTS)}")
-            plant = PLANTS[plant]
+            if reel_kg and plant != "mujoco":
+                raise ValueError(f"reel_kg={reel_kg}: the reel needs plant='mujoco'")
+            if plant == "mujoco":
+                from dexmo.plants.mujoco import MuJoCoFactory
+
+                self._factory = MuJoCoFactory(reel_kg=reel_kg)
+                plant = partial(self._factory, 0)
+            else:
+                plant = QuasiStaticPlant
         self.plant = plant()
+        self._camera: Any = None
         self.mdp = KnuckleMDP(concurrency=concurrency)
         self.action_labels = tuple(a.label for a in self.mdp.actions)
         self.action_space = ValidActionSpace(len(self.mdp.actions), self.action_mask)
@@ -114,6 +136,9 @@ class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
                     f"unknown task {options['task']!r}; choose one of {', '.join(TASKS)}"
                 )
             self.task = get_task(options["task"])
+        if self._factory is not None and seed is not None and seed != self._plant_seed:
+            self.close()
+            self.plant, self._plant_seed = self._factory(seed), seed
         self.state = self.plant.reset()
         return self._observe()
 
@@ -121,15 +146,28 @@ class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
         """The ground plane of Fig. 4 as an RGB array (``render_mode="rgb_array"``)."""
         if self.render_mode is None:
             return None
-        from dexmo.plants.quasistatic import QuasiStaticPlant
         from dexmo.report.ground_view import ground_view
 
-        if not isinstance(self.plant, QuasiStaticPlant):
+        if isinstance(self.plant, QuasiStaticPlant):
+            return ground_view(self.plant)
+        physics = getattr(self.plant, "physics", None)
+        if physics is None:
             raise NotImplementedError(
-                f"render(): the ground view draws the quasi-static plant's configuration; "
-                f"{type(self.plant).__name__} has none"
+                f"render(): {type(self.plant).__name__} has neither a quasi-static "
+                "configuration nor a simulated robot to draw"
             )
-        return ground_view(self.plant)
+        if self._camera is None or self._camera.physics is not physics:
+            from dexmo.ubot.render import Camera
+
+            self.close()
+            self._camera = Camera(physics, "track", 480, 360)
+        frame: np.ndarray = self._camera.frame()
+        return frame
+
+    def close(self) -> None:
+        if self._camera is not None:
+            self._camera.close()
+            self._camera = None
 
     def _action_index(self, action: Any) -> int:
         """An action index from an int or a one-element integer array (what a vector env or a
@@ -148,7 +186,13 @@ class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         chosen = self.mdp.actions[self._action_index(action)]
         require_valid(self.state, chosen, self.mdp.tables)
-        result = self.plant.execute(chosen)
+        try:
+            result = self.plant.execute(chosen)
+        except PlantFault as exc:
+            self.state = FALLEN
+            obs, info = self._observe()
+            info.update(fault=str(exc), action=chosen.label)
+            return obs, FALL_REWARD, True, False, info
         self.state = result.state
         obs, info = self._observe()
         info.update(forward=result.forward, rotation_cw=result.rotation_cw, action=chosen.label)

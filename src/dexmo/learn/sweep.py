@@ -74,6 +74,8 @@ class RunSpec:
     seed: int
     concurrency: bool = True
     plant: PlantFactory = field(default_factory=QuasiStaticFactory)
+    steps: int | None = None
+    """Learn exactly this many steps (None: the paper's stop-at-convergence protocol)."""
 
 
 def run_one(spec: RunSpec) -> dict[str, Any]:
@@ -83,7 +85,12 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
 
     mdp = KnuckleMDP(rules=spec.plant.rules, concurrency=spec.concurrency)
     result = learn(
-        spec.plant(spec.seed), spec.task, seed=spec.seed, concurrency=spec.concurrency, mdp=mdp
+        spec.plant(spec.seed),
+        spec.task,
+        seed=spec.seed,
+        concurrency=spec.concurrency,
+        mdp=mdp,
+        steps=spec.steps,
     )
     return {
         "plant": spec.plant.name,
@@ -208,14 +215,18 @@ def sweep(
     concurrency: bool = True,
     on_row: Callable[[dict[str, Any]], None] | None = None,
     plant: PlantFactory | None = None,
+    steps: int | None = None,
 ) -> dict[str, Any]:
     """Run ``runs`` experiments with seeds ``seed .. seed + runs - 1`` on ``plant``'s plants
-    (default: quasi-static); write rows and summary."""
+    (default: quasi-static), each to convergence or for exactly ``steps`` learning steps; write
+    rows and summary."""
     check_inputs(task, backend, out)
     if runs < 1:
         raise SweepError(f"runs must be >= 1, got {runs}")
+    if steps is not None and steps < 1:
+        raise SweepError(f"steps must be >= 1, got {steps}")
     factory = plant or QuasiStaticFactory()
-    specs = [RunSpec(task, seed + k, concurrency, factory) for k in range(runs)]
+    specs = [RunSpec(task, seed + k, concurrency, factory, steps) for k in range(runs)]
     rows: list[dict[str, Any]] = []
     start = time.perf_counter()
     partial = temporary_sibling(out)
