@@ -121,3 +121,46 @@ def test_vector_env_samples_valid_actions_with_the_mask():
         actions = envs.action_space.sample(mask=mask)
         _, _, _, _, info = envs.step(actions)  # never an invalid action
     envs.close()
+
+
+def test_the_mujoco_plant_is_seeded_by_reset_and_walks():
+    env = gym.make("dexmo/KnuckleWalk-v0", plant="mujoco").unwrapped
+    obs, info = env.reset(seed=3)
+    assert obs.tolist() == [1] + [0] * 10
+    forward = env.action_labels.index("4")
+    _, reward, terminated, _, step_info = env.step(forward)
+    assert not terminated and step_info["forward"] > 0.015 and reward > 0.0
+    first = env.plant.physics.data.qpos.copy()
+    env.reset(seed=3)
+    env.step(forward)
+    assert np.array_equal(env.plant.physics.data.qpos, first)  # same seed, same episode
+    env.reset(seed=4)
+    env.step(forward)
+    assert not np.array_equal(env.plant.physics.data.qpos, first)
+    frame = env.render() if env.render_mode else None
+    assert frame is None
+    env.close()
+
+
+def test_a_fall_terminates_the_episode_with_the_fall_reward():
+    from dexmo.knuckle.exceptions import PlantFault
+    from dexmo.knuckle.plant import FALLEN
+    from dexmo.learn.experiment import FALL_REWARD
+
+    class Falls(QuasiStaticPlant):
+        def execute(self, action):
+            if 2 in action.controllers:
+                raise PlantFault("stabilize_left_tripod: the robot fell (test)")
+            return super().execute(action)
+
+    env = KnuckleWalkEnv(plant=Falls)
+    env.reset(seed=0)
+    obs, reward, terminated, truncated, info = env.step(env.action_labels.index("2"))
+    assert terminated and not truncated and reward == FALL_REWARD
+    assert tuple(obs) == FALLEN and info["action_mask"].sum() == 0
+    assert "fell (test)" in info["fault"]
+
+
+def test_reel_needs_the_mujoco_plant():
+    with pytest.raises(ValueError, match="reel"):
+        KnuckleWalkEnv(reel_kg=5.0)

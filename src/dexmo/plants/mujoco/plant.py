@@ -29,7 +29,8 @@ so learned gaits fault at their first place (issue 12).
 **Falls** (the trunk, head or an arm link on the floor, a near-fall of
 :mod:`~dexmo.plants.mujoco.checks`, or a non-finite state) raise
 :class:`~dexmo.knuckle.exceptions.PlantFault` with the phase that fell; :meth:`reset` then
-restores the saved stable quadruped (a MuJoCo state snapshot taken once per plant).
+restores the saved stable quadruped (a MuJoCo state snapshot taken once per plant, with the servo
+references the stabilizer left, so that every episode starts the same).
 """
 
 from __future__ import annotations
@@ -67,6 +68,7 @@ from dexmo.plants.mujoco.stance import (
     stance_parts,
     stance_zmp,
 )
+from dexmo.plants.mujoco.tracker import restore_references, save_references
 from dexmo.plants.mujoco.wheels import WheelServo
 from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
 from dexmo.ubot.physics import UBotPhysics
@@ -111,6 +113,7 @@ class MuJoCoPlant:
         self._snapshot = np.zeros(mujoco.mj_stateSize(m, spec))
         mujoco.mj_getState(m, self.physics.data, self._snapshot, spec)
         self._snapshot_bookkeeping = self._bookkeeping()
+        self._snapshot_references = save_references(self.physics)
         self._origin = self._planar_pose()
 
     # --- set-up ----------------------------------------------------------------------------
@@ -157,6 +160,7 @@ class MuJoCoPlant:
             m, self.physics.data, self._snapshot, mujoco.mjtState.mjSTATE_INTEGRATION
         )
         self.physics.forward()  # recompute, and invalidate the accessors cached at this time
+        restore_references(self.physics, self._snapshot_references)  # servo references too
         stance, zmp, motions, placed = self._snapshot_bookkeeping
         self.stance, self.zmp, self.motions = stance, zmp.copy(), set(motions)
         self.placed = {"left": placed[0], "right": placed[1]}

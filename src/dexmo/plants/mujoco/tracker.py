@@ -58,9 +58,35 @@ class _References:
     targets: dict[str, np.ndarray]
     sag: dict[str, np.ndarray]
 
+    def copy(self) -> _References:
+        return _References(
+            self.time,
+            dict(self.wheels),
+            self.desired.copy(),
+            {s: q.copy() for s, q in self.arm_q.items()},
+            {s: t.copy() for s, t in self.targets.items()},
+            {s: o.copy() for s, o in self.sag.items()},
+        )
+
 
 _LAST: weakref.WeakKeyDictionary[UBotPhysics, _References] = weakref.WeakKeyDictionary()
 """Per simulated robot, the references of the tracker that stepped it last."""
+
+
+def save_references(physics: UBotPhysics) -> _References | None:
+    """A copy of the references the last tracker left on ``physics``, to be restored with a
+    MuJoCo state snapshot (:func:`restore_references`), so that a reset robot's next tracker
+    starts as it did the first time."""
+    last = _LAST.get(physics)
+    return None if last is None else last.copy()
+
+
+def restore_references(physics: UBotPhysics, saved: _References | None) -> None:
+    """Put back references saved by :func:`save_references` (after restoring the state)."""
+    if saved is None:
+        _LAST.pop(physics, None)
+    else:
+        _LAST[physics] = saved.copy()
 
 
 class StanceTracker:
