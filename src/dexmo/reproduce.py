@@ -23,6 +23,7 @@ SECTIONS = (
     "figures 6-8",
     "postural tour in physics",
     "joint torques of the forward gait",
+    "knuckle walking in physics",
     "report",
 )
 """The sections of a reproduction, in order, as its progress reports them."""
@@ -81,11 +82,102 @@ def knuckle_states() -> dict[str, Any]:
     }
 
 
+PHYSICS_RUNS = {False: 3, True: 2}
+"""Learning runs per configuration in physics, full / ``--quick``: a run learns on the MuJoCo
+plant for about 100 CPU seconds, so the paper's 10 per configuration (40 runs) would take the
+reproduction far past 15 minutes on 2 cores; ``benchmarks/learn_physics.py`` and
+``dexmo sweep --plant mujoco`` run more."""
+
+PHYSICS_RANDOM_TRIALS = {False: 5, True: 2}
+"""Trials of the random policy in physics (Fig. 8), full / ``--quick``."""
+
+PHYSICS_WORKERS = 2
+"""Processes the physics learning runs use (the reproduction's 2 cores)."""
+
+
+def physics_learning(
+    out: Path,
+    seed: int,
+    runs: int,
+    random_trials: int,
+    steps: int | None,
+    fps: int,
+    media: dict[str, Path],
+) -> dict[str, Any]:
+    """Sec. IV in physics: the four learning configurations on the MuJoCo plant, Fig. 8 there
+    (with a random policy run in physics), and videos of the first learned forward and rotate
+    gaits."""
+    from dexmo.knuckle.reachability import KnuckleMDP
+    from dexmo.learn.experiment import EVALUATION_ACTIONS, run_policy
+    from dexmo.learn.runner import random_policy_traces
+    from dexmo.plants.mujoco import MuJoCoFactory
+    from dexmo.report.figures import write_physics_fig8
+    from dexmo.report.walk_video import recording
+    from dexmo.ubot.render import RenderingUnavailable
+
+    factory = MuJoCoFactory()
+    learned = {
+        (task, concurrency): run_experiments(
+            task,
+            runs,
+            seed,
+            concurrency=concurrency,
+            plant=factory,
+            steps=steps,
+            workers=PHYSICS_WORKERS,
+        )
+        for task in ("forward", "rotate")
+        for concurrency in (True, False)
+    }
+    randoms = random_policy_traces(random_trials, seed, plant=factory)
+    result: dict[str, Any] = {
+        "runs": runs,
+        "steps": steps,
+        "learning": {summary_key(*k): s.to_dict() for k, s in learned.items()},
+        "random_trials": random_trials,
+        "random_falls": [t.falls for t in randoms],
+        "fig8": write_physics_fig8(out, learned, randoms),
+    }
+    media["fig8_mujoco"] = out / result["fig8"]["file"]
+    for task in ("forward", "rotate"):
+        first = learned[(task, True)].results[0]
+        mdp = KnuckleMDP(concurrency=True)
+        robot = factory(first.seed)
+        video = out / f"walk_{task}_mujoco.mp4"
+
+        def greedy(state: Any, valid: tuple[int, ...], policy: Any = first.policy) -> int:
+            k = policy.get(state)
+            return int(k) if k in valid else min(valid)
+
+        try:
+            with recording(robot.physics, video, fps=fps):
+                trace = run_policy(robot, mdp, greedy, EVALUATION_ACTIONS)
+        except RenderingUnavailable as exc:
+            result["media_error"] = str(exc)
+            break
+        media[f"walk_{task}"] = video
+        result[f"video_{task}"] = {
+            "seed": first.seed,
+            "forward_m": trace.forward[-1],
+            "rotation_rad": trace.rotation[-1],
+            "falls": trace.falls,
+        }
+    return result
+
+
 def run_reproduction(
-    out: Path, *, quick: bool = False, seed: int = 0, progress: Callable[[str], None] | None = None
+    out: Path,
+    *,
+    quick: bool = False,
+    seed: int = 0,
+    progress: Callable[[str], None] | None = None,
+    physics_runs: int | None = None,
+    physics_steps: int | None = None,
 ) -> dict[str, Any]:
     """Run every section, write figures, media and ``report.html`` into ``out``; return the
-    results (every number; the CLI writes them to ``results.json``)."""
+    results (every number; the CLI writes them to ``results.json``). ``physics_runs`` and
+    ``physics_steps`` shrink the physics learning (:data:`PHYSICS_RUNS` runs to convergence by
+    default; the tests learn a few steps)."""
     from dexmo.report.figures import write_figures
     from dexmo.report.html import draw_transition_graph, environment, write_report
 
@@ -168,5 +260,15 @@ def run_reproduction(
     results["torques"] = {f"reel_{a.reel_kg:g}kg": a.to_dict() for a in analyses}
     media["torques"] = torque_figure(analyses, out / "torques_forward.png")
     step(SECTIONS[7])
+    results["knuckle_physics"] = physics_learning(
+        out,
+        seed,
+        physics_runs or PHYSICS_RUNS[quick],
+        PHYSICS_RANDOM_TRIALS[quick],
+        physics_steps,
+        10 if quick else 25,
+        media,
+    )
+    step(SECTIONS[8])
     write_report(out, results, media)
     return results

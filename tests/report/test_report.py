@@ -6,10 +6,15 @@ from dexmo.report.browser import BrowserUnavailable, chromium, inspect_page
 from dexmo.reproduce import run_reproduction
 
 
+SMALL_PHYSICS = {"physics_runs": 1, "physics_steps": 20}
+"""The physics learning at test size: one run of 20 steps per configuration (a converged run
+takes about 100 CPU seconds; benchmarks/learn_physics.py and the closing notes have those)."""
+
+
 @pytest.fixture(scope="module")
 def quick_report(tmp_path_factory):
     out = tmp_path_factory.mktemp("reproduction")
-    results = run_reproduction(out, quick=True, seed=0)
+    results = run_reproduction(out, quick=True, seed=0, **SMALL_PHYSICS)
     return out, results
 
 
@@ -22,11 +27,15 @@ def need_chromium():
 
 def test_results_are_reproducible_for_the_same_seed(quick_report, tmp_path):
     _, first = quick_report
-    again = run_reproduction(tmp_path, quick=True, seed=0)
+    again = run_reproduction(tmp_path, quick=True, seed=0, **SMALL_PHYSICS)
     assert json.dumps(first, sort_keys=True) == json.dumps(again, sort_keys=True)
     assert first["knuckle_states"]["paper_reachable_states"] == 144
     assert first["tour"]["phases"][1]["success"]  # prone -> quadruped in physics
     assert 0.0 <= first["tour_success_rate"]["rate"] <= 1.0
+    physics = first["knuckle_physics"]
+    assert set(physics["learning"]) == set(first["knuckle_learning"])  # the same 4 configurations
+    assert all(d["plant"] == "mujoco" for d in physics["learning"].values())
+    assert all(len(d["falls"]) == 1 for d in physics["learning"].values())
 
 
 def test_report_opens_in_chromium_with_table_figures_video_and_no_console_errors(
@@ -37,9 +46,12 @@ def test_report_opens_in_chromium_with_table_figures_video_and_no_console_errors
     check = inspect_page(out / "report.html", tmp_path / "report.png")
     assert 'data-ready="1"' in check.dom  # the page's script ran
     assert 'id="paper-vs-dexmo"' in check.dom and "<td>144</td>" in check.dom
-    for figure in ("fig2", "fig6", "fig7", "fig8", "fig5-strip"):
+    for figure in ("fig2", "fig6", "fig7", "fig8", "fig5-strip", "fig8-mujoco"):
         assert f'id="{figure}"' in check.dom, figure
     assert "<video" in check.dom
+    assert 'id="plants"' in check.dom  # both plants side by side
+    assert 'id="walk-forward-video"' in check.dom and 'id="walk-rotate-video"' in check.dom
+    assert check.dom.count("<video") == 3
     assert 'id="tour"' in check.dom and "push-up to quadruped" in check.dom
     assert check.console == []
     assert check.screenshot.stat().st_size > 50_000

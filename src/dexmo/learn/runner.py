@@ -19,7 +19,7 @@ from dexmo.learn.experiment import (
     run_policy,
 )
 from dexmo.learn.success import criterion
-from dexmo.plants.quasistatic import QuasiStaticConfig, QuasiStaticFactory, QuasiStaticPlant
+from dexmo.plants.quasistatic import QuasiStaticConfig, QuasiStaticFactory
 
 PAPER_CONVERGENCE_STEPS = {"forward": 282.1, "rotate": 292.2}
 """Sec. IV-C: mean steps to a fixed greedy policy over 10 experiments."""
@@ -85,12 +85,15 @@ def run_experiments(
     rules: TransitionRules = DEFAULT_RULES,
     plant: PlantFactory | None = None,
     on_step: Callable[[int], None] | None = None,
+    workers: int = 1,
 ) -> Summary:
     """``runs`` independent trials with seeds ``seed, seed + 1, ...``, each by a fresh
     ``learner`` (:data:`~dexmo.learn.model_based.LEARNERS`; ``q`` is the paper's) on the plant
     ``plant`` builds for its seed: by default the quasi-static plant under ``rules`` (one plant,
     its transition memo shared; results do not depend on it). The MDP uses the plant's rules.
-    ``on_step(step)`` is called after every learning step of every run."""
+    ``on_step(step)`` is called after every learning step of every run. With ``workers`` > 1
+    the runs go to that many processes (same results: each run depends only on its seed;
+    ``on_step`` is then not called)."""
     factory = plant or QuasiStaticFactory(QuasiStaticConfig(rules=rules))
     if plant is not None and rules != DEFAULT_RULES and plant.rules != rules:
         raise ValueError(
@@ -99,22 +102,47 @@ def run_experiments(
         )
     rules = factory.rules
     mdp = KnuckleMDP(rules=rules, concurrency=concurrency)
-    results = [
-        learn(
-            factory(seed + k),
-            task,
-            seed=seed + k,
-            concurrency=concurrency,
-            mdp=mdp,
-            steps=steps,
-            episode_length=episode_length,
-            learner=learner,
-            on_step=on_step,
-        )
+    jobs = [
+        _Run(factory, task, seed + k, concurrency, steps, episode_length, learner)
         for k in range(runs)
     ]
+    if workers > 1 and runs > 1:
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(min(workers, runs)) as pool:
+            results = list(pool.map(_run, jobs))
+    else:
+        results = [_run(job, mdp, on_step) for job in jobs]
     return Summary(
         task, concurrency, results, steps, episode_length, learner, rules.name, factory.name
+    )
+
+
+@dataclass(frozen=True)
+class _Run:
+    factory: PlantFactory
+    task: str
+    seed: int
+    concurrency: bool
+    steps: int | None
+    episode_length: int | None
+    learner: str
+
+
+def _run(
+    job: _Run, mdp: KnuckleMDP | None = None, on_step: Callable[[int], None] | None = None
+) -> ExperimentResult:
+    """One run of :func:`run_experiments` (module-level: a process pool ships it)."""
+    return learn(
+        job.factory(job.seed),
+        job.task,
+        seed=job.seed,
+        concurrency=job.concurrency,
+        mdp=mdp or KnuckleMDP(rules=job.factory.rules, concurrency=job.concurrency),
+        steps=job.steps,
+        episode_length=job.episode_length,
+        learner=job.learner,
+        on_step=on_step,
     )
 
 
@@ -147,19 +175,24 @@ def summary_key(task: str, concurrency: bool) -> str:
 
 
 def random_policy_traces(
-    n_trials: int = 10, seed: int = 0, n_actions: int = EVALUATION_ACTIONS
+    n_trials: int = 10,
+    seed: int = 0,
+    n_actions: int = EVALUATION_ACTIONS,
+    plant: PlantFactory | None = None,
 ) -> list[Trace]:
-    """Fig. 8's random policy (concurrent actions allowed), one trace per trial."""
+    """Fig. 8's random policy (concurrent actions allowed), one trace per trial, on the plants
+    ``plant`` builds (default: the quasi-static plant; trial ``k`` gets seed ``seed + k``)."""
     import numpy as np
 
-    plant = QuasiStaticPlant()
-    mdp = KnuckleMDP(concurrency=True)
+    factory = plant or QuasiStaticFactory()
+    mdp = KnuckleMDP(rules=factory.rules, concurrency=True)
     traces = []
     for k in range(n_trials):
         rng = np.random.default_rng(seed + k)
+        robot = factory(seed + k)
 
         def choose(_s: object, valid: tuple[int, ...], rng: np.random.Generator = rng) -> int:
             return int(valid[int(rng.integers(len(valid)))])
 
-        traces.append(run_policy(plant, mdp, choose, n_actions))
+        traces.append(run_policy(robot, mdp, choose, n_actions))
     return traces

@@ -260,6 +260,74 @@ def _torques_section(results: dict[str, Any], media: dict[str, Path]) -> str:
 <ul class="notes">{notes}</ul>"""
 
 
+def _video(path: Path | None, caption: str, element_id: str) -> str:
+    if path is None:
+        return f'<p id="{element_id}">No video: rendering was unavailable.</p>'
+    return (
+        f'<figure id="{element_id}"><video controls muted playsinline '
+        f'src="{_data_uri(path, "video/mp4")}"></video><figcaption>{caption}</figcaption></figure>'
+    )
+
+
+def _physics_section(results: dict[str, Any], media: dict[str, Path]) -> str:
+    """Sec. IV on both plants side by side: steps to a fixed policy, success, what the greedy
+    policies do, falls; Fig. 8 in physics; videos of the learned gaits in MuJoCo."""
+    physics = results.get("knuckle_physics")
+    if not physics:
+        return ""
+    rows = []
+    for key, mj in physics["learning"].items():
+        qs = results["knuckle_learning"].get(key)
+        task = mj["task"]
+        unit, values = (
+            ("m", "greedy_translation_m") if task == "forward" else ("rad", "greedy_rotation_rad")
+        )
+        paper = mj["paper_mean"]
+        cells = []
+        for d in (qs, mj):
+            if d is None:
+                cells.append("<td>–</td><td>–</td><td>–</td>")
+                continue
+            mean_value = sum(d[values]) / len(d[values])
+            cells.append(
+                f"<td>{d['mean']:.1f} ± {d['std']:.1f} ({len(d['seeds'])} runs)</td>"
+                f"<td>{sum(d['succeeded'])}/{len(d['succeeded'])}</td>"
+                f"<td>{mean_value:+.2f} {unit}</td>"
+            )
+        rows.append(
+            f"<tr><td>{html.escape(key.replace('_', ', '))}</td><td>{paper or '–'}</td>"
+            f"{''.join(cells)}<td>{sum(mj['falls'])} / {sum(mj['greedy_falls'])}</td></tr>"
+        )
+    steps_note = (
+        f" Each physics run learned exactly {physics['steps']} steps (a test-sized run), so "
+        "its policies are not converged."
+        if physics.get("steps")
+        else ""
+    )
+    ends = physics["fig8"]["fig8_end_values"]
+    fig8_text = "; ".join(
+        " / ".join(f"{v:+.2f}" for v in ends[k].values()) + f" {unit}"
+        for k, unit in (("forward_m", "m"), ("rotation_rad", "rad"))
+    )
+    videos = "".join(
+        _video(
+            media.get(f"walk_{task}"),
+            f"The {task} gait learned on the MuJoCo plant (run of seed "
+            f"{physics.get(f'video_{task}', {}).get('seed', '?')}), 50 greedy actions in physics "
+            f"from the stable quadruped.",
+            f"walk-{task}-video",
+        )
+        for task in ("forward", "rotate")
+    )
+    return f"""<h2>Knuckle walking in physics: both plants (Sec. IV)</h2>
+<p>The paper's Q-learning (α 0.1, γ 0.9, ε 0.1, fixed when the greedy policy is unchanged for 50 steps) on the quasi-static plant and on the simulated uBot-5 in MuJoCo, where every action runs its controllers to convergence and the state bits are read from their predicates measured in physics. A fall is penalized, ends the episode and resets the robot to the stable quadruped.{steps_note}</p>
+<table id="plants"><thead><tr><th>task, actions</th><th>paper steps</th><th>quasi-static: steps</th><th>succeed</th><th>greedy, 50 actions</th><th>MuJoCo: steps</th><th>succeed</th><th>greedy, 50 actions</th><th>MuJoCo falls: learning / greedy</th></tr></thead>
+<tbody>{"".join(rows)}</tbody></table>
+{_figure(media["fig8_mujoco"], f"Fig. 8 in physics: the policies learned on the MuJoCo plant and a random policy ({physics['random_trials']} trials) run there; concurrent / single / random after 50 actions: {fig8_text}.", "fig8-mujoco") if "fig8_mujoco" in media else ""}
+<div class="grid">{videos}</div>
+"""
+
+
 def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> Path:
     """Write ``out/report.html`` from ``results`` (the results.json dictionary) and media files."""
     states = results["knuckle_states"]
@@ -300,7 +368,8 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
     ]
     quick_html = (
         '<p class="quick" id="quick-mode">Quick mode (<code>--quick</code>): 3 runs per '
-        "configuration and 3 tour seeds instead of 10, a 10 fps video. Numbers are indicative; "
+        "configuration and 3 tour seeds instead of 10, 2 physics learning runs per configuration "
+        "instead of 3, 10 fps videos. Numbers are indicative; "
         "run <code>dexmo reproduce</code> without <code>--quick</code> for the reproduction.</p>"
         if results.get("quick")
         else ""
@@ -392,6 +461,8 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
 {_figure(out / results["figures"]["files"]["fig7"], "Fig. 7 reproduction: learned rotate policy.", "fig7")}
 </div>
 {_figure(out / results["figures"]["files"]["fig8"], "Fig. 8 reproduction: cumulative translation and rotation against number of actions.", "fig8")}
+
+{_physics_section(results, media)}
 
 <h2>Environment</h2>
 <table id="environment"><tbody>
