@@ -31,7 +31,7 @@ def test_learn_in_physics_saves_a_policy_that_walk_runs(tmp_path):
     )
     assert walked.exit_code in (0, 1), walked.output  # 1: it fell (a 30-step policy may)
     out = json.loads(walked.stdout)
-    assert WALK_KEYS <= set(out) and len(out["actions"]) == 8
+    assert set(out) >= WALK_KEYS and len(out["actions"]) == 8
     assert out["policy"]["learned_on"] == "mujoco"
 
 
@@ -39,7 +39,7 @@ def test_walk_learns_a_policy_when_given_none_and_reports_every_action():
     result = runner.invoke(app, ["walk", "--plant", "quasistatic", "--actions", "12", "--json"])
     assert result.exit_code == 0, result.output
     data = json.loads(result.stdout)
-    assert WALK_KEYS <= set(data) and data["falls"] == 0
+    assert set(data) >= WALK_KEYS and data["falls"] == 0
     assert data["translation_m"] > 0.08  # four 3 cm forward motions in the first 12 actions
     assert [a["action"] for a in data["actions"]][:4] == ["4", "2", "9", "11"]
 

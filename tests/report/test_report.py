@@ -5,7 +5,6 @@ import pytest
 from dexmo.report.browser import BrowserUnavailable, chromium, inspect_page
 from dexmo.reproduce import run_reproduction
 
-
 SMALL_PHYSICS = {"physics_runs": 1, "physics_steps": 20}
 """The physics learning at test size: one run of 20 steps per configuration (a converged run
 takes about 100 CPU seconds; benchmarks/learn_physics.py and the closing notes have those)."""
