@@ -21,10 +21,14 @@ the transition rules:
 plant implements them: whether a stabilizer clears the motions, whether a base motion clears the
 place bits, whether placing a loaded endpoint does anything, whether a place forms its tripod.
 
-**Status.** Every controller runs on its own from 10 randomized starts (tested); setting down a
-knuckle carried to the COM = ZMP target after a tripod stabilization does not yet work (the
-stance arm, stretched by the stabilizer's rotation, loses its knuckle when the carried one lands),
-so learned gaits fault at their first place (issue 12).
+**Status.** Every controller runs on its own from 10 randomized starts (tested); over 300 random
+valid actions the measured bits equal the transition model's (tested); the gaits learned on the
+quasi-static plant walk and turn in physics, and the paper's Q-learning learns gaits on this
+plant (issue 12's closing note has the numbers). What made the difference: a tracker takes over
+the servo references of the one before it (:class:`~dexmo.plants.mujoco.tracker.StanceTracker`),
+the arm IK holds the trunk at its reference, a tripod's single stance arm gets sag compensation,
+places aim ``place_lateral`` (0.08 m) from the mid-plane, inside the wheel track, and a motion
+stops ``mujoco_minimum_margin`` (2.5 cm) from its tripod's edge.
 
 **Falls** (the trunk, head or an arm link on the floor, a near-fall of
 :mod:`~dexmo.plants.mujoco.checks`, or a non-finite state) raise

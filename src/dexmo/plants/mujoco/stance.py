@@ -10,7 +10,7 @@ paper's assumption), the COM measured. Its output moves a desired base pose that
 quasi-static plant uses, on the measured contact points. The postural tour takes it with equal
 load shares over the stance's contacts (their centroid, ``margin`` None); the knuckle-walking
 :class:`~dexmo.plants.mujoco.plant.MuJoCoPlant` takes the point nearest the COM
-``mujoco_zmp_margin`` (8 cm) inside the stance's polygon. Using the measured-force
+``mujoco_zmp_margin`` (4 cm) inside the stance's polygon. Using the measured-force
 ZMP of the tripod's contacts as the reference instead (re-measured every control step) was tried:
 with MuJoCo's rigid contacts the load split of a four-point stance is erratic and no tour
 succeeded (0 of 10 seeds). The measured-force ZMP is still what the tour reports

@@ -244,10 +244,11 @@ class StanceTracker:
         return result
 
     def command(self) -> None:
+        """Send the arm references, each with its sag compensation (:data:`SAG_GAIN`)."""
         p = self.physics
+        held = [s for s in self.targets if s not in self.moving]
         for side, q in self.arm_q.items():
             offset = self.sag.get(side)
-            held = [s for s in self.targets if s not in self.moving]
             if held == [side]:
                 measured = p.data.qpos[self._arm_qpos_idx[side]]
                 offset = self.sag.setdefault(side, np.zeros(len(ARM_JOINTS)))
