@@ -154,6 +154,11 @@ class StanceTracker:
             for side in self.targets:
                 if side in last.targets:
                     self.targets[side] = last.targets[side].copy()
+        # this tracker's live references, left for the one that takes over (class docstring)
+        self._references = _References(
+            float(physics.data.time), self.wheels.ref, self.desired, self.arm_q, self.targets, self.sag
+        )
+        _LAST[physics] = self._references
 
     def move_base(self, forward: float, turn: float) -> None:
         """Roll the desired base ``forward`` metres and turn it ``turn`` rad (ccw)."""
@@ -269,22 +274,11 @@ class StanceTracker:
         self.wheel_pd()
         self.physics.step()
         np.maximum(peaks, np.abs(self.physics.data.actuator_force), out=peaks)
-        self._remember()
-
-    def _remember(self) -> None:
-        """Leave this tracker's references for the one that takes over (class docstring)."""
-        last = _LAST.get(self.physics)
-        if last is None:
-            last = _References(0.0, {}, self.desired, self.arm_q, self.targets, self.sag)
-            _LAST[self.physics] = last
-        last.time = float(self.physics.data.time)
-        last.wheels = self.wheels.ref
-        last.desired, last.arm_q, last.targets = self.desired, self.arm_q, self.targets
-        last.sag = self.sag
+        self._references.time = self.physics.data.time
 
     def run(self, seconds: float) -> None:
         self.command()
         for _ in range(int(seconds / self.physics.timestep)):
             self.wheel_pd()
             self.physics.step()
-        self._remember()
+        self._references.time = self.physics.data.time
