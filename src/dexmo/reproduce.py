@@ -94,6 +94,13 @@ PHYSICS_RANDOM_TRIALS = {False: 5, True: 2}
 PHYSICS_WORKERS = 2
 """Processes the physics learning runs use (the reproduction's 2 cores)."""
 
+VIDEO_ACTIONS = 30
+"""Greedy actions each learned gait's video shows (five or more gait cycles)."""
+
+VIDEO_FPS = {False: 10, True: 5}
+"""Frame rate of the gait videos, full / ``--quick``: a frame costs about 0.1 s of CPU on a
+software renderer, and a knuckle-walking gait moves at centimetres per second."""
+
 
 def physics_learning(
     out: Path,
@@ -106,9 +113,9 @@ def physics_learning(
 ) -> dict[str, Any]:
     """Sec. IV in physics: the four learning configurations on the MuJoCo plant, Fig. 8 there
     (with a random policy run in physics), and videos of the first learned forward and rotate
-    gaits."""
+    gaits (:data:`VIDEO_ACTIONS` greedy actions)."""
     from dexmo.knuckle.reachability import KnuckleMDP
-    from dexmo.learn.experiment import EVALUATION_ACTIONS, run_policy
+    from dexmo.learn.experiment import run_policy
     from dexmo.learn.runner import random_policy_traces
     from dexmo.plants.mujoco import MuJoCoFactory
     from dexmo.report.figures import write_physics_fig8
@@ -135,6 +142,7 @@ def physics_learning(
         "steps": steps,
         "learning": {summary_key(*k): s.to_dict() for k, s in learned.items()},
         "random_trials": random_trials,
+        "video_actions": VIDEO_ACTIONS,
         "random_falls": [t.falls for t in randoms],
         "fig8": write_physics_fig8(out, learned, randoms),
     }
@@ -151,7 +159,7 @@ def physics_learning(
 
         try:
             with recording(robot.physics, video, fps=fps):
-                trace = run_policy(robot, mdp, greedy, EVALUATION_ACTIONS)
+                trace = run_policy(robot, mdp, greedy, VIDEO_ACTIONS)
         except RenderingUnavailable as exc:
             result["media_error"] = str(exc)
             break
@@ -266,7 +274,7 @@ def run_reproduction(
         physics_runs or PHYSICS_RUNS[quick],
         PHYSICS_RANDOM_TRIALS[quick],
         physics_steps,
-        10 if quick else 25,
+        VIDEO_FPS[quick],
         media,
     )
     step(SECTIONS[8])

@@ -313,8 +313,9 @@ def _physics_section(results: dict[str, Any], media: dict[str, Path]) -> str:
         _video(
             media.get(f"walk_{task}"),
             f"The {task} gait learned on the MuJoCo plant (run of seed "
-            f"{physics.get(f'video_{task}', {}).get('seed', '?')}), 50 greedy actions in physics "
-            f"from the stable quadruped.",
+            f"{physics.get(f'video_{task}', {}).get('seed', '?')}), its first "
+            f"{physics.get('video_actions', '?')} greedy actions in physics from the stable "
+            "quadruped.",
             f"walk-{task}-video",
         )
         for task in ("forward", "rotate")
@@ -369,7 +370,7 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
     quick_html = (
         '<p class="quick" id="quick-mode">Quick mode (<code>--quick</code>): 3 runs per '
         "configuration and 3 tour seeds instead of 10, 2 physics learning runs per configuration "
-        "instead of 3, 10 fps videos. Numbers are indicative; "
+        "instead of 3, lower frame rates. Numbers are indicative; "
         "run <code>dexmo reproduce</code> without <code>--quick</code> for the reproduction.</p>"
         if results.get("quick")
         else ""

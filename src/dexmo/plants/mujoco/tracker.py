@@ -155,8 +155,9 @@ class StanceTracker:
                 if side in last.targets:
                     self.targets[side] = last.targets[side].copy()
         # this tracker's live references, left for the one that takes over (class docstring)
+        now = float(physics.data.time)
         self._references = _References(
-            float(physics.data.time), self.wheels.ref, self.desired, self.arm_q, self.targets, self.sag
+            now, self.wheels.ref, self.desired, self.arm_q, self.targets, self.sag
         )
         _LAST[physics] = self._references
 
