@@ -52,7 +52,7 @@ def publish(build: Path, out: Path, results: dict[str, Any]) -> None:
 
 def reproduce(
     out: Path = typer.Option(Path("reproduction"), help="Output directory."),
-    quick: bool = typer.Option(False, help="Fewer runs, for a first look (under a minute)."),
+    quick: bool = typer.Option(False, help="Fewer runs, for a first look (minutes, not ten)."),
     seed: int = typer.Option(0, min=0, help="Seed of every random choice."),
 ) -> None:
     """Reproduce the paper's results and write DIR/results.json and DIR/report.html."""
