@@ -15,6 +15,12 @@ from dexmo.knuckle.tables import N_CONTROLLERS, KnuckleTables, controller_id
 State = tuple[int, ...]
 """Eleven bits; bit i (0-based i-1) is 1 iff controller i is converged (Sec. IV-B)."""
 
+
+def state_bits(state: State) -> str:
+    """A state as its 11 bits in Table I's order, e.g. ``"10010000000"``."""
+    return "".join(str(b) for b in state)
+
+
 MAX_CONCURRENT = 3
 """The paper considers concurrent actions of up to three controllers."""
 

@@ -44,9 +44,10 @@ MAX_STEPS = 20_000
 """Give up (and report no convergence) after this many learning steps."""
 
 FALL_REWARD = -1.0
-"""The reward of an action that ends in a fall: twenty actions' cost (:data:`~dexmo.learn.tasks.
-ACTION_COST`), or more than three full forward motions' pay. The quasi-static plant never
-falls (it refuses unsafe raises); in the MuJoCo plant a fall ends the episode."""
+"""The reward of an action that ends in a fall: twenty actions' cost
+(:data:`~dexmo.learn.tasks.ACTION_COST`), more than three full forward motions' pay. The
+quasi-static plant does not fall under the default rules (its motions stop where the free
+endpoint can still be lifted); on the MuJoCo plant a fall ends the episode."""
 
 EVALUATION_ACTIONS = 50
 """Actions of the converged greedy policy executed to measure translation and rotation."""
@@ -97,6 +98,7 @@ class ExperimentResult:
     falls: int = 0
     """Falls while learning (module docstring)."""
     plant: str = "quasistatic"
+    """The name of the plant it learned on."""
 
     @property
     def greedy_translation_m(self) -> float:

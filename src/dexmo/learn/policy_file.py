@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from dexmo.knuckle.actions import State
+from dexmo.knuckle.actions import State, state_bits
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.knuckle.tables import N_CONTROLLERS
 from dexmo.knuckle.transitions import get_rules
@@ -24,10 +24,6 @@ FORMAT = "dexmo-policy/1"
 
 class PolicyFileError(ValueError):
     """A policy file that cannot be read, naming the file and the entry."""
-
-
-def _bits(state: State) -> str:
-    return "".join(str(b) for b in state)
 
 
 @dataclass
@@ -76,7 +72,7 @@ class PolicyFile:
                 "concurrency": self.concurrency,
                 "rules": self.rules,
                 "seed": self.seed,
-                "policy": {_bits(s): a for s, a in sorted(self.policy.items())},
+                "policy": {state_bits(s): a for s, a in sorted(self.policy.items())},
             },
             indent=1,
         )

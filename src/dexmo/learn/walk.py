@@ -8,12 +8,11 @@ rotation, whether it fell, and the drives' peak torques (from a plant that measu
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
-from dexmo.knuckle.actions import Action, State
+from dexmo.knuckle.actions import Action, State, state_bits
 from dexmo.knuckle.plant import Plant, StepResult
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.learn.experiment import Trace, run_policy
@@ -87,10 +86,6 @@ class WalkResult:
         }
 
 
-def _bits(state: State) -> str:
-    return "".join(str(b) for b in state)
-
-
 def walk(
     plant: Plant,
     mdp: KnuckleMDP,
@@ -123,7 +118,7 @@ def walk(
                 result.forward,
                 result.translation,
                 result.rotation_cw,
-                _bits(result.state),
+                state_bits(result.state),
                 peak_torques_nm=peaks,
             )
         steps.append(step)
@@ -132,6 +127,4 @@ def walk(
 
     trace = run_policy(plant, mdp, choose, n_actions, on_action=record)
     name = str(getattr(plant, "name", type(plant).__name__))
-    if math.isnan(trace.displacement):
-        raise ValueError("walk: the plant reported a non-finite pose")
     return WalkResult(task, name, seed, steps, trace)
