@@ -82,11 +82,11 @@ def knuckle_states() -> dict[str, Any]:
     }
 
 
-PHYSICS_RUNS = {False: 3, True: 2}
+PHYSICS_RUNS = {False: 2, True: 1}
 """Learning runs per configuration in physics, full / ``--quick``: a run learns on the MuJoCo
 plant for about 100 CPU seconds, so the paper's 10 per configuration (40 runs) would take the
-reproduction far past 15 minutes on 2 cores; ``benchmarks/learn_physics.py`` and
-``dexmo sweep --plant mujoco`` run more."""
+reproduction far past 15 minutes on 2 cores (with 3 it took 15.6 minutes);
+``dexmo sweep --plant mujoco`` runs more (the README's physics rows: 10 per configuration)."""
 
 PHYSICS_RANDOM_TRIALS = {False: 5, True: 2}
 """Trials of the random policy in physics (Fig. 8), full / ``--quick``."""

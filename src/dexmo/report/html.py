@@ -369,8 +369,8 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
     ]
     quick_html = (
         '<p class="quick" id="quick-mode">Quick mode (<code>--quick</code>): 3 runs per '
-        "configuration and 3 tour seeds instead of 10, 2 physics learning runs per configuration "
-        "instead of 3, lower frame rates. Numbers are indicative; "
+        "configuration and 3 tour seeds instead of 10, 1 physics learning run per configuration "
+        "instead of 2, lower frame rates. Numbers are indicative; "
         "run <code>dexmo reproduce</code> without <code>--quick</code> for the reproduction.</p>"
         if results.get("quick")
         else ""

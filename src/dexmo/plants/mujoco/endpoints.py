@@ -5,8 +5,9 @@
   (a cosine profile over :data:`MOVE_S`) while, in the nullspace of the knuckle's position, the
   arm climbs the gradient of its manipulability; the other knuckles stay at their contacts.
 * **place** (:mod:`dexmo.controllers.place_endpoint`): the raised knuckle is carried to above
-  the point where the resulting tripod's equal-load centroid has the COM's forward coordinate
-  (COM = ZMP), then set down until it takes load.
+  the point, ``place_lateral`` (0.08 m) from the mid-plane, where the resulting tripod's
+  equal-load centroid has the COM's forward coordinate (COM = ZMP), then set down until it
+  takes load.
 """
 
 from __future__ import annotations
