@@ -102,6 +102,16 @@ VIDEO_FPS = {False: 10, True: 5}
 software renderer, and a knuckle-walking gait moves at centimetres per second."""
 
 
+def _learn_in_physics(job: tuple[str, bool, int, int, int | None]) -> Any:
+    """One configuration's runs on the MuJoCo plant (module-level: a process pool ships it)."""
+    from dexmo.plants.mujoco import MuJoCoFactory
+
+    task, concurrency, runs, seed, steps = job
+    return run_experiments(
+        task, runs, seed, concurrency=concurrency, plant=MuJoCoFactory(), steps=steps
+    )
+
+
 def physics_learning(
     out: Path,
     seed: int,
@@ -114,6 +124,8 @@ def physics_learning(
     """Sec. IV in physics: the four learning configurations on the MuJoCo plant, Fig. 8 there
     (with a random policy run in physics), and videos of the first learned forward and rotate
     gaits (:data:`VIDEO_ACTIONS` greedy actions)."""
+    from concurrent.futures import ProcessPoolExecutor
+
     from dexmo.knuckle.reachability import KnuckleMDP
     from dexmo.learn.experiment import run_policy
     from dexmo.learn.runner import random_policy_traces
@@ -123,19 +135,11 @@ def physics_learning(
     from dexmo.ubot.render import RenderingUnavailable
 
     factory = MuJoCoFactory()
-    learned = {
-        (task, concurrency): run_experiments(
-            task,
-            runs,
-            seed,
-            concurrency=concurrency,
-            plant=factory,
-            steps=steps,
-            workers=PHYSICS_WORKERS,
-        )
-        for task in ("forward", "rotate")
-        for concurrency in (True, False)
-    }
+    configurations = [(task, c) for task in ("forward", "rotate") for c in (True, False)]
+    jobs = [(task, c, runs, seed, steps) for task, c in configurations]
+    # the four configurations spread over the workers, each learning one at a time
+    with ProcessPoolExecutor(PHYSICS_WORKERS) as pool:
+        learned = dict(zip(configurations, pool.map(_learn_in_physics, jobs), strict=True))
     randoms = random_policy_traces(random_trials, seed, plant=factory)
     result: dict[str, Any] = {
         "runs": runs,
