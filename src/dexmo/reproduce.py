@@ -124,10 +124,9 @@ def physics_learning(
     """Sec. IV in physics: the four learning configurations on the MuJoCo plant, Fig. 8 there
     (with a random policy run in physics), and videos of the first learned forward and rotate
     gaits (:data:`VIDEO_ACTIONS` greedy actions)."""
-    from concurrent.futures import ProcessPoolExecutor
-
     from dexmo.knuckle.reachability import KnuckleMDP
     from dexmo.learn.experiment import run_policy
+    from dexmo.learn.pool import process_pool
     from dexmo.learn.runner import random_policy_traces
     from dexmo.plants.mujoco import MuJoCoFactory
     from dexmo.report.figures import write_physics_fig8
@@ -138,7 +137,7 @@ def physics_learning(
     configurations = [(task, c) for task in ("forward", "rotate") for c in (True, False)]
     jobs = [(task, c, runs, seed, steps) for task, c in configurations]
     # the four configurations spread over the workers, each learning one at a time
-    with ProcessPoolExecutor(PHYSICS_WORKERS) as pool:
+    with process_pool(PHYSICS_WORKERS) as pool:
         learned = dict(zip(configurations, pool.map(_learn_in_physics, jobs), strict=True))
     randoms = random_policy_traces(random_trials, seed, plant=factory)
     result: dict[str, Any] = {

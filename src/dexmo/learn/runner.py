@@ -107,9 +107,9 @@ def run_experiments(
         for k in range(runs)
     ]
     if workers > 1 and runs > 1:
-        from concurrent.futures import ProcessPoolExecutor
+        from dexmo.learn.pool import process_pool
 
-        with ProcessPoolExecutor(min(workers, runs)) as pool:
+        with process_pool(min(workers, runs)) as pool:
             results = list(pool.map(_run, jobs))
     else:
         results = [_run(job, mdp, on_step) for job in jobs]

@@ -25,13 +25,14 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable, Iterator
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, wait
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from dexmo.atomic import atomic_path, temporary_sibling, write_text
 from dexmo.knuckle.plant import PlantFactory
+from dexmo.learn.pool import process_pool
 from dexmo.learn.runner import PAPER_CONVERGENCE_STEPS
 from dexmo.learn.tasks import TASKS
 from dexmo.plants.quasistatic import QuasiStaticFactory
@@ -163,7 +164,7 @@ def probe_ray_cluster(address: str, timeout: float = RAY_PROBE_TIMEOUT_S) -> Non
 
 
 def _local(specs: list[RunSpec], workers: int) -> Iterator[dict[str, Any]]:
-    pool = ProcessPoolExecutor(max_workers=workers)
+    pool = process_pool(workers)
     try:
         pending = {pool.submit(run_one, s) for s in specs}
         while pending:
