@@ -11,6 +11,10 @@ from dexmo.knuckle.actions import Action, State
 from dexmo.knuckle.tables import N_CONTROLLERS
 from dexmo.knuckle.transitions import TransitionRules
 
+PEAK_TORQUE_KEY = "peak_nm."
+"""Prefix of the :attr:`StepResult.info` keys in which a plant that measures torques reports an
+action's peak |torque| per actuator (N m): ``peak_nm.<actuator>``."""
+
 FALLEN: State = (0,) * N_CONTROLLERS
 """The state a learner is shown after a fall: no controller converged, so no action is valid
 (a dead end, :func:`dexmo.knuckle.validity.is_stable`); the episode ends and the plant is reset."""

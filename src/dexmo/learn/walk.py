@@ -13,11 +13,9 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from dexmo.knuckle.actions import Action, State, state_bits
-from dexmo.knuckle.plant import Plant, StepResult
+from dexmo.knuckle.plant import PEAK_TORQUE_KEY, Plant, StepResult
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.learn.experiment import Trace, run_policy
-
-PEAK_PREFIX = "peak_nm."
 
 
 @dataclass(frozen=True)
@@ -108,9 +106,9 @@ def walk(
         else:
             info = result.info
             peaks = {
-                k[len(PEAK_PREFIX) :]: round(v, 4)
+                k[len(PEAK_TORQUE_KEY) :]: round(v, 4)
                 for k, v in info.items()
-                if k.startswith(PEAK_PREFIX)
+                if k.startswith(PEAK_TORQUE_KEY)
             }
             step = WalkStep(
                 action.label,

@@ -47,7 +47,7 @@ import numpy as np
 from dexmo.controllers import DEFAULT_CONTROL, ControlParameters, forward_axis, to_base
 from dexmo.knuckle.actions import Action, State
 from dexmo.knuckle.exceptions import PlantFault
-from dexmo.knuckle.plant import StepResult
+from dexmo.knuckle.plant import PEAK_TORQUE_KEY, StepResult
 from dexmo.knuckle.tables import (
     CONTROLLERS,
     LEFT_TRIPOD,
@@ -235,7 +235,7 @@ class MuJoCoPlant:
         info = {"simulated_s": sum(ph.duration_s for ph in phases)}
         for ph in phases:
             for name, value in (ph.peak_torques_nm or {}).items():
-                key = f"peak_nm.{name}"
+                key = PEAK_TORQUE_KEY + name
                 info[key] = max(info.get(key, 0.0), float(value))
         return info
 
