@@ -112,6 +112,43 @@ def _learn_in_physics(job: tuple[str, bool, int, int, int | None]) -> Any:
     )
 
 
+def _record_walks(
+    out: Path, walks: list[tuple[str, int, dict[Any, int]]], fps: int
+) -> dict[str, Any]:
+    """Videos of learned gaits on the MuJoCo plant: per ``(task, seed, greedy policy)``,
+    ``walk_<task>_mujoco.mp4`` of :data:`VIDEO_ACTIONS` greedy actions from the quadruped, and
+    ``video_<task>`` (what the walk did) in the result; ``media_error`` if rendering is
+    unavailable (module-level: it runs in a process of its own)."""
+    from dexmo.learn.experiment import run_policy
+    from dexmo.plants.mujoco import MuJoCoFactory
+    from dexmo.report.walk_video import recording
+    from dexmo.ubot.render import RenderingUnavailable
+
+    factory = MuJoCoFactory()
+    result: dict[str, Any] = {}
+    for task, seed, policy in walks:
+        mdp = KnuckleMDP(concurrency=True)
+        robot = factory(seed)
+
+        def greedy(state: Any, valid: tuple[int, ...], policy: dict[Any, int] = policy) -> int:
+            k = policy.get(state)
+            return int(k) if k in valid else min(valid)
+
+        try:
+            with recording(robot.physics, out / f"walk_{task}_mujoco.mp4", fps=fps):
+                trace = run_policy(robot, mdp, greedy, VIDEO_ACTIONS)
+        except RenderingUnavailable as exc:
+            result["media_error"] = str(exc)
+            break
+        result[f"video_{task}"] = {
+            "seed": seed,
+            "forward_m": trace.forward[-1],
+            "rotation_rad": trace.rotation[-1],
+            "falls": trace.falls,
+        }
+    return result
+
+
 def physics_learning(
     out: Path,
     seed: int,
@@ -124,14 +161,10 @@ def physics_learning(
     """Sec. IV in physics: the four learning configurations on the MuJoCo plant, Fig. 8 there
     (with a random policy run in physics), and videos of the first learned forward and rotate
     gaits (:data:`VIDEO_ACTIONS` greedy actions)."""
-    from dexmo.knuckle.reachability import KnuckleMDP
-    from dexmo.learn.experiment import run_policy
-    from dexmo.learn.pool import process_pool
+    from dexmo.learn.pool import in_fresh_process, process_pool
     from dexmo.learn.runner import random_policy_traces
     from dexmo.plants.mujoco import MuJoCoFactory
     from dexmo.report.figures import write_physics_fig8
-    from dexmo.report.walk_video import recording
-    from dexmo.ubot.render import RenderingUnavailable
 
     factory = MuJoCoFactory()
     configurations = [(task, c) for task in ("forward", "rotate") for c in (True, False)]
@@ -150,29 +183,16 @@ def physics_learning(
         "fig8": write_physics_fig8(out, learned, randoms),
     }
     media["fig8_mujoco"] = out / result["fig8"]["file"]
-    for task in ("forward", "rotate"):
-        first = learned[(task, True)].results[0]
-        mdp = KnuckleMDP(concurrency=True)
-        robot = factory(first.seed)
-        video = out / f"walk_{task}_mujoco.mp4"
-
-        def greedy(state: Any, valid: tuple[int, ...], policy: Any = first.policy) -> int:
-            k = policy.get(state)
-            return int(k) if k in valid else min(valid)
-
-        try:
-            with recording(robot.physics, video, fps=fps):
-                trace = run_policy(robot, mdp, greedy, VIDEO_ACTIONS)
-        except RenderingUnavailable as exc:
-            result["media_error"] = str(exc)
-            break
-        media[f"walk_{task}"] = video
-        result[f"video_{task}"] = {
-            "seed": first.seed,
-            "forward_m": trace.forward[-1],
-            "rotation_rad": trace.rotation[-1],
-            "falls": trace.falls,
-        }
+    walks = [
+        (task, learned[(task, True)].results[0].seed, learned[(task, True)].results[0].policy)
+        for task in ("forward", "rotate")
+    ]
+    # rendered in a process of its own: the GL context does not give its memory back
+    videos = in_fresh_process(_record_walks, out, walks, fps)
+    for task, _, _ in walks:
+        if f"video_{task}" in videos:
+            media[f"walk_{task}"] = out / f"walk_{task}_mujoco.mp4"
+    result.update(videos)
     return result
 
 
@@ -196,6 +216,7 @@ def run_reproduction(
         if progress is not None:
             progress(label)
 
+    from dexmo.learn.pool import in_fresh_process
     from dexmo.posture.tour import run_tour, tour_summary
     from dexmo.posture.tour_video import record_tour
     from dexmo.ubot.render import RenderingUnavailable
@@ -244,8 +265,13 @@ def run_reproduction(
     step(SECTIONS[5])
     media: dict[str, Path] = {"fig2": draw_transition_graph(out / "fig2_transition_graph.svg")}
     try:
-        results["tour"] = record_tour(
-            seed, out / "tour.mp4", fps=10 if quick else 25, strip=out / "fig5_tour_strip.png"
+        # rendered in a process of its own: the GL context does not give its memory back
+        results["tour"] = in_fresh_process(
+            record_tour,
+            seed,
+            out / "tour.mp4",
+            fps=10 if quick else 25,
+            strip=out / "fig5_tour_strip.png",
         )
         media["video"] = out / "tour.mp4"
         media["strip"] = out / "fig5_tour_strip.png"

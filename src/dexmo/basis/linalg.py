@@ -122,23 +122,39 @@ class NullspaceBasis:
         self.rcond = rcond
 
     def add(self, rows: FloatArray) -> None:
-        """Extend the span by ``rows`` (a task Jacobian)."""
-        for row in rows:
-            length = math.sqrt(float(row @ row))
+        """Extend the span by ``rows`` (a task Jacobian).
+
+        The block is first orthogonalized against the rows already held in one product, then
+        row by row against the rows this block adds (equal to classical Gram-Schmidt against
+        all of them in exact arithmetic, since the two sets are orthogonal). A full span
+        (rank n) takes nothing more."""
+        n = self._rows.shape[0]
+        start = self.rank
+        if start == n:
+            return
+        if rows.shape[0] == 1:
+            lengths = [math.sqrt(float(rows[0] @ rows[0]))]
+        else:
+            lengths = np.sqrt(np.einsum("ij,ij->i", rows, rows)).tolist()
+        if start:
+            held = self._rows[:start]
+            rows = rows - (rows @ held.T) @ held
+        for j, length in enumerate(lengths):
             if length <= self.atol:
                 continue
             m = self.rank
-            if m == 0:
-                r = row
-                norm = length
-            else:
+            if m == n:
+                return
+            r = rows[j]
+            if m > start:
+                new = self._rows[start:m]
+                r = r - (r @ new.T) @ new
+            norm = math.sqrt(float(r @ r))
+            if m and norm < 0.5 * length:
                 q = self._rows[:m]
-                r = row - (row @ q.T) @ q
+                r = r - (r @ q.T) @ q
                 norm = math.sqrt(float(r @ r))
-                if norm < 0.5 * length:
-                    r = r - (r @ q.T) @ q
-                    norm = math.sqrt(float(r @ r))
-            if norm <= max(self.atol, self.rcond * length) or m == self._rows.shape[0]:
+            if norm <= max(self.atol, self.rcond * length):
                 continue
             self._rows[m] = r / norm
             self.rank = m + 1
@@ -147,6 +163,8 @@ class NullspaceBasis:
         """:math:`N v`."""
         if self.rank == 0:
             return vector
+        if self.rank == self._rows.shape[0]:
+            return np.zeros_like(vector)
         q = self._rows[: self.rank]
         result: FloatArray = vector - (vector @ q.T) @ q
         return result
