@@ -2,7 +2,8 @@
 plain NumPy Eq. (2) computing the same update, for 2, 3 and 5 levels at 2, 11 and 30 DOF, with
 1-row tasks (a scalar sensor per level) and 3-row tasks (a 3-vector sensor per level).
 
-Per case, microseconds per update, measured side by side in one process (best of 5 repeats):
+Per case, microseconds per update, measured side by side in one process (the three timed in
+turn within each of 15 repeats, the best repeat of each kept):
 
 * ``naive``: reads each level's sensor (sigma_k = A_k tau), forms e_k, J_k = 2 e_k^T de_k/dtau
   and phi_k, then ``numpy.linalg.pinv`` of each J_k and of the stacked task Jacobians of the
@@ -79,8 +80,16 @@ def core_update(tau: np.ndarray, matrices: list[np.ndarray], refs: list[np.ndarr
     return prioritized_update(deltas, tasks, remaining_nullspace=False)[0]
 
 
-def per_call_us(fn: Callable[[], object], number: int) -> float:
-    return min(timeit.repeat(fn, number=number, repeat=5)) / number * 1e6
+def per_call_us(
+    fns: dict[str, Callable[[], object]], number: int, repeats: int = 15
+) -> dict[str, float]:
+    """Best microseconds per call of each function, the functions timed in turn within every
+    repeat (so a burst of load on this noisy machine hits all of them alike)."""
+    best = dict.fromkeys(fns, float("inf"))
+    for _ in range(repeats):
+        for name, fn in fns.items():
+            best[name] = min(best[name], timeit.timeit(fn, number=number) / number * 1e6)
+    return best
 
 
 def main() -> None:
@@ -97,10 +106,15 @@ def main() -> None:
                 np.testing.assert_allclose(
                     core_update(tau, matrices, refs), expected, atol=1e-9, rtol=1e-9
                 )
-                number = 2000 if n < 30 else 1000
-                naive = per_call_us(lambda t=tau, m=matrices, r=refs: naive_update(t, m, r), number)
-                fast = per_call_us(lambda s=stack, t=tau: s.update(t), number)
-                core = per_call_us(lambda t=tau, m=matrices, r=refs: core_update(t, m, r), number)
+                times = per_call_us(
+                    {
+                        "naive": lambda t=tau, m=matrices, r=refs: naive_update(t, m, r),
+                        "stack": lambda s=stack, t=tau: s.update(t),
+                        "core": lambda t=tau, m=matrices, r=refs: core_update(t, m, r),
+                    },
+                    number=400 if n < 30 else 200,
+                )
+                naive, fast, core = times["naive"], times["stack"], times["core"]
                 ratio = naive / fast
                 worst = min(worst, ratio)
                 marks = "ratio ok" if ratio >= 3 else "RATIO < 3"

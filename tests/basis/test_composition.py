@@ -24,7 +24,7 @@ def random_stack(data, depth: int, n: int):
     q = control(n)
     controllers = []
     for k in range(depth):
-        m = data.draw(st.integers(1, 2), label=f"rows{k}")
+        m = data.draw(st.integers(1, 3), label=f"rows{k}")
         a = data.draw(arrays(float, (m, n), elements=elements), label=f"A{k}")
         b = data.draw(arrays(float, m, elements=elements), label=f"b{k}")
         ref = data.draw(arrays(float, m, elements=elements), label=f"ref{k}")

@@ -102,6 +102,74 @@ def _clean_projector(projector: FloatArray) -> FloatArray:
     return result
 
 
+def _inverse_cholesky(g: list[list[float]], bounds: list[float]) -> list[list[float]] | None:
+    """:math:`L^{-1}` of the Cholesky factor of the small Gram matrix ``g`` (:math:`g = LL^T`),
+    or None if a pivot (a row's squared length left after the rows before it) is at or below
+    its bound. Scalars: ``g`` is a task's few rows square (closed form up to three).
+    """
+    k = len(g)
+    if k <= 3:
+        p0 = g[0][0]
+        if p0 <= bounds[0]:
+            return None
+        l00 = math.sqrt(p0)
+        if k == 1:
+            return [[1.0 / l00]]
+        l10 = g[1][0] / l00
+        p1 = g[1][1] - l10 * l10
+        if p1 <= bounds[1]:
+            return None
+        l11 = math.sqrt(p1)
+        i00, i11 = 1.0 / l00, 1.0 / l11
+        i10 = -l10 * i00 * i11
+        if k == 2:
+            return [[i00, 0.0], [i10, i11]]
+        l20 = g[2][0] / l00
+        l21 = (g[2][1] - l20 * l10) / l11
+        p2 = g[2][2] - l20 * l20 - l21 * l21
+        if p2 <= bounds[2]:
+            return None
+        i22 = 1.0 / math.sqrt(p2)
+        return [
+            [i00, 0.0, 0.0],
+            [i10, i11, 0.0],
+            [-(l20 * i00 + l21 * i10) * i22, -l21 * i11 * i22, i22],
+        ]
+    low: list[list[float]] = []
+    inverse: list[list[float]] = []
+    for j in range(k):
+        gj = g[j]
+        lj = []
+        for i in range(j):
+            li = low[i]
+            acc = gj[i]
+            for c in range(i):
+                acc -= lj[c] * li[c]
+            lj.append(acc / li[i])
+        pivot = gj[j]
+        for x in lj:
+            pivot -= x * x
+        if pivot <= bounds[j]:
+            return None
+        d = math.sqrt(pivot)
+        lj.append(d)
+        low.append(lj)
+        # row j of L^-1: (e_j - sum_i L[j][i] row_i(L^-1)) / L[j][j]
+        inv_j = [0.0] * k
+        inv_j[j] = 1.0 / d
+        for i in range(j):
+            f = lj[i] / d
+            for c, value in enumerate(inverse[i]):
+                inv_j[c] -= f * value
+        inverse.append(inv_j)
+    return inverse
+
+
+WELL_CONDITIONED = 1e-4
+"""Smallest squared fraction of a row's length that :class:`NullspaceBasis` adds in a block
+(below it, row by row with the exact thresholds)."""
+
+
 class NullspaceBasis:
     r"""The nullspace projector :math:`N = I - Q^TQ` of a cascade of task Jacobians, held as the
     orthonormal rows :math:`Q` that span their row spaces (the fast path of
@@ -110,7 +178,8 @@ class NullspaceBasis:
     :meth:`add` orthogonalizes each new row against :math:`Q` by classical Gram-Schmidt, a second
     pass only when the first cancelled more than half the row ("twice is enough"), and keeps
     what is left if it is longer than ``max(atol, rcond * |row|)``: the thresholds of
-    :func:`pseudoinverse`, so :math:`N` equals what :func:`project_out` builds to round-off.
+    :func:`pseudoinverse`, so :math:`N` equals what :func:`project_out` builds to round-off
+    (a block of rows that is far from those thresholds goes in at once, by Cholesky QR).
     :meth:`project` applies :math:`N` with two small matrix-vector products: no
     :math:`n \times n` matrix and no SVD.
     """
@@ -124,13 +193,18 @@ class NullspaceBasis:
     def add(self, rows: FloatArray) -> None:
         """Extend the span by ``rows`` (a task Jacobian).
 
-        The block is first orthogonalized against the rows already held in one product, then
-        row by row against the rows this block adds (equal to classical Gram-Schmidt against
-        all of them in exact arithmetic, since the two sets are orthogonal). A full span
-        (rank n) takes nothing more."""
+        A well-conditioned block of several rows is added at once
+        (:meth:`_add_well_conditioned`). Otherwise the block is orthogonalized against the rows
+        already held in one product, then row by row against the rows this block adds (equal
+        to classical Gram-Schmidt against all of them in exact arithmetic, since the two sets
+        are orthogonal), with the thresholds above. A full span (rank n) takes nothing more."""
         n = self._rows.shape[0]
         start = self.rank
         if start == n:
+            return
+        # a block: at most as many rows as there is room for; if those go in, either they are
+        # all the rows or the span is full and the rest cannot add to it
+        if rows.shape[0] > 1 and self._add_well_conditioned(rows[: n - start]):
             return
         if rows.shape[0] == 1:
             lengths = [math.sqrt(float(rows[0] @ rows[0]))]
@@ -158,6 +232,36 @@ class NullspaceBasis:
                 continue
             self._rows[m] = r / norm
             self.rank = m + 1
+
+    def _add_well_conditioned(self, rows: FloatArray) -> bool:
+        r"""Add a block of rows at once by Cholesky QR, if every row keeps at least
+        :data:`WELL_CONDITIONED` of its squared length after the ones before it (then the
+        row-by-row thresholds keep all of them); otherwise add nothing and return False.
+
+        With :math:`B` the block orthogonalized against the held rows and :math:`BB^T = LL^T`,
+        the new rows are :math:`L^{-1}B`: Gram-Schmidt of :math:`B` in exact arithmetic. Under
+        the pivot bound every row keeps at least 1 % of its length, so one orthogonalizing pass
+        suffices (the new rows are orthogonal to the held ones to about :math:`10^4\epsilon`)
+        and :math:`L^{-1}B` is orthonormal to about :math:`\epsilon\,\kappa(B)^2 \le 10^{-11}`:
+        four small products instead of a few per row."""
+        k = rows.shape[0]
+        start = self.rank
+        squares = (rows @ rows.T).tolist()
+        lengths2 = [squares[j][j] for j in range(k)]
+        if start:
+            held = self._rows[:start]
+            block = rows - (rows @ held.T) @ held
+            g = (block @ block.T).tolist()
+        else:
+            block = rows
+            g = squares
+        bounds = [max(WELL_CONDITIONED * n2, self.atol * self.atol) for n2 in lengths2]
+        inverse = _inverse_cholesky(g, bounds)
+        if inverse is None:
+            return False
+        self._rows[start : start + k] = np.array(inverse) @ block
+        self.rank = start + k
+        return True
 
     def project(self, vector: FloatArray) -> FloatArray:
         """:math:`N v`."""

@@ -119,6 +119,8 @@ class UBotPhysics:
         self._geom_part[self._floor] = -1
         self._stamp = 0
         self._warning_counts = self.data.warning.number  # a live view of MuJoCo's counters
+        # the same memory as a memoryview: any() over 8 ints in C, a tenth of ndarray.any()
+        self._warning_memory = memoryview(self._warning_counts)
         self._contact_key: tuple[float, int, int, int] | None = None
         self._contact_cache: tuple[np.ndarray, np.ndarray, np.ndarray] = (
             np.zeros(0, dtype=int),
@@ -151,6 +153,11 @@ class UBotPhysics:
         # jointpos sensor holds the value at the last force computation, one step earlier)
         self._shoulder_q = {side: self._qadr[f"{side}_shoulder_pitch"] for side in SIDES}
         self._elbow_q = {side: self._qadr[f"{side}_elbow"] for side in SIDES}
+        left, right = (
+            (self._shoulder_q[side], self._elbow_q[side], self._knuckle_adr[side])
+            for side in SIDES
+        )
+        self._side_adr = (left, right)
         # contact sensors "found force(3) torque(3) pos(3)": one per support part, then the
         # whole robot; the "body" part is the robot minus the support parts
         clo = adr(f"{QUADRUPED_SUPPORT[0]}_contact")
@@ -187,7 +194,7 @@ class UBotPhysics:
             mujoco.mj_step(m, d)
         else:
             mujoco.mj_step(m, d, nstep=n)
-        if self._warning_counts.any():
+        if any(self._warning_memory):
             kinds = self.warnings()
             self._warning_counts[:] = 0  # reported once: the next fault is reported afresh
             raise PhysicsError(
@@ -433,35 +440,43 @@ class UBotPhysics:
 
     def paper_variables(self) -> PaperVariables:
         """All of Fig. 3 and the ZMPs of the paper's three stances in one read: what a
-        controller running at every physics step should call (see ``benchmarks/sim.py``)."""
+        controller running at every physics step should call (see ``benchmarks/sim.py``).
+        The same values as the accessors one by one (tested), in scalar arithmetic inline."""
         s = self._fresh()
         self._fresh_contacts()
         tilt, h = self._tilt, self._heading
         ch, sh = math.cos(h), math.sin(h)
         a = self._axle_adr
-        q = self._qpos.tolist()
-        per_side = []
-        for side in SIDES:
-            theta2 = wrap_angle(math.pi - q[self._shoulder_q[side]])
-            theta3 = q[self._elbow_q[side]]
-            k = self._knuckle_adr[side]
-            l4 = (s[k] - s[a]) * ch + (s[k + 1] - s[a + 1]) * sh
-            per_side.append((theta2, theta3, 1.5 * math.pi - (tilt + theta2 + theta3), l4))
-        (lw, lwx, lwy), (rw, rwx, rwy), (lk, lkx, lky), (rk, rkx, rky) = self._wrench
+        ax, ay = s[a], s[a + 1]
+        qpos = self._qpos
+        left, right = self._side_adr
+        # theta2 = wrap(pi - q_shoulder), theta3 = q_elbow, theta4 = 3 pi / 2 - sum, l4
+        l2 = math.remainder(math.pi - qpos[left[0]], _TAU)
+        r2 = math.remainder(math.pi - qpos[right[0]], _TAU)
+        if l2 == -math.pi:
+            l2 = math.pi
+        if r2 == -math.pi:
+            r2 = math.pi
+        l3 = float(qpos[left[1]])
+        r3 = float(qpos[right[1]])
+        lk, rk = left[2], right[2]
+        (lw, lwx, lwy), (rw, rwx, rwy), (lf, lfx, lfy), (rf, rfx, rfy) = self._wrench
         wheels, wx, wy = lw + rw, lwx + rwx, lwy + rwy
-        left, right = per_side
         c = self._com_adr
         return PaperVariables(
             tilt,
-            (left[0], right[0]),
-            (left[1], right[1]),
-            (left[2], right[2]),
-            (left[3], right[3]),
+            (l2, r2),
+            (l3, r3),
+            (1.5 * math.pi - (tilt + l2 + l3), 1.5 * math.pi - (tilt + r2 + r3)),
+            (
+                (s[lk] - ax) * ch + (s[lk + 1] - ay) * sh,
+                (s[rk] - ax) * ch + (s[rk + 1] - ay) * sh,
+            ),
             (s[c], s[c + 1], s[c + 2]),
-            (lw, rw, lk, rk),
-            _centre(wheels + lk + rk, wx + lkx + rkx, wy + lky + rky),
-            _centre(wheels + lk, wx + lkx, wy + lky),
-            _centre(wheels + rk, wx + rkx, wy + rky),
+            (lw, rw, lf, rf),
+            _centre(wheels + lf + rf, wx + lfx + rfx, wy + lfy + rfy),
+            _centre(wheels + lf, wx + lfx, wy + lfy),
+            _centre(wheels + rf, wx + rfx, wy + rfy),
         )
 
     def head_top_height(self) -> float:
