@@ -139,7 +139,7 @@ def _inverse_cholesky(g: list[list[float]], bounds: list[float]) -> list[list[fl
     inverse: list[list[float]] = []
     for j in range(k):
         gj = g[j]
-        lj = []
+        lj: list[float] = []
         for i in range(j):
             li = low[i]
             acc = gj[i]
