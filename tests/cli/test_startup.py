@@ -1,6 +1,7 @@
 """The command line starts light: ``--version`` and ``states`` import no MuJoCo, and the names
 it offers mirror the registries they stand for."""
 
+import json
 import subprocess
 import sys
 
@@ -45,3 +46,23 @@ def test_the_offered_names_mirror_the_registries():
     assert tuple(RULE_SETS) == choices.RULES
     assert choices.EPISODE_LENGTH == EPISODE_LENGTH
     assert demo_cmd.QUADRUPED_TILT == QUADRUPED_TILT
+
+
+def test_the_console_script_answers_version_before_importing_typer():
+    code = (
+        "import sys; sys.argv = ['dexmo', '--version']; import dexmo.cli; dexmo.cli.main(); "
+        "print(sorted(m for m in ('typer', 'rich', 'numpy') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    version, imported = out.stdout.strip().splitlines()
+    assert version.startswith("dexmo ") and version.split()[1][0].isdigit()
+    assert imported == "[]"
+
+
+def test_the_console_script_runs_the_app_for_everything_else():
+    code = (
+        "import sys; sys.argv = ['dexmo', 'states', '--json']; import dexmo.cli; dexmo.cli.main()"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert json.loads(out.stdout)["reachable_states"] == 144

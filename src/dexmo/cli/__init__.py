@@ -1,5 +1,38 @@
-"""The ``dexmo`` command (typer). Each sub-command lives in its own module."""
+"""The ``dexmo`` command (typer). Each sub-command lives in its own module.
 
-from dexmo.cli.app import app, main
+:func:`main` (the console script) answers ``dexmo --version`` before it imports typer and rich,
+which are most of the command's start-up; :data:`app` is imported on first use."""
+
+from __future__ import annotations
+
+import importlib
+import sys
+from typing import Any
 
 __all__ = ["app", "main"]
+
+
+def main() -> None:
+    """Entry point of the ``dexmo`` console script."""
+    if sys.argv[1:] == ["--version"]:
+        from dexmo import __version__
+
+        print(f"dexmo {__version__}")
+        return
+    _load().main()
+
+
+def _load() -> Any:
+    """Import the typer app; returns its module (``dexmo.cli.app``)."""
+    module = importlib.import_module("dexmo.cli.app")
+
+    # importing the submodule bound the package's name ``app`` to the module: the name means
+    # the typer app, as it did when this package imported it eagerly
+    globals()["app"] = module.app
+    return module
+
+
+def __getattr__(name: str) -> Any:
+    if name == "app":
+        return _load().app
+    raise AttributeError(f"module 'dexmo.cli' has no attribute {name!r}")

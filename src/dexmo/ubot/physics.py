@@ -154,8 +154,7 @@ class UBotPhysics:
         self._shoulder_q = {side: self._qadr[f"{side}_shoulder_pitch"] for side in SIDES}
         self._elbow_q = {side: self._qadr[f"{side}_elbow"] for side in SIDES}
         left, right = (
-            (self._shoulder_q[side], self._elbow_q[side], self._knuckle_adr[side])
-            for side in SIDES
+            (self._shoulder_q[side], self._elbow_q[side], self._knuckle_adr[side]) for side in SIDES
         )
         self._side_adr = (left, right)
         # contact sensors "found force(3) torque(3) pos(3)": one per support part, then the
