@@ -6,7 +6,7 @@ import pytest
 from typer.testing import CliRunner
 
 from dexmo.analysis.gait import ARM_DRIVES, analyze_gait, gait_cycle
-from dexmo.cli.app import app
+from dexmo.cli import app
 
 runner = CliRunner()
 

@@ -23,13 +23,8 @@ def main() -> None:
 
 
 def _load() -> Any:
-    """Import the typer app; returns its module (``dexmo.cli.app``)."""
-    module = importlib.import_module("dexmo.cli.app")
-
-    # importing the submodule bound the package's name ``app`` to the module: the name means
-    # the typer app, as it did when this package imported it eagerly
-    globals()["app"] = module.app
-    return module
+    """Import the typer app's module (:mod:`dexmo.cli.root`)."""
+    return importlib.import_module("dexmo.cli.root")
 
 
 def __getattr__(name: str) -> Any:
