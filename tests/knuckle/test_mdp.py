@@ -128,3 +128,24 @@ def test_placing_an_endpoint_that_is_down_changes_nothing():
         assert rules.next_state(STABLE_QUADRUPED, Action((10,))) == STABLE_QUADRUPED
     reposition = TransitionRules(place_requires_raised=False)
     assert reposition.next_state(STABLE_QUADRUPED, Action((10,)))[9] == 1
+
+
+def test_require_valid_agrees_with_why_invalid_on_every_state_and_action():
+    # require_valid returns early through is_valid; whatever it refuses is named as before
+    from dexmo.knuckle.tables import KnuckleTables
+    from dexmo.knuckle.validity import require_valid
+
+    tables = KnuckleTables.paper()
+    mdp = KnuckleMDP()
+    for state in mdp.states:
+        for action in allowable_actions():
+            reason = why_invalid(state, action, tables)
+            if reason is None:
+                require_valid(state, action, tables)
+            else:
+                with pytest.raises(InvalidActionError, match=r"invalid in state") as caught:
+                    require_valid(state, action, tables)
+                assert reason in str(caught.value)
+    for malformed in ((1, 0), (2,) + (0,) * 10, (1,) * 12):
+        with pytest.raises(InvalidActionError, match="11 bits"):
+            require_valid(malformed, Action((1,)), tables)

@@ -13,6 +13,8 @@ from dexmo.knuckle.actions import Action, State
 from dexmo.knuckle.exceptions import InvalidActionError
 from dexmo.knuckle.tables import CONTROLLERS, N_CONTROLLERS, STABILITY, KnuckleTables
 
+_BITS = frozenset((0, 1))
+
 
 def check_state(state: State) -> State:
     """Validate an 11-bit state tuple."""
@@ -73,7 +75,12 @@ def is_valid(state: State, action: Action, tables: KnuckleTables) -> bool:
 
 
 def require_valid(state: State, action: Action, tables: KnuckleTables) -> None:
-    """Raise :class:`InvalidActionError` naming the forbidding table entries."""
+    """Raise :class:`InvalidActionError` naming the forbidding table entries.
+
+    A well-formed state in which the action is valid (every step of learning) returns after
+    :func:`is_valid`; anything else takes :func:`why_invalid`, which names what is wrong."""
+    if len(state) == N_CONTROLLERS and _BITS.issuperset(state) and is_valid(state, action, tables):
+        return
     reason = why_invalid(state, action, tables)
     if reason is not None:
         raise InvalidActionError(f"action {action.label} is invalid in state {state}: {reason}")

@@ -111,7 +111,10 @@ class QuasiStaticPlant:
         self._cache: dict[tuple[Configuration, Action], tuple[Configuration, np.ndarray]] = {}
         self._bits_cache: dict[Configuration, State] = {}
         self._world = np.zeros(3)
-        self._configuration = self._initial_configuration()
+        # the stabilized quadruped every episode starts from: a pure function of the geometry
+        # and the config, computed once (it was 15 % of a learning run, one per reset)
+        self._initial = self._initial_configuration()
+        self._configuration = self._initial
 
     def _initial_configuration(self) -> Configuration:
         geo = self.geometry
@@ -131,7 +134,7 @@ class QuasiStaticPlant:
 
     def reset(self) -> State:
         self._world = np.zeros(3)
-        self._configuration = self._initial_configuration()
+        self._configuration = self._initial
         return self.state
 
     @property
