@@ -66,3 +66,14 @@ def test_the_console_script_runs_the_app_for_everything_else():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     assert json.loads(out.stdout)["reachable_states"] == 144
+
+
+def test_learning_on_the_quasi_static_plant_imports_no_physics_and_no_graphs():
+    code = (
+        "import sys; from dexmo.learn.runner import run_experiments; "
+        "run_experiments('forward', 1, 0); "
+        "print(sorted(m for m in ('mujoco', 'scipy', 'matplotlib', 'networkx') "
+        "if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip().splitlines()[-1] == "[]"

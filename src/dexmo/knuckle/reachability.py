@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-
-import networkx as nx
+from typing import TYPE_CHECKING
 
 from dexmo.knuckle.actions import Action, State, allowable_actions
 from dexmo.knuckle.tables import KnuckleTables
 from dexmo.knuckle.transitions import DEFAULT_RULES, STABLE_QUADRUPED, TransitionRules
 from dexmo.knuckle.validity import check_state, is_stable, is_valid
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 PAPER_ALLOWABLE_ACTIONS = 25
 """Sec. IV-B: allowable actions of up to three controllers under Table II."""
@@ -78,6 +80,8 @@ class KnuckleMDP:
 
     def graph(self) -> nx.MultiDiGraph:
         """States as nodes, one edge per valid (state, action) labelled with the action."""
+        import networkx as nx  # here, not at import: learning never needs it (0.2 s to import)
+
         g = nx.MultiDiGraph()
         g.add_nodes_from(self.states)
         for t in self.transitions:
@@ -86,6 +90,8 @@ class KnuckleMDP:
 
     def has_cycle_with(self, controller: int) -> bool:
         """Is an action containing ``controller`` on a cycle reachable from the start?"""
+        import networkx as nx
+
         g = self.graph()
         component = {}
         for k, nodes in enumerate(nx.strongly_connected_components(g)):
