@@ -110,7 +110,7 @@ class QuasiStaticPlant:
         self.geometry = StanceGeometry.from_parameters(self.params)
         self._cache: dict[tuple[Configuration, Action], tuple[Configuration, np.ndarray]] = {}
         self._bits_cache: dict[Configuration, State] = {}
-        self._world = np.zeros(3)
+        self._world = (0.0, 0.0, 0.0)
         # the stabilized quadruped every episode starts from: a pure function of the geometry
         # and the config, computed once (it was 15 % of a learning run, one per reset)
         self._initial = self._initial_configuration()
@@ -126,14 +126,14 @@ class QuasiStaticPlant:
 
     @property
     def pose(self) -> tuple[float, float, float]:
-        return (float(self._world[0]), float(self._world[1]), float(self._world[2]))
+        return self._world
 
     @property
     def configuration(self) -> Configuration:
         return self._configuration
 
     def reset(self) -> State:
-        self._world = np.zeros(3)
+        self._world = (0.0, 0.0, 0.0)
         self._configuration = self._initial
         return self.state
 
@@ -193,11 +193,15 @@ class QuasiStaticPlant:
 
     def execute(self, action: Action) -> StepResult:
         config, delta = self.transition(self._configuration, action)
-        heading = self._world[2]
-        right = np.array([math.sin(heading), -math.cos(heading)])
-        forward = np.array([math.cos(heading), math.sin(heading)])
-        self._world[:2] += delta[0] * right + delta[1] * forward
-        self._world[2] += delta[2]
+        x, y, heading = self._world
+        sideways, ahead, turn = delta.tolist()
+        # the base's right axis is (sin h, -cos h) and its forward axis (cos h, sin h)
+        c, s = math.cos(heading), math.sin(heading)
+        self._world = (
+            x + (sideways * s + ahead * c),
+            y + (sideways * -c + ahead * s),
+            heading + turn,
+        )
         self._configuration = config
         state = self.bits(config)
         if not any(state[k - 1] for k in STABILITY):
@@ -206,7 +210,7 @@ class QuasiStaticPlant:
             )
         return StepResult(
             state=state,
-            forward=float(delta[1]),
-            translation=float(math.hypot(delta[0], delta[1])),
-            rotation_cw=float(-delta[2]),
+            forward=ahead,
+            translation=math.hypot(sideways, ahead),
+            rotation_cw=-turn,
         )
