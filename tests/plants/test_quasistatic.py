@@ -224,3 +224,28 @@ def test_placing_an_endpoint_makes_its_tripod_satisfy_com_equals_zmp(plant):
         tripod = {"right": 3, "left": 2}[side]
         margin = stability_margin(plant.geometry.com, support_polygon(plant, tripod))
         assert margin >= plant.config.zmp_margin  # the tripod's ZMP is the COM itself
+
+
+def test_the_memoised_stability_margin_is_the_margin_and_stays_bounded(monkeypatch):
+    import numpy as np
+
+    from dexmo.plants.quasistatic import geometry
+    from dexmo.ubot import support
+
+    monkeypatch.setattr(geometry, "MARGIN_MEMO_SIZE", 8)
+    monkeypatch.setattr(geometry, "_MARGINS", {})
+    rng = np.random.default_rng(5)
+    for _ in range(40):
+        polygon = [rng.normal(size=2) for _ in range(int(rng.integers(2, 6)))]
+        point = rng.normal(size=2) * 0.3
+        want = support.stability_margin(point, polygon)
+        assert geometry.stability_margin(point, polygon) == want
+        assert geometry.stability_margin(point.copy(), [p.copy() for p in polygon]) == want
+        assert len(geometry._MARGINS) <= 8
+    # a polygon with one more vertex is another key, even if its coordinates begin alike
+    square = [np.array(p, dtype=float) for p in ((0, 0), (1, 0), (1, 1), (0, 1))]
+    centre = np.array([0.5, 0.5])
+    assert geometry.stability_margin(centre, square) == 0.5
+    assert geometry.stability_margin(centre, square[:3]) == support.stability_margin(
+        centre, square[:3]
+    )

@@ -1,6 +1,7 @@
 """Ground-plane geometry of Fig. 4, derived from the one uBot-5 parameter set.
 
-Support polygons and stability margins live in :mod:`dexmo.ubot.support` (re-exported here).
+Support polygons and stability margins live in :mod:`dexmo.ubot.support` (re-exported here; the
+margin memoised, :func:`stability_margin`).
 
 Base frame (the paper's Fig. 4 axes): origin at the axle midpoint, ``x`` to the robot's right,
 ``y`` forward. Headings are counter-clockwise from the world ``X`` axis.
@@ -14,9 +15,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from dexmo.ubot import support as _support
 from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
 from dexmo.ubot.sagittal import arm_angles_for, closed_chain, open_chain
-from dexmo.ubot.support import convex_hull, stability_margin
+from dexmo.ubot.support import convex_hull
 
 __all__ = ["StanceGeometry", "convex_hull", "stability_margin"]
 
@@ -25,6 +27,27 @@ QUADRUPED_TILT = math.pi / 6
 
 REACH_MARGIN = 1.0
 """Fraction of the geometric maximum reach the plant allows an endpoint."""
+
+MARGIN_MEMO_SIZE = 1 << 16
+"""Most stability margins :func:`stability_margin` remembers (then it starts afresh)."""
+
+_MARGINS: dict[tuple[float, ...], float] = {}
+
+
+def stability_margin(point: np.ndarray, support: list[np.ndarray]) -> float:
+    """:func:`dexmo.ubot.support.stability_margin`, memoised on the exact coordinates.
+
+    A quasi-static episode asks for the same polygon and point again and again (learning the
+    forward task: 9,602 margins, 3,128 distinct), and the margin is a pure function of the
+    floats it reads, so a remembered one is the same number."""
+    key = (float(point[0]), float(point[1]), *(float(v) for p in support for v in p[:2]))
+    margin = _MARGINS.get(key)
+    if margin is None:
+        if len(_MARGINS) >= MARGIN_MEMO_SIZE:
+            _MARGINS.clear()
+        margin = _MARGINS[key] = _support.stability_margin(point, support)
+    return margin
+
 
 LATERAL_RANGE = 0.10
 """How far (m) a knuckle may stray sideways from its arm's shoulder line: keeps the two
