@@ -31,7 +31,7 @@ REACH_MARGIN = 1.0
 MARGIN_MEMO_SIZE = 1 << 16
 """Most stability margins :func:`stability_margin` remembers (then it starts afresh)."""
 
-_MARGINS: dict[tuple[float, ...], float] = {}
+_MARGINS: dict[tuple[tuple[float, ...], ...], float] = {}
 
 
 def stability_margin(point: np.ndarray, support: list[np.ndarray]) -> float:
@@ -40,7 +40,7 @@ def stability_margin(point: np.ndarray, support: list[np.ndarray]) -> float:
     A quasi-static episode asks for the same polygon and point again and again (learning the
     forward task: 9,602 margins, 3,128 distinct), and the margin is a pure function of the
     floats it reads, so a remembered one is the same number."""
-    key = (float(point[0]), float(point[1]), *(float(v) for p in support for v in p[:2]))
+    key = (tuple(point.tolist()), *[tuple(p.tolist()) for p in support])
     margin = _MARGINS.get(key)
     if margin is None:
         if len(_MARGINS) >= MARGIN_MEMO_SIZE:
