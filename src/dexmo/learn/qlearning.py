@@ -63,7 +63,8 @@ class TabularLearner:
         return row
 
     def best(self, state: State, valid: Sequence[int]) -> int:
-        row = self.values(state)
+        """The valid action of highest Q, the lowest index among equals."""
+        row = self.values(state).tolist()  # Python floats: the same values, cheaper to index
         return max(valid, key=lambda k: (row[k], -k))
 
     def select(self, state: State, valid: Sequence[int]) -> int:
@@ -134,7 +135,11 @@ class QLearner(TabularLearner):
         """Apply the Q-learning update; the max runs over ``next_valid`` only."""
         row = self.values(state)
         nxt = self.values(next_state)
-        target = reward + self.gamma * (max(nxt[k] for k in next_valid) if next_valid else 0.0)
+        if next_valid:
+            values = nxt.tolist()
+            target = reward + self.gamma * max([values[k] for k in next_valid])
+        else:
+            target = reward + self.gamma * 0.0
         row[action] = (1.0 - self.alpha) * row[action] + self.alpha * target
 
     def refresh_greedy(self, state: State, valid: Sequence[int]) -> bool:
