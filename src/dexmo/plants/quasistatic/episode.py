@@ -228,11 +228,11 @@ class Episode:
         # controller: its arm holds it in the base frame and it slides with the base.
         free = {s: self.to_base(p) for s, p in self.down.items() if s not in SUPPORT_OF[stance]}
         for _ in range(self.cfg.max_iterations):
-            out = controller.step(self)
+            delta_tau, _ = controller.step_terms(self)  # step() without its output record
             if controller.predicate.converged:
                 return
             forward, turn = limited_base_step(
-                out.delta_tau, self.cfg.max_base_step, self.cfg.max_turn_step
+                delta_tau, self.cfg.max_base_step, self.cfg.max_turn_step
             )
             self.pose = self.moved(forward, turn)
             for side, held in free.items():
