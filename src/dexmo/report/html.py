@@ -394,14 +394,12 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
         r["forelimb_error_growth_rad"] for r in push.values() if r["order"] == "shoulder_superior"
     )
     env = results["environment"]
-    video = media.get("video")
-    video_html = (
-        f'<figure id="tour-video"><video controls muted playsinline src="{_data_uri(video, "video/mp4")}">'
-        "</video><figcaption>The postural tour in MuJoCo: push-up from prone to the quadruped "
+    video_html = _video(
+        media.get("video"),
+        "The postural tour in MuJoCo: push-up from prone to the quadruped "
         "(θ1 = π/6), left and right tripods with the free endpoint raised and replaced, on to vertical, LQR balancing with the endpoints withdrawn (a 40 N push at "
-        "2 s), four-point brace, back to the quadruped and set-down to prone.</figcaption></figure>"
-        if video
-        else "<p>No video: rendering was unavailable.</p>"
+        "2 s), four-point brace, back to the quadruped and set-down to prone.",
+        "tour-video",
     )
     tour = results.get("tour", {"phases": [], "skipped": []})
     skipped = ", ".join(tour["skipped"])
