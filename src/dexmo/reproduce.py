@@ -11,6 +11,7 @@ from typing import Any
 from dexmo.knuckle.reachability import PAPER_ALLOWABLE_ACTIONS, PAPER_REACHABLE_STATES, KnuckleMDP
 from dexmo.knuckle.transitions import BASE_RELATIVE_RULES, PAPER_COUNT_RULES
 from dexmo.learn.model_based import LEARNERS
+from dexmo.learn.policy_file import PolicyFile
 from dexmo.learn.runner import learn_all, run_experiments, summary_key
 from dexmo.posture.pushup import QUADRUPED_TILT, run_kinematic_pushup
 from dexmo.ubot.sagittal import arm_angles_for
@@ -112,11 +113,9 @@ def _learn_in_physics(job: tuple[str, bool, int, int, int | None]) -> Any:
     )
 
 
-def _record_walks(
-    out: Path, walks: list[tuple[str, int, dict[Any, int]]], fps: int
-) -> dict[str, Any]:
-    """Videos of learned gaits on the MuJoCo plant: per ``(task, seed, greedy policy)``,
-    ``walk_<task>_mujoco.mp4`` of :data:`VIDEO_ACTIONS` greedy actions from the quadruped, and
+def _record_walks(out: Path, policies: list[PolicyFile], fps: int) -> dict[str, Any]:
+    """Videos of learned gaits on the MuJoCo plant: per policy, ``walk_<task>_mujoco.mp4`` of
+    :data:`VIDEO_ACTIONS` greedy actions from the quadruped of the policy's seed, and
     ``video_<task>`` (what the walk did) in the result; ``media_error`` if rendering is
     unavailable (module-level: it runs in a process of its own)."""
     from dexmo.learn.experiment import run_policy
@@ -126,22 +125,17 @@ def _record_walks(
 
     factory = MuJoCoFactory()
     result: dict[str, Any] = {}
-    for task, seed, policy in walks:
-        mdp = KnuckleMDP(concurrency=True)
-        robot = factory(seed)
-
-        def greedy(state: Any, valid: tuple[int, ...], policy: dict[Any, int] = policy) -> int:
-            k = policy.get(state)
-            return int(k) if k in valid else min(valid)
-
+    for policy in policies:
+        mdp = policy.mdp()
+        robot = factory(policy.seed)
         try:
-            with recording(robot.physics, out / f"walk_{task}_mujoco.mp4", fps=fps):
-                trace = run_policy(robot, mdp, greedy, VIDEO_ACTIONS)
+            with recording(robot.physics, out / f"walk_{policy.task}_mujoco.mp4", fps=fps):
+                trace = run_policy(robot, mdp, policy.chooser(mdp), VIDEO_ACTIONS)
         except RenderingUnavailable as exc:
             result["media_error"] = str(exc)
             break
-        result[f"video_{task}"] = {
-            "seed": seed,
+        result[f"video_{policy.task}"] = {
+            "seed": policy.seed,
             "forward_m": trace.forward[-1],
             "rotation_rad": trace.rotation[-1],
             "falls": trace.falls,
@@ -183,13 +177,14 @@ def physics_learning(
         "fig8": write_physics_fig8(out, learned, randoms),
     }
     media["fig8_mujoco"] = out / result["fig8"]["file"]
-    walks = [
-        (task, learned[(task, True)].results[0].seed, learned[(task, True)].results[0].policy)
+    mdp = KnuckleMDP(rules=factory.rules, concurrency=True)
+    policies = [
+        PolicyFile.from_result(learned[(task, True)].results[0], mdp)
         for task in ("forward", "rotate")
     ]
     # rendered in a process of its own: the GL context does not give its memory back
-    videos = in_fresh_process(_record_walks, out, walks, fps)
-    for task, _, _ in walks:
+    videos = in_fresh_process(_record_walks, out, policies, fps)
+    for task in ("forward", "rotate"):
         if f"video_{task}" in videos:
             media[f"walk_{task}"] = out / f"walk_{task}_mujoco.mp4"
     result.update(videos)
