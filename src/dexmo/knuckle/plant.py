@@ -49,6 +49,11 @@ class Plant(Protocol):
         """World ground-plane pose ``(x, y, heading)`` of the axle midpoint."""
 
 
+def plant_name(plant: Plant) -> str:
+    """What reports call ``plant``: its ``name`` (``quasistatic``, ``mujoco``), else its class."""
+    return str(getattr(plant, "name", type(plant).__name__))
+
+
 class PlantFactory(Protocol):
     """Builds a fresh plant per experiment from its seed; picklable, so process pools and Ray
     can build plants on their workers (the learner never imports a plant's simulator)."""

@@ -29,7 +29,7 @@ import numpy as np
 
 from dexmo.knuckle.actions import Action, State
 from dexmo.knuckle.exceptions import PlantFault
-from dexmo.knuckle.plant import FALLEN, Plant, StepResult
+from dexmo.knuckle.plant import FALLEN, Plant, StepResult, plant_name
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.knuckle.validity import require_valid
 from dexmo.learn.model_based import make_learner
@@ -298,5 +298,5 @@ def learn(
         trace,
         learner,
         session.falls,
-        str(getattr(plant, "name", type(plant).__name__)),
+        plant_name(plant),
     )

@@ -13,7 +13,7 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from dexmo.knuckle.actions import Action, State, state_bits
-from dexmo.knuckle.plant import PEAK_TORQUE_KEY, Plant, StepResult
+from dexmo.knuckle.plant import PEAK_TORQUE_KEY, Plant, StepResult, plant_name
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.learn.experiment import Trace, run_policy
 
@@ -124,5 +124,4 @@ def walk(
             on_step(step)
 
     trace = run_policy(plant, mdp, choose, n_actions, on_action=record)
-    name = str(getattr(plant, "name", type(plant).__name__))
-    return WalkResult(task, name, seed, steps, trace)
+    return WalkResult(task, plant_name(plant), seed, steps, trace)
