@@ -103,36 +103,39 @@ def run_experiments(
     rules = factory.rules
     mdp = KnuckleMDP(rules=rules, concurrency=concurrency)
     jobs = [
-        _Run(factory, task, seed + k, concurrency, steps, episode_length, learner)
+        ExperimentJob(factory, task, seed + k, concurrency, steps, episode_length, learner)
         for k in range(runs)
     ]
     if workers > 1 and runs > 1:
         from dexmo.learn.pool import process_pool
 
         with process_pool(min(workers, runs)) as pool:
-            results = list(pool.map(_run, jobs))
+            results = list(pool.map(run_job, jobs))
     else:
-        results = [_run(job, mdp, on_step) for job in jobs]
+        results = [run_job(job, mdp, on_step) for job in jobs]
     return Summary(
         task, concurrency, results, steps, episode_length, learner, rules.name, factory.name
     )
 
 
 @dataclass(frozen=True)
-class _Run:
+class ExperimentJob:
+    """One experiment: a ``learner`` on the plant ``factory`` builds for ``seed``."""
+
     factory: PlantFactory
     task: str
     seed: int
-    concurrency: bool
-    steps: int | None
-    episode_length: int | None
-    learner: str
+    concurrency: bool = True
+    steps: int | None = None
+    episode_length: int | None = EPISODE_LENGTH
+    learner: str = "q"
 
 
-def _run(
-    job: _Run, mdp: KnuckleMDP | None = None, on_step: Callable[[int], None] | None = None
+def run_job(
+    job: ExperimentJob, mdp: KnuckleMDP | None = None, on_step: Callable[[int], None] | None = None
 ) -> ExperimentResult:
-    """One run of :func:`run_experiments` (module-level: a process pool ships it)."""
+    """One experiment of :func:`run_experiments` or of a sweep (module-level: process pools and
+    Ray ship it), on an MDP under the plant's rules."""
     return learn(
         job.factory(job.seed),
         job.task,

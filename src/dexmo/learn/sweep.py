@@ -33,7 +33,7 @@ from typing import Any
 from dexmo.atomic import atomic_path, temporary_sibling, write_text
 from dexmo.knuckle.plant import PlantFactory
 from dexmo.learn.pool import process_pool
-from dexmo.learn.runner import PAPER_CONVERGENCE_STEPS
+from dexmo.learn.runner import PAPER_CONVERGENCE_STEPS, ExperimentJob, run_job
 from dexmo.learn.tasks import TASKS
 from dexmo.plants.quasistatic import QuasiStaticFactory
 
@@ -81,17 +81,8 @@ class RunSpec:
 
 def run_one(spec: RunSpec) -> dict[str, Any]:
     """One experiment as a CSV row (module-level so process pools and Ray can ship it)."""
-    from dexmo.knuckle.reachability import KnuckleMDP
-    from dexmo.learn.experiment import learn
-
-    mdp = KnuckleMDP(rules=spec.plant.rules, concurrency=spec.concurrency)
-    result = learn(
-        spec.plant(spec.seed),
-        spec.task,
-        seed=spec.seed,
-        concurrency=spec.concurrency,
-        mdp=mdp,
-        steps=spec.steps,
+    result = run_job(
+        ExperimentJob(spec.plant, spec.task, spec.seed, spec.concurrency, steps=spec.steps)
     )
     return {
         "plant": spec.plant.name,
