@@ -28,11 +28,10 @@ def sweep_cmd(
     out: Path = typer.Option(Path("sweep.csv"), help="CSV of one row per run."),
 ) -> None:
     """Run independent learning experiments and write one row per run plus a summary."""
-    from dexmo.cli.plant_choice import check_plant
+    from dexmo.cli.plant_choice import check_plant, plant_factory
 
     check_plant(plant, reel_kg)
     check_output_file(out, "--out", (".csv",))
-    from dexmo.cli.plant_choice import plant_factory
     from dexmo.knuckle.transitions import DEFAULT_RULES
     from dexmo.learn.sweep import SweepError, SweepInterrupted, check_inputs, sweep
 
