@@ -35,10 +35,8 @@ def test_a_horizontal_arm_needs_its_weight_times_its_moment_arms():
 def settled_quadruped(reel_kg=0.0, seconds=3.0):
     physics = UBotPhysics(reel_kg=reel_kg)
     pose(physics, "quadruped")
-    wheels = WheelServo(physics)
-    for _ in range(int(seconds / physics.timestep)):
-        wheels.apply()
-        physics.step()
+    WheelServo(physics).apply()
+    physics.step(int(seconds / physics.timestep))
     return physics
 
 

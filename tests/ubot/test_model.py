@@ -129,7 +129,7 @@ def _perturbed_states(seed: int, n: int = 6):
     physics = UBotPhysics()
     pose(physics, "quadruped")
     rng = np.random.default_rng(seed)
-    lo, hi = physics.model.actuator_ctrlrange.T
+    lo, hi = physics.control_ranges().T
     for _ in range(n):
         physics.data.ctrl[:] = rng.uniform(lo, hi)
         physics.step(40)
@@ -238,3 +238,76 @@ def test_a_nan_state_is_a_reported_physics_fault(field, tmp_path, monkeypatch):
     physics.data.qvel[0] = float("inf")
     with pytest.raises(PhysicsError, match="BADQ"):
         physics.step(5)
+
+
+def test_a_fault_inside_a_batch_of_steps_with_peaks_is_reported(tmp_path, monkeypatch):
+    from dexmo.ubot.physics import PhysicsError
+
+    monkeypatch.chdir(tmp_path)
+    physics = UBotPhysics()
+    pose(physics, "quadruped")
+    physics.data.qvel[2] = float("nan")
+    with pytest.raises(PhysicsError, match="BADQ"):
+        physics.step(20, np.zeros(physics.model.nu))
+
+
+def test_held_wheels_are_a_torque_limited_pd_servo_and_driven_wheels_take_torque():
+    from dexmo.ubot.mjcf import WHEEL_SERVO_GAINS
+
+    kp, kd = WHEEL_SERVO_GAINS
+    physics = UBotPhysics()
+    pose(physics, "quadruped")
+    m, d = physics.model, physics.data
+    acts = [m.actuator(w).id for w in ("left_wheel", "right_wheel")]
+    q = [physics.joint_angle(w) for w in ("left_wheel", "right_wheel")]
+    dofs = [int(m.jnt_dofadr[m.joint(w).id]) for w in ("left_wheel", "right_wheel")]
+    physics.hold_wheels(q[0] + 0.01, q[1] - 0.02)
+    assert physics.wheels_held
+    physics.forward()
+    for act, qa, dof, ref in zip(acts, q, dofs, (q[0] + 0.01, q[1] - 0.02), strict=True):
+        expected = kp * (ref - qa) - kd * d.qvel[dof]
+        assert d.actuator_force[act] == pytest.approx(expected, abs=1e-9)
+    physics.hold_wheels(q[0] + 5.0, q[1])  # far off: the servo saturates at the drive's limit
+    physics.forward()
+    assert d.actuator_force[acts[0]] == pytest.approx(physics.params.torques.wheel)
+    physics.drive_wheels(1.5, -30.0)
+    assert not physics.wheels_held
+    physics.forward()
+    assert d.actuator_force[acts[0]] == pytest.approx(1.5)
+    assert d.actuator_force[acts[1]] == pytest.approx(-physics.params.torques.wheel)
+
+
+def test_held_wheels_track_their_references():
+    physics = UBotPhysics()
+    pose(physics, "quadruped")
+    physics.model.opt.gravity[:] = 0.0
+    physics.data.qpos[2] += 0.3  # in the air: nothing but the servo acts on the wheels
+    physics.forward()
+    start = physics.joint_angle("left_wheel")
+    physics.hold_wheels(start + 0.05, physics.joint_angle("right_wheel") + 0.05)
+    physics.step(500)
+    assert physics.joint_angle("left_wheel") == pytest.approx(start + 0.05, abs=0.01)
+
+
+def test_stepping_with_peaks_folds_every_step_and_the_hook_sees_every_step():
+    a, b = UBotPhysics(), UBotPhysics()
+    for physics in (a, b):
+        pose(physics, "quadruped")
+        physics.hold_wheels(0.3, -0.3)
+    peaks = np.zeros(a.model.nu)
+    a.step(50, peaks)
+    manual = np.zeros(b.model.nu)
+    seen = []
+    b.on_step = lambda p: seen.append(p.time)
+    for _ in range(50):
+        b.step()
+        np.maximum(manual, np.abs(b.data.actuator_force), out=manual)
+    assert len(seen) == 50
+    np.testing.assert_array_equal(peaks, manual)
+    np.testing.assert_array_equal(a.data.qpos, b.data.qpos)
+    assert peaks.max() > 0.0
+    # the hook also runs inside a batch with peaks, once per step
+    seen.clear()
+    again = np.zeros(b.model.nu)
+    b.step(7, again)
+    assert len(seen) == 7 and again.max() > 0.0

@@ -220,10 +220,7 @@ def pose_configuration(
         for joint, value in zip(ARM_JOINTS, q, strict=True):
             physics.set_joint_angle(f"{side}_{joint}", float(value))
     physics.forward()
-    tracker.command()
-    for _ in range(int(SETTLE_S / physics.timestep)):
-        tracker.wheel_pd()
-        physics.step()
+    tracker.run(SETTLE_S)
     if raised:
         # the quasi-static plant keeps the COM only 1 cm inside a tripod; in MuJoCo the raised
         # arm's own mass moves the COM toward it and the robot tips onto that knuckle (tried:
@@ -239,10 +236,8 @@ def pose_configuration(
                 problems.append(f"{phase.name}: {phase.note}")
     if reel > 0.0:  # every servo keeps its reference; the reel takes its load
         physics.model.body_gravcomp[lower] = reel
-        wheels = WheelServo(physics)
-        for _ in range(int(SETTLE_S / physics.timestep)):
-            wheels.apply()
-            physics.step()
+        WheelServo(physics).apply()
+        physics.step(int(SETTLE_S / physics.timestep))
     return physics, problems
 
 

@@ -118,17 +118,19 @@ class BalanceController:
         self.model = pendulum_from_physics(physics)
         self.torque_limit = physics.params.torques.wheel
         self.gain = lqr_gain(self.model, self.torque_limit)
+        self._gain_row = tuple(float(k) for k in self.gain[0])
         self._gyro = int(physics.model.sensor("imu_gyro").adr[0])
         m = physics.model
         wheels = ("left_wheel", "right_wheel")
         self._wheel_q = tuple(int(m.jnt_qposadr[m.joint(j).id]) for j in wheels)
         self._wheel_v = tuple(int(m.jnt_dofadr[m.joint(j).id]) for j in wheels)
-        self._wheel_act = tuple(m.actuator(j).id for j in wheels)
         self.x_ref = 0.0
 
     def state(self) -> np.ndarray:
-        """(x, theta, x_dot, theta_dot) of the wheeled inverted pendulum (scalar reads: it runs
-        every physics step)."""
+        """(x, theta, x_dot, theta_dot) of the wheeled inverted pendulum."""
+        return np.array(self._state())
+
+    def _state(self) -> tuple[float, float, float, float]:
         p, d = self.physics, self.physics.data
         theta = p.body_tilt()
         theta_dot = float(d.sensordata[self._gyro + 1])
@@ -137,20 +139,23 @@ class BalanceController:
         wheels = (qpos[ql] + qpos[qr]) / 2.0
         wheel_rate = (qvel[vl] + qvel[vr]) / 2.0
         r = self.model.wheel_radius
-        return np.array(
-            [r * (wheels + theta) - self.x_ref, theta, r * (wheel_rate + theta_dot), theta_dot]
+        return (
+            float(r * (wheels + theta) - self.x_ref),
+            theta,
+            float(r * (wheel_rate + theta_dot)),
+            theta_dot,
         )
 
     def apply(self) -> float:
-        """Set the wheel torques for this step; return the total torque commanded."""
-        d = self.physics.data
-        total = float(-(self.gain @ self.state())[0])
-        total = max(-2 * self.torque_limit, min(2 * self.torque_limit, total))
-        yaw_rate = float(d.sensordata[self._gyro + 2])
-        diff = -YAW_DAMPING * yaw_rate
-        left, right = self._wheel_act
-        d.ctrl[left] = total / 2 - diff
-        d.ctrl[right] = total / 2 + diff
+        """Set the wheel torques for this step, u = -K x (scalar arithmetic: it runs every
+        physics step); return the total torque commanded."""
+        k = self._gain_row
+        x = self._state()
+        total = -(k[0] * x[0] + k[1] * x[1] + k[2] * x[2] + k[3] * x[3])
+        limit = 2 * self.torque_limit
+        total = max(-limit, min(limit, total))
+        diff = -YAW_DAMPING * float(self.physics.data.sensordata[self._gyro + 2])
+        self.physics.drive_wheels(total / 2 - diff, total / 2 + diff)
         return total
 
 

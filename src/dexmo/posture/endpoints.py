@@ -69,7 +69,6 @@ def raise_endpoints(
         servos.wheel_pd()
         physics.step()
     while physics.time - start < RAISE_SECONDS + WATCH_SECONDS:
-        servos.wheel_pd()
         physics.step()
         if "body" in physics.support_forces():
             return RaiseResult(

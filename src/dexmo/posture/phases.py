@@ -50,35 +50,39 @@ def move_arms(
     shoulder: float,
     elbow: float,
     seconds: float,
-    each_step: Callable[[], object],
+    each_step: Callable[[], object] | None = None,
     abduct: float = 0.0,
     monitor: PhaseMonitor | None = None,
 ) -> dict[str, float]:
     """Move both arms' shoulder pitch and elbow to the targets (cosine profile), and bring the
     out-of-plane joints (shoulder roll, upper-arm rotation) that tripod IK may have used back to
-    zero, calling ``each_step`` before every physics step. ``abduct`` (rad) swings the arms out
-    by that much shoulder roll at mid-move and back, so a forearm that sweeps past its wheel
-    clears it (:data:`SWEEP_ABDUCTION`)."""
+    zero, calling ``each_step`` before every physics step (``None``: the wheels hold their
+    angles). ``abduct`` (rad) swings the arms out by that much shoulder roll at mid-move and
+    back, so a forearm that sweeps past its wheel clears it (:data:`SWEEP_ABDUCTION`)."""
     servos = _Servos(physics)
     start_s, start_e = servos.shoulder, servos.elbow
-    lateral = {
-        f"{side}_{joint}": physics.joint_angle(f"{side}_{joint}")
+    m, ctrl = physics.model, physics.data.ctrl
+    # (actuator, starting angle, whether it is a shoulder roll) of each out-of-plane joint
+    lateral = [
+        (m.actuator(f"{side}_{joint}").id, physics.joint_angle(f"{side}_{joint}"), roll)
         for side in SIDES
-        for joint in ("shoulder_roll", "upper_arm_rotation")
-    }
+        for joint, roll in (("shoulder_roll", True), ("upper_arm_rotation", False))
+    ]
     steps = int(seconds / physics.timestep)
     monitor = PhaseMonitor(physics) if monitor is None else monitor
+    if each_step is None:
+        servos.wheel_pd()
     for k in range(steps):
         a = 0.5 - 0.5 * math.cos(math.pi * min(1.0, (k + 1) / steps))
         servos.shoulder = start_s + a * (shoulder - start_s)
         servos.elbow = start_e + a * (elbow - start_e)
         servos.command_arms()
         bump = abduct * math.sin(math.pi * min(1.0, (k + 1) / steps))
-        for name, start in lateral.items():
-            physics.set_control(name, (1.0 - a) * start + (bump if "roll" in name else 0.0))
-        each_step()
-        physics.step()
-        monitor.step()
+        for act, start, roll in lateral:
+            ctrl[act] = (1.0 - a) * start + (bump if roll else 0.0)
+        if each_step is not None:
+            each_step()
+        monitor.advance()
     return monitor.peak_dict()
 
 
@@ -107,9 +111,8 @@ def pushup_phase(name: str, physics: UBotPhysics, ref: float) -> Phase:
 def arms_to_prone_phase(physics: UBotPhysics) -> Phase:
     """Bring the arms back along the trunk, which comes to rest on the floor (planned)."""
     t0 = physics.time
-    peaks = move_arms(physics, *rest_targets(physics), 1.5, _Servos(physics).wheel_pd)
-    for _ in range(250):
-        physics.step()
+    peaks = move_arms(physics, *rest_targets(physics), 1.5)
+    physics.step(250)
     return Phase(
         "arms back to prone",
         body_down(physics),
@@ -150,8 +153,7 @@ def balance_phase(physics: UBotPhysics, push_newton: float) -> Phase:
             push_newton if 2.0 <= t < 2.0 + PUSH_DURATION_S else 0.0
         )
         lqr.apply()
-        physics.step()
-        monitor.step()
+        monitor.advance()
         worst = max(worst, abs(physics.body_tilt()))
         if physics.body_on_floor() or knuckle_on_floor(physics):
             fell = True
@@ -188,11 +190,10 @@ def brace_phase(physics: UBotPhysics) -> Phase:
     braced = all(physics.support_forces().get(f"{s}_knuckle", 0.0) > 1.0 for s in SIDES)
     hold = _Servos(physics)
     slip = KnuckleSlip(physics)
-    for k in range(250):
-        hold.wheel_pd()
-        physics.step()
-        if k % 10 == 9:
-            slip.sample()
+    hold.wheel_pd()
+    for _ in range(25):
+        physics.step(10)
+        slip.sample()
     failures = [] if braced else ["four-point brace: a knuckle does not take load"]
     failures += ["fell"] if body_down(physics) else []
     return Phase(

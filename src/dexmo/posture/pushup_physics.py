@@ -64,7 +64,7 @@ class _Encoders:
 
 
 class _Servos:
-    """Arm and wheel references, with the wheel PD applied every physics step."""
+    """Sagittal arm references (both arms alike) and wheel references."""
 
     def __init__(self, physics: UBotPhysics) -> None:
         self.physics = physics
@@ -72,13 +72,19 @@ class _Servos:
         self.elbow = float(np.mean([physics.joint_angle(f"{s}_elbow") for s in SIDES]))
         self.wheels = WheelServo(physics)
         self.wheel = self.wheels.ref
+        m = physics.model
+        self._shoulders = [m.actuator(f"{s}_shoulder_pitch").id for s in SIDES]
+        self._elbows = [m.actuator(f"{s}_elbow").id for s in SIDES]
 
     def command_arms(self) -> None:
-        for s in SIDES:
-            self.physics.set_control(f"{s}_shoulder_pitch", self.shoulder)
-            self.physics.set_control(f"{s}_elbow", self.elbow)
+        ctrl = self.physics.data.ctrl
+        for act in self._shoulders:
+            ctrl[act] = self.shoulder
+        for act in self._elbows:
+            ctrl[act] = self.elbow
 
     def wheel_pd(self) -> None:
+        """Send the wheel references (the wheel actuators' position mode)."""
         self.wheels.apply()
 
 
@@ -106,14 +112,14 @@ def arms_to_pushup(
     start_s, start_e = servos.shoulder, servos.elbow
     steps = int(duration / physics.timestep)
     monitor = PhaseMonitor(physics)
-    for k in range(steps + int(0.3 / physics.timestep)):
-        a = 0.5 - 0.5 * math.cos(math.pi * min(1.0, (k + 1) / steps))
+    servos.wheel_pd()
+    for k in range(steps):
+        a = 0.5 - 0.5 * math.cos(math.pi * (k + 1) / steps)
         servos.shoulder = start_s + a * (target_shoulder - start_s)
         servos.elbow = start_e + a * (target_elbow - start_e)
         servos.command_arms()
-        servos.wheel_pd()
-        physics.step()
-        monitor.step()
+        monitor.advance()
+    monitor.advance(int(0.3 / physics.timestep))  # settle at the targets
     return monitor.peak_dict()
 
 
@@ -154,10 +160,8 @@ def run_pushup(
         for w in SIDES:  # axle moves by -d_l4 with the knuckles fixed: x = r (q_w + theta1)
             servos.wheel[w] += -d_l4 / r - d_theta1
         servos.command_arms()
-        for _ in range(CONTROL_PERIOD_STEPS):
-            servos.wheel_pd()
-            physics.step()
-            monitor.step()
+        servos.wheel_pd()
+        monitor.advance(CONTROL_PERIOD_STEPS)
         slip.sample()
         theta1 = physics.body_tilt()
         theta4 = physics.forelimb_attitude("left")

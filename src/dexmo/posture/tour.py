@@ -158,15 +158,7 @@ def run_tour(
     physics = UBotPhysics(reel_kg=reel_kg)
     pose(physics, "prone")
     physics.data.qvel[4] = rng.normal(0.0, INITIAL_TILT_NOISE)
-    if on_step is not None:
-        original = physics.step
-
-        def stepping(n: int = 1) -> None:
-            for _ in range(n):
-                original()
-                on_step(physics)
-
-        physics.step = stepping  # type: ignore[method-assign]
+    physics.on_step = on_step
     return run_route(physics, TOUR_ROUTE, rng, push_newton)
 
 

@@ -17,19 +17,19 @@ def recording(physics: UBotPhysics, video: Path, fps: int = 25) -> Iterator[Call
     from dexmo.ubot.render import VideoRecorder
 
     recorder = VideoRecorder(physics, video, fps=fps, camera="track", width=480, height=360)
-    original = physics.step
+    previous = physics.on_step
 
-    def stepping(n: int = 1) -> None:
-        for _ in range(n):
-            original()
-            recorder.maybe_capture()
+    def capture(_physics: UBotPhysics) -> None:
+        if previous is not None:
+            previous(_physics)
+        recorder.maybe_capture()
 
-    physics.step = stepping  # type: ignore[method-assign]
+    physics.on_step = capture
     try:
         yield lambda: recorder.frames_written
     except BaseException:
         recorder.abort()
         raise
     finally:
-        physics.step = original  # type: ignore[method-assign]
+        physics.on_step = previous
     recorder.close()

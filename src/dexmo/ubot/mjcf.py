@@ -38,6 +38,12 @@ POSITION_GAINS = {
 }
 """Proportional gains (N m / rad) of the position servos; torque-limited by the parameter set."""
 
+WHEEL_SERVO_GAINS = (40.0, 2.0)
+"""(kp N m / rad, kd N m s / rad) of the wheels' position mode. The wheel actuators are torque
+motors (the LQR needs torque); while the knuckles are on the floor they track position
+references instead (:meth:`dexmo.ubot.physics.UBotPhysics.hold_wheels`), the same actuator with
+its gain and bias switched, so that MuJoCo runs the servo in C at every step."""
+
 
 def _f(x: float) -> str:
     return f"{x:.6g}"
@@ -98,7 +104,10 @@ def robot_xml(p: UBotParameters = DEFAULT_PARAMETERS, reel_kg: float = 0.0) -> s
     reel = f' gravcomp="{_f(reel_gravcomp(p, reel_kg))}"' if reel_kg > 0.0 else ""
     tq = p.torques
     actuators = [
-        f'    <motor name="{w}_wheel" joint="{w}_wheel" ctrlrange="{_f(-tq.wheel)} {_f(tq.wheel)}"/>'
+        # torque mode as loaded (gain 1, no bias); the limit is on the force, since in position
+        # mode the control is a wheel angle (WHEEL_SERVO_GAINS)
+        f'    <general name="{w}_wheel" joint="{w}_wheel" gainprm="1" biastype="affine" '
+        f'biasprm="0 0 0" forcerange="{_f(-tq.wheel)} {_f(tq.wheel)}"/>'
         for w in SIDES
     ]
     actuators.append(

@@ -15,13 +15,14 @@ its forces; joint angles come from ``qpos`` as before.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import NamedTuple
 
 import mujoco
 import numpy as np
 
-from dexmo.ubot.mjcf import ACTUATED_JOINTS, SCENE, SIDES, robot_xml
+from dexmo.ubot.mjcf import ACTUATED_JOINTS, SCENE, SIDES, WHEEL_SERVO_GAINS, robot_xml
 from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
 
 WHEELS = ("left_wheel", "right_wheel")
@@ -127,6 +128,13 @@ class UBotPhysics:
             np.zeros((0, 3)),
             np.zeros(0),
         )
+        self.on_step: Callable[[UBotPhysics], None] | None = None
+        """Called after every physics step when set (a video recorder, a probe); None: steps
+        run in batches without Python in between."""
+        self._wheel_act = [self._act[w] for w in WHEELS]
+        self._wheel_servo = False  # as loaded: torque motors
+        self._force = self.data.actuator_force
+        self._abs_force = np.zeros(m.nu)
         self._init_sensors()
         mujoco.mj_forward(m, self.data)
 
@@ -179,17 +187,34 @@ class UBotPhysics:
         mujoco.mj_forward(self.model, self.data)
         self._stamp += 1
 
-    def step(self, n: int = 1) -> None:
-        """Advance ``n`` steps (one ``mj_step`` call with ``nstep``); raise
-        :class:`PhysicsError` if MuJoCo counted a warning.
+    def step(self, n: int = 1, peaks: np.ndarray | None = None) -> None:
+        """Advance ``n`` steps; raise :class:`PhysicsError` if MuJoCo counted a warning. With
+        ``peaks`` (one value per actuator) every step's |actuator force| is folded into it in
+        place, as a running maximum; without, and without an :attr:`on_step` hook, the ``n``
+        steps are one ``mj_step`` call.
 
         MuJoCo checks every step, in C, that qpos, qvel and qacc are finite and not huge; if
         one is not it counts a warning (``mjWARN_BADQPOS``/``BADQVEL``/``BADQACC``) and resets
         the state, so NaN, divergence and the other warnings (a full contact buffer, say) are
         all read here from MuJoCo's own counters: one read of a live view of them per call, a
-        microsecond, instead of summing the state. A reported warning's counters are cleared."""
+        microsecond, instead of summing the state. The counters accumulate, so a fault inside
+        a batch of steps is reported at its end. A reported warning's counters are cleared."""
         m, d = self.model, self.data
-        if n == 1:
+        if self.on_step is not None:
+            self._step_with_hook(n, peaks, self.on_step)
+        elif peaks is not None:
+            force, buffer, step, absolute, maximum = (
+                self._force,
+                self._abs_force,
+                mujoco.mj_step,
+                np.abs,
+                np.maximum,
+            )
+            for _ in range(n):
+                step(m, d)
+                absolute(force, out=buffer)
+                maximum(peaks, buffer, out=peaks)
+        elif n == 1:
             mujoco.mj_step(m, d)
         else:
             mujoco.mj_step(m, d, nstep=n)
@@ -200,6 +225,15 @@ class UBotPhysics:
                 f"MuJoCo warning at t={d.time:.3f} s: {kinds} (a bad qpos, qvel or qacc means "
                 "NaN or divergence; MuJoCo has reset the state)"
             )
+
+    def _step_with_hook(
+        self, n: int, peaks: np.ndarray | None, hook: Callable[[UBotPhysics], None]
+    ) -> None:
+        for _ in range(n):
+            mujoco.mj_step(self.model, self.data)
+            if peaks is not None:
+                np.maximum(peaks, np.abs(self._force), out=peaks)
+            hook(self)
 
     def warning_count(self) -> int:
         return int(self.data.warning.number.sum())
@@ -228,6 +262,48 @@ class UBotPhysics:
 
     def set_control(self, actuator: str, value: float) -> None:
         self.data.ctrl[self._act[actuator]] = value
+
+    def control_ranges(self) -> np.ndarray:
+        """(nu, 2): each actuator's control range, or for one whose control is not limited
+        (the wheels, whose control is a torque or an angle by mode) its force range."""
+        m = self.model
+        limited = m.actuator_ctrllimited.astype(bool)[:, None]
+        ranges: np.ndarray = np.where(limited, m.actuator_ctrlrange, m.actuator_forcerange)
+        return ranges
+
+    # --- the wheels: torque motors or position servos (Sec. III-A) ------------------------
+    def drive_wheels(self, left: float, right: float) -> None:
+        """Command wheel torques (N m, limited to the drive's torque by MuJoCo): the actuators'
+        torque mode, which balancing uses."""
+        if self._wheel_servo:
+            self._set_wheel_mode(servo=False)
+        ctrl, (a, b) = self.data.ctrl, self._wheel_act
+        ctrl[a] = left
+        ctrl[b] = right
+
+    def hold_wheels(self, left: float, right: float) -> None:
+        """Make the wheels track these angles (rad): the actuators' position mode, a PD servo
+        (:data:`dexmo.ubot.mjcf.WHEEL_SERVO_GAINS`) that MuJoCo computes at every step, limited
+        to the drive's torque. Used while the knuckles share the load, so that wheels and arms
+        do not fight through ground friction."""
+        if not self._wheel_servo:
+            self._set_wheel_mode(servo=True)
+        ctrl, (a, b) = self.data.ctrl, self._wheel_act
+        ctrl[a] = left
+        ctrl[b] = right
+
+    @property
+    def wheels_held(self) -> bool:
+        """Whether the wheels are in position mode (:meth:`hold_wheels`)."""
+        return self._wheel_servo
+
+    def _set_wheel_mode(self, servo: bool) -> None:
+        kp, kd = WHEEL_SERVO_GAINS if servo else (1.0, 0.0)
+        m = self.model
+        for act in self._wheel_act:
+            m.actuator_gainprm[act, 0] = kp
+            m.actuator_biasprm[act, :3] = (0.0, -kp, -kd) if servo else (0.0, 0.0, 0.0)
+        self._wheel_servo = servo
 
     # --- sensor readings -------------------------------------------------------------------
     def _fresh(self) -> list[float]:

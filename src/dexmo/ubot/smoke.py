@@ -12,7 +12,7 @@ def random_control_rollout(seconds: float = 1.0, seed: int = 0) -> dict[str, obj
     report MuJoCo warnings and whether the state stayed finite."""
     physics = UBotPhysics()
     rng = np.random.default_rng(seed)
-    lo, hi = physics.model.actuator_ctrlrange.T
+    lo, hi = physics.control_ranges().T
     steps = int(round(seconds / physics.timestep))
     hold = max(1, int(round(0.05 / physics.timestep)))
     finite = True

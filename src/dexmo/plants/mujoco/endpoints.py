@@ -81,25 +81,24 @@ def _move_knuckle(
     period = params.control_period_steps
     touched: np.ndarray | None = None
     watch = NearFallWatch(physics, params)
-    for k in range(steps):
-        if k % period == 0:
-            load = physics.support_forces().get(f"{side}_knuckle", 0.0)
-            if until_loaded and touched is None and load > TOUCH_LOAD:
-                touched = physics.knuckle_position(side).copy()
-            if touched is not None:
-                tracker.targets[side] = touched  # on the floor: stop pressing
-            else:
-                segment = min(k // move, len(path) - 2)
-                a = min(1.0, (k - segment * move + period) / move)
-                s = 0.5 - 0.5 * math.cos(math.pi * a)
-                tracker.targets[side] = path[segment] + s * (path[segment + 1] - path[segment])
-            tracker.move_base(0.0, 0.0)
-            tracker.command()
-            monitor.sample_slip()
-            fall = watch.check()
-            if fall is not None:
-                return monitor, fall
-        tracker.advance(monitor.peaks)
+    for k in range(0, steps, period):  # one control period at a time
+        load = physics.support_forces().get(f"{side}_knuckle", 0.0)
+        if until_loaded and touched is None and load > TOUCH_LOAD:
+            touched = physics.knuckle_position(side).copy()
+        if touched is not None:
+            tracker.targets[side] = touched  # on the floor: stop pressing
+        else:
+            segment = min(k // move, len(path) - 2)
+            a = min(1.0, (k - segment * move + period) / move)
+            s = 0.5 - 0.5 * math.cos(math.pi * a)
+            tracker.targets[side] = path[segment] + s * (path[segment + 1] - path[segment])
+        tracker.move_base(0.0, 0.0)
+        tracker.command()
+        monitor.sample_slip()
+        fall = watch.check()
+        if fall is not None:
+            return monitor, fall
+        tracker.advance(monitor.peaks, min(period, steps - k))
     monitor.sample_slip()
     return monitor, near_fall(physics, params)
 

@@ -71,7 +71,8 @@ class KnuckleSlip:
 
 
 class PhaseMonitor:
-    """Per-step bookkeeping of a phase: peak actuator torques and knuckle slip."""
+    """Bookkeeping of a phase: peak actuator torques at every physics step (the phase steps the
+    physics through :meth:`advance`) and knuckle slip once per control period."""
 
     def __init__(self, physics: UBotPhysics, held: tuple[str, ...] = ()) -> None:
         self.physics = physics
@@ -79,9 +80,9 @@ class PhaseMonitor:
         self.peaks = np.zeros(physics.model.nu)
         self._slip = KnuckleSlip(physics, held)
 
-    def step(self) -> None:
-        """Call after every physics step."""
-        np.maximum(self.peaks, np.abs(self.physics.data.actuator_force), out=self.peaks)
+    def advance(self, steps: int = 1) -> None:
+        """Run ``steps`` physics steps, each one's |actuator force| folded into the peaks."""
+        self.physics.step(steps, self.peaks)
 
     def sample_slip(self) -> None:
         """Call once per control period (:class:`KnuckleSlip`)."""

@@ -129,10 +129,8 @@ class MuJoCoPlant:
             for joint, noise in zip(("shoulder_pitch", "elbow"), noises, strict=True):
                 name = f"{side}_{joint}"
                 p.set_control(name, p.joint_angle(name) + float(noise))
-        wheels = WheelServo(p)
-        for _ in range(int(SETTLE_S / p.timestep)):
-            wheels.apply()
-            p.step()
+        WheelServo(p).apply()
+        p.step(int(SETTLE_S / p.timestep))
         self.stance = "quadruped"
         self.zmp = stance_zmp(p, "quadruped", self.zmp_margin)
         self.motions: set[int] = set()

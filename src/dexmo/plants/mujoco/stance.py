@@ -106,8 +106,7 @@ def control_period(
     """Send the tracker's references and run one control period of ``steps`` physics steps;
     the near-fall it ends in, if any."""
     tracker.command()
-    for _ in range(steps):
-        tracker.advance(monitor.peaks)
+    tracker.advance(monitor.peaks, steps)
     monitor.sample_slip()
     return watch.check()
 
@@ -143,8 +142,7 @@ def stabilize(
             break
     if fall is None:
         tracker.command()
-        for _ in range(int(SETTLE_S / physics.timestep)):
-            tracker.advance(monitor.peaks)
+        tracker.advance(monitor.peaks, int(SETTLE_S / physics.timestep))
         monitor.sample_slip()
     failures = (
         []

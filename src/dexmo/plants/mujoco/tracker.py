@@ -267,19 +267,16 @@ class StanceTracker:
             for joint, value in zip(ARM_JOINTS, q, strict=True):
                 p.set_control(f"{side}_{joint}", float(value))
 
-    def wheel_pd(self) -> None:
+    def advance(self, peaks: np.ndarray, steps: int = 1) -> None:
+        """``steps`` physics steps with the wheels tracking their references, folding each
+        step's |actuator force| into ``peaks``."""
         self.wheels.apply()
-
-    def advance(self, peaks: np.ndarray) -> None:
-        """One physics step with the wheel servo, recording peak actuator torques."""
-        self.wheel_pd()
-        self.physics.step()
-        np.maximum(peaks, np.abs(self.physics.data.actuator_force), out=peaks)
+        self.physics.step(steps, peaks)
         self._references.time = self.physics.data.time
 
     def run(self, seconds: float) -> None:
+        """Send the references and hold them for ``seconds``."""
         self.command()
-        for _ in range(int(seconds / self.physics.timestep)):
-            self.wheel_pd()
-            self.physics.step()
+        self.wheels.apply()
+        self.physics.step(int(seconds / self.physics.timestep))
         self._references.time = self.physics.data.time

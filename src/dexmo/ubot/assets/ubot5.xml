@@ -76,8 +76,8 @@
   </worldbody>
 
   <actuator>
-    <motor name="left_wheel" joint="left_wheel" ctrlrange="-10 10"/>
-    <motor name="right_wheel" joint="right_wheel" ctrlrange="-10 10"/>
+    <general name="left_wheel" joint="left_wheel" gainprm="1" biastype="affine" biasprm="0 0 0" forcerange="-10 10"/>
+    <general name="right_wheel" joint="right_wheel" gainprm="1" biastype="affine" biasprm="0 0 0" forcerange="-10 10"/>
     <position name="trunk_rotation" joint="trunk_rotation" kp="300" ctrlrange="-1.5 1.5" forcerange="-20 20"/>
     <position name="left_shoulder_pitch" joint="left_shoulder_pitch" kp="120" ctrlrange="-6.2 0.6" forcerange="-16 16"/>
     <position name="left_shoulder_roll" joint="left_shoulder_roll" kp="60" ctrlrange="-0.6 0.6" forcerange="-10 10"/>
