@@ -2,9 +2,11 @@
 
 ``python benchmarks/tour.py`` runs
 
-1. **speed**: seeds 0 and 1 one after the other, wall and CPU time beside the ceiling that bare
-   ``mj_step`` sets for the same model and number of steps (targets: issue 11 >= 40x in CPU time,
-   issue 16 >= 80x);
+1. **speed**: seeds 0 and 1 one after the other, wall and CPU time beside two ceilings: bare
+   ``mj_step`` from the quadruped at rest for the same number of steps, and the time the tour's
+   own ``mj_step`` calls take (timed in a second run), the speed with no Python at all (targets:
+   issue 11 >= 40x in CPU time, issue 16 >= 80x; issue 16 measured a ceiling of about 120x,
+   so 80x is two thirds of it);
 2. **robustness**: the tour from 100 seeds that no tuning used (``--seeds 1000:1100``, 2
    processes), each phase judged by its end checks (:mod:`dexmo.plants.mujoco.checks`), with the
    worst knuckle slip of the stance and endpoint phases, the worst interpenetration of two robot
@@ -46,6 +48,26 @@ def bare_ceiling(steps: int) -> float:
     return steps * physics.timestep / (time.process_time() - start)
 
 
+def in_tour_ceiling(seed: int) -> float:
+    """Simulated seconds per second spent inside ``mj_step`` during the tour itself: the speed
+    the tour would have with no Python at all (its steps cost more than the quadruped's at rest:
+    moving contacts, more solver work). Timed in a second run, with every mj_step call wrapped."""
+    original = mujoco.mj_step
+    inside = [0.0]
+
+    def timed(m: mujoco.MjModel, d: mujoco.MjData, nstep: int = 1) -> None:
+        start = time.perf_counter()
+        original(m, d, nstep=nstep)
+        inside[0] += time.perf_counter() - start
+
+    mujoco.mj_step = timed
+    try:
+        summary = tour_summary(run_tour(seed))
+    finally:
+        mujoco.mj_step = original
+    return float(summary["simulated_s"]) / inside[0]
+
+
 def speed(seeds: list[int]) -> None:
     timestep = UBotPhysics().timestep
     for seed in seeds:
@@ -54,10 +76,12 @@ def speed(seeds: list[int]) -> None:
         wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
         sim = summary["simulated_s"]
         ceiling = bare_ceiling(int(sim / timestep))
+        inside = in_tour_ceiling(seed)
         print(
             f"seed {seed}: {sim:.1f} s simulated; {sim / wall:.1f}x real time in wall time, "
-            f"{sim / cpu:.1f}x in CPU time (targets >= 40x / >= 80x); bare mj_step ceiling "
-            f"{ceiling:.0f}x; success={summary['success']}"
+            f"{sim / cpu:.1f}x in CPU time (targets >= 40x / >= 80x); ceilings: bare mj_step "
+            f"from the quadruped {ceiling:.0f}x, the tour's own mj_step calls {inside:.0f}x "
+            f"(the tour runs at {sim / cpu / inside:.0%} of it); success={summary['success']}"
         )
 
 

@@ -83,7 +83,13 @@ def project_out(
         norm2 = float(row @ row)
         if norm2 <= floor * floor:
             return projector
-        return _clean_projector(projector - np.outer(row, row) / norm2)
+        updated = projector - np.outer(row, row) / norm2
+        original = jacobian[0]
+        if norm2 >= WELL_CONDITIONED * float(original @ original):
+            # the row keeps at least 1 % of its length in range(N): the update's rounding
+            # error is about eps / 0.01, nothing for _clean_projector to repair
+            return updated
+        return _clean_projector(updated)
     return _clean_projector(projector - pseudoinverse(jn, rcond=rcond, atol=floor) @ jn)
 
 

@@ -41,8 +41,7 @@ def body_down(physics: UBotPhysics) -> bool:
 
 
 def knuckle_on_floor(physics: UBotPhysics) -> bool:
-    forces = physics.support_forces()
-    return forces.get("left_knuckle", 0.0) > 1.0 or forces.get("right_knuckle", 0.0) > 1.0
+    return any(physics.support_force(f"{side}_knuckle") > 1.0 for side in SIDES)
 
 
 def move_arms(

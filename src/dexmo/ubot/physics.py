@@ -132,9 +132,9 @@ class UBotPhysics:
         """Called after every physics step when set (a video recorder, a probe); None: steps
         run in batches without Python in between."""
         self._wheel_act = [self._act[w] for w in WHEELS]
+        self._wheel_body = {w: m.body(w).id for w in WHEELS}
         self._wheel_servo = False  # as loaded: torque motors
         self._force = self.data.actuator_force
-        self._abs_force = np.zeros(m.nu)
         self._init_sensors()
         mujoco.mj_forward(m, self.data)
 
@@ -202,18 +202,17 @@ class UBotPhysics:
         m, d = self.model, self.data
         if self.on_step is not None:
             self._step_with_hook(n, peaks, self.on_step)
+        elif peaks is not None and n == 1:
+            mujoco.mj_step(m, d)
+            np.maximum(peaks, np.abs(self._force), out=peaks)
         elif peaks is not None:
-            force, buffer, step, absolute, maximum = (
-                self._force,
-                self._abs_force,
-                mujoco.mj_step,
-                np.abs,
-                np.maximum,
-            )
-            for _ in range(n):
+            # each step's forces copied into a row (a copy is a fifth of the cost of folding
+            # them in), folded into the peaks once after the batch
+            forces, force, step = np.empty((n, m.nu)), self._force, mujoco.mj_step
+            for k in range(n):
                 step(m, d)
-                absolute(force, out=buffer)
-                maximum(peaks, buffer, out=peaks)
+                forces[k] = force
+            np.maximum(peaks, np.abs(forces).max(axis=0, initial=0.0), out=peaks)
         elif n == 1:
             mujoco.mj_step(m, d)
         else:
@@ -364,6 +363,11 @@ class UBotPhysics:
         a = self._axle_adr
         s = self._fresh()
         return np.array((s[a], s[a + 1], s[a + 2]))
+
+    def wheel_height(self, wheel: str) -> float:
+        """Height (m) of the ``wheel``'s axle (``left_wheel`` or ``right_wheel``) above the
+        floor."""
+        return float(self.data.xpos[self._wheel_body[wheel], 2])
 
     # --- mass and contacts ----------------------------------------------------------------
     def com(self) -> np.ndarray:

@@ -150,8 +150,7 @@ def stance_failures(
 
 def wheel_lift(physics: UBotPhysics, wheel: str) -> float:
     """Height (m) of the ``wheel``'s lowest point above the floor (0 when it stands on it)."""
-    z = float(physics.data.xpos[physics.model.body(wheel).id][2])
-    return z - physics.params.wheel_radius
+    return physics.wheel_height(wheel) - physics.params.wheel_radius
 
 
 def slip_failure(slip: float) -> list[str]:

@@ -3,6 +3,7 @@ a push-up, balancing (the tour and the knuckle-walking plant both report these).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -49,21 +50,22 @@ class KnuckleSlip:
     def __init__(self, physics: UBotPhysics, sides: tuple[str, ...] = ("left", "right")) -> None:
         self.physics = physics
         self.sides = sides
-        self.anchors: dict[str, np.ndarray] = {}
+        self.anchors: dict[str, tuple[float, float]] = {}
+        """Per loaded knuckle, the floor point (x, y) its slip is measured from."""
         self.unloaded_since: dict[str, float] = {}
         self.slip = 0.0
+        self._parts = [(side, f"{side}_knuckle") for side in sides]
         self.sample()
 
     def sample(self) -> None:
         """Call at least once per control period."""
         p = self.physics
-        for side in self.sides:
-            if p.support_force(f"{side}_knuckle") > SUPPORT_LOAD:
+        for side, part in self._parts:
+            if p.support_force(part) > SUPPORT_LOAD:
                 self.unloaded_since.pop(side, None)
-                here = p.knuckle_position(side)[:2]
-                anchor = self.anchors.setdefault(side, here.copy())
-                d = here - anchor
-                self.slip = max(self.slip, float(np.hypot(d[0], d[1])))
+                x, y, _ = p.knuckle_position(side)
+                anchor = self.anchors.setdefault(side, (float(x), float(y)))
+                self.slip = max(self.slip, math.hypot(x - anchor[0], y - anchor[1]))
             else:
                 since = self.unloaded_since.setdefault(side, p.time)
                 if p.time - since > LIFT_OFF_S:

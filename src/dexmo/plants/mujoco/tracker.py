@@ -89,6 +89,14 @@ def restore_references(physics: UBotPhysics, saved: _References | None) -> None:
         _LAST[physics] = saved.copy()
 
 
+def _span(indices: list[int]) -> slice | np.ndarray:
+    """``indices`` as a slice when they are consecutive (a view, cheaper to read and write than
+    fancy indexing), else as an index array."""
+    if indices == list(range(indices[0], indices[0] + len(indices))):
+        return slice(indices[0], indices[0] + len(indices))
+    return np.array(indices)
+
+
 class StanceTracker:
     """A desired planar base pose -> wheel references, and arm IK that holds the loaded knuckles
     at their world contacts ("a change in y_z can be translated into position changes in each
@@ -125,8 +133,9 @@ class StanceTracker:
             s: [int(m.jnt_qposadr[m.joint(f"{s}_{j}").id]) for j in ARM_JOINTS] for s in SIDES
         }
         self.site = {s: m.site(f"{s}_knuckle").id for s in SIDES}
-        self._arm_qpos_idx = {s: np.array(self.arm_qpos[s]) for s in SIDES}
-        self._arm_dof_idx = {s: np.array(self.arm_dofs[s]) for s in SIDES}
+        self._arm_qpos_idx = {s: _span(self.arm_qpos[s]) for s in SIDES}
+        self._arm_dof_idx = {s: _span(self.arm_dofs[s]) for s in SIDES}
+        self._arm_act = {s: _span([m.actuator(f"{s}_{j}").id for j in ARM_JOINTS]) for s in SIDES}
         self._trunk_qpos = int(m.jnt_qposadr[m.joint("trunk_rotation").id])
         self._trunk_ctrl = int(m.actuator("trunk_rotation").id)
         self._jac = np.zeros((3, m.nv))
@@ -138,6 +147,11 @@ class StanceTracker:
         self.maximize_manipulability: dict[str, float] = {}
         """Per arm, the gain of the raise controller's nullspace objective (empty: none)."""
         self._range = {s: m.jnt_range[[m.joint(f"{s}_{j}").id for j in ARM_JOINTS]] for s in SIDES}
+        # per arm: the joint ranges and the LIMIT_MARGIN band's inner edges
+        self._bounds = {
+            s: (r[:, 0].copy(), r[:, 1].copy(), r[:, 0] + LIMIT_MARGIN, r[:, 1] - LIMIT_MARGIN)
+            for s, r in self._range.items()
+        }
         self.targets = {
             s: physics.knuckle_position(s)
             for s in SIDES
@@ -187,7 +201,9 @@ class StanceTracker:
         quat = np.zeros(4)
         mujoco.mju_mulQuat(quat, yaw, pitch)
         d.qpos[3:7] = quat
-        jac = self._jac
+        jac, qpos, site_xpos = self._jac, d.qpos, d.site_xpos
+        kinematics, com_pos, jac_site = mujoco.mj_kinematics, mujoco.mj_comPos, mujoco.mj_jacSite
+        maximum, minimum, tolerance = np.maximum, np.minimum, IK_TOLERANCE**2
         for side, target in self.targets.items():
             key = (*self.desired, *target)
             if side not in self.maximize_manipulability and self._solved.get(side) == key:
@@ -195,39 +211,39 @@ class StanceTracker:
             self._solved[side] = key
             adrs, dofs, site = self._arm_qpos_idx[side], self._arm_dof_idx[side], self.site[side]
             q = self.arm_q[side]
-            lo, hi = self._range[side][:, 0], self._range[side][:, 1]
-            d.qpos[adrs] = q
+            lo, hi, inner_lo, inner_hi = self._bounds[side]
+            qpos[adrs] = q
             # joint-limit avoidance in the nullspace of the knuckle task: the arm's fourth DOF
             # moves joints out of the LIMIT_MARGIN band without moving the knuckle (to first
             # order); the Newton steps below then stay inside the joint ranges
-            inner_lo, inner_hi = lo + LIMIT_MARGIN, hi - LIMIT_MARGIN
-            bias = LIMIT_GAIN * (np.maximum(0.0, inner_lo - q) - np.maximum(0.0, q - inner_hi))
+            bias = LIMIT_GAIN * (maximum(0.0, inner_lo - q) - maximum(0.0, q - inner_hi))
             gain = self.maximize_manipulability.get(side)
             if gain is not None:
                 bias = bias + gain * manipulability_gradient(partial(self._jacobian, side), q)
             if bias.any():
                 j = self._jacobian(side, q)
-                d.qpos[adrs] = np.clip(q + bias - j.T @ self._solve(j, j @ bias), lo, hi)
+                qpos[adrs] = minimum(maximum(q + bias - j.T @ self._solve(j, j @ bias), lo), hi)
             for _ in range(IK_ITERATIONS):
-                mujoco.mj_kinematics(m, d)
-                error = target - d.site_xpos[site]
-                if float(error @ error) < IK_TOLERANCE**2:
+                kinematics(m, d)
+                error = target - site_xpos[site]
+                if float(error @ error) < tolerance:
                     break
-                mujoco.mj_comPos(m, d)  # Jacobians need com-based quantities, not just poses
-                mujoco.mj_jacSite(m, d, jac, None, site)
+                com_pos(m, d)  # Jacobians need com-based quantities, not just poses
+                jac_site(m, d, jac, None, site)
                 j = jac[:, dofs]
                 # damped least squares, dq = J^T (J J^T + lambda I)^-1 e, the 3 x 3 system solved
                 # by MuJoCo's Cholesky (no NumPy linalg call overhead)
-                d.qpos[adrs] = np.clip(d.qpos[adrs] + j.T @ self._solve(j, error), lo, hi)
-            self.arm_q[side] = d.qpos[adrs].copy()
+                qpos[adrs] = minimum(maximum(qpos[adrs] + j.T @ self._solve(j, error), lo), hi)
+            self.arm_q[side] = qpos[adrs].copy()
 
     def _solve(self, j: np.ndarray, rhs: np.ndarray) -> np.ndarray:
         """``(J J^T + lambda I)^-1 rhs`` for the 3 x 3 system, by MuJoCo's Cholesky (no NumPy
         linalg call overhead): with ``J^T`` in front, the damped pseudoinverse applied."""
-        a = j @ j.T + self._damping
+        a = j @ j.T
+        a += self._damping
         mujoco.mju_cholFactor(a, 0.0)
         y = np.empty(3)
-        mujoco.mju_cholSolve(y, a, np.ascontiguousarray(rhs, dtype=float))
+        mujoco.mju_cholSolve(y, a, rhs if rhs.flags.c_contiguous else np.ascontiguousarray(rhs))
         return y
 
     def joint_limit_distance(self) -> float:
@@ -264,8 +280,7 @@ class StanceTracker:
                 offset *= 1.0 - SAG_DECAY  # shared or no load: release the compensation
             if offset is not None:
                 q = q + offset
-            for joint, value in zip(ARM_JOINTS, q, strict=True):
-                p.set_control(f"{side}_{joint}", float(value))
+            p.data.ctrl[self._arm_act[side]] = q
 
     def advance(self, peaks: np.ndarray, steps: int = 1) -> None:
         """``steps`` physics steps with the wheels tracking their references, folding each
