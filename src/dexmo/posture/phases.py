@@ -22,6 +22,9 @@ BALANCE_HOLD_S = 5.0
 """How long the robot balances upright in the tour (the issue asks for 5 s)."""
 
 PUSH_DURATION_S = 0.1
+FALL_CHECK_STEPS = 10
+"""Physics steps between the balancing phase's fall checks (a body part or knuckle on the
+floor): once per 20 ms control period, as the knuckle phases check."""
 SWEEP_ABDUCTION = 0.25
 """Shoulder roll (rad, outwards) at the middle of an arm sweep past the wheels (withdrawing the
 endpoints for balancing, bracing): the knuckle passes 3 mm from the wheel's face with the arm in
@@ -146,15 +149,17 @@ def balance_phase(physics: UBotPhysics, push_newton: float) -> Phase:
     worst = 0.0
     fell = False
     start = physics.time
+    k = 0
     while physics.time - start < BALANCE_HOLD_S:
         t = physics.time - start
         physics.data.xfrc_applied[trunk, 0] = (
             push_newton if 2.0 <= t < 2.0 + PUSH_DURATION_S else 0.0
         )
-        lqr.apply()
+        lqr.apply()  # the LQR at every physics step
         monitor.advance()
         worst = max(worst, abs(physics.body_tilt()))
-        if physics.body_on_floor() or knuckle_on_floor(physics):
+        k += 1
+        if k % FALL_CHECK_STEPS == 0 and (physics.body_on_floor() or knuckle_on_floor(physics)):
             fell = True
             break
     physics.data.xfrc_applied[trunk] = 0.0
