@@ -4,7 +4,8 @@
 
 1. **speed**: seeds 0 and 1 one after the other, wall and CPU time beside two ceilings: bare
    ``mj_step`` from the quadruped at rest for the same number of steps, and the time the tour's
-   own ``mj_step`` calls take (timed in a second run), the speed with no Python at all (targets:
+   own ``mj_step`` calls take, with their share of the tour's CPU time (timed in a second run,
+   within which both are measured), the speed with no Python at all (targets:
    issue 11 >= 40x in CPU time, issue 16 >= 80x; issue 16 measured a ceiling of about 120x,
    so 80x is two thirds of it);
 2. **robustness**: the tour from 100 seeds that no tuning used (``--seeds 1000:1100``, 2
@@ -48,10 +49,12 @@ def bare_ceiling(steps: int) -> float:
     return steps * physics.timestep / (time.process_time() - start)
 
 
-def in_tour_ceiling(seed: int) -> float:
-    """Simulated seconds per second spent inside ``mj_step`` during the tour itself: the speed
-    the tour would have with no Python at all (its steps cost more than the quadruped's at rest:
-    moving contacts, more solver work). Timed in a second run, with every mj_step call wrapped."""
+def mj_step_share(seed: int) -> tuple[float, float]:
+    """(the tour's own mj_step calls as a real-time factor, their share of the tour's CPU
+    time), both from one run with every mj_step call timed: the speed the tour would have with
+    no Python at all (its steps cost more than the quadruped's at rest: moving contacts, more
+    solver work), and how close it comes, measured within one run so that the machine's speed
+    drifting between runs does not enter. The timing adds about 1 us per step."""
     original = mujoco.mj_step
     inside = [0.0]
 
@@ -62,10 +65,12 @@ def in_tour_ceiling(seed: int) -> float:
 
     mujoco.mj_step = timed
     try:
+        cpu0 = time.process_time()
         summary = tour_summary(run_tour(seed))
+        cpu = time.process_time() - cpu0
     finally:
         mujoco.mj_step = original
-    return float(summary["simulated_s"]) / inside[0]
+    return float(summary["simulated_s"]) / inside[0], inside[0] / cpu
 
 
 def speed(seeds: list[int]) -> None:
@@ -76,12 +81,13 @@ def speed(seeds: list[int]) -> None:
         wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
         sim = summary["simulated_s"]
         ceiling = bare_ceiling(int(sim / timestep))
-        inside = in_tour_ceiling(seed)
+        inside, share = mj_step_share(seed)
         print(
             f"seed {seed}: {sim:.1f} s simulated; {sim / wall:.1f}x real time in wall time, "
             f"{sim / cpu:.1f}x in CPU time (targets >= 40x / >= 80x); ceilings: bare mj_step "
-            f"from the quadruped {ceiling:.0f}x, the tour's own mj_step calls {inside:.0f}x "
-            f"(the tour runs at {sim / cpu / inside:.0%} of it); success={summary['success']}"
+            f"from the quadruped {ceiling:.0f}x, the tour's own mj_step calls {inside:.0f}x; "
+            f"mj_step is {share:.0%} of the tour's CPU time (80x of 120x: 67 %); "
+            f"success={summary['success']}"
         )
 
 

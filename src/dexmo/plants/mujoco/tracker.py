@@ -140,7 +140,7 @@ class StanceTracker:
         self._trunk_ctrl = int(m.actuator("trunk_rotation").id)
         self._jac = np.zeros((3, m.nv))
         self._damping = IK_DAMPING * np.eye(3)
-        self._solved: dict[str, tuple[float, ...]] = {}
+        self._solved: dict[str, bytes] = {}
         self.sag: dict[str, np.ndarray] = {}
         self.moving: set[str] = set()
         """Arms whose knuckle target a controller moves (raise, place): not holding a contact."""
@@ -204,8 +204,9 @@ class StanceTracker:
         jac, qpos, site_xpos = self._jac, d.qpos, d.site_xpos
         kinematics, com_pos, jac_site = mujoco.mj_kinematics, mujoco.mj_comPos, mujoco.mj_jacSite
         maximum, minimum, tolerance = np.maximum, np.minimum, IK_TOLERANCE**2
+        cholesky, solve, y = mujoco.mju_cholFactor, mujoco.mju_cholSolve, np.empty(3)
         for side, target in self.targets.items():
-            key = (*self.desired, *target)
+            key = self.desired.tobytes() + target.tobytes()  # the exact values, cheaply
             if side not in self.maximize_manipulability and self._solved.get(side) == key:
                 continue  # nothing moved: keep the references, without nullspace drift
             self._solved[side] = key
@@ -223,17 +224,26 @@ class StanceTracker:
             if bias.any():
                 j = self._jacobian(side, q)
                 qpos[adrs] = minimum(maximum(q + bias - j.T @ self._solve(j, j @ bias), lo), hi)
+            factor = None
             for _ in range(IK_ITERATIONS):
                 kinematics(m, d)
                 error = target - site_xpos[site]
                 if float(error @ error) < tolerance:
                     break
-                com_pos(m, d)  # Jacobians need com-based quantities, not just poses
-                jac_site(m, d, jac, None, site)
-                j = jac[:, dofs]
+                if factor is None:
+                    # the Jacobian and the Cholesky factor of J J^T + lambda I at the first
+                    # step, kept for the rest (a chord method: each later step costs one forward
+                    # kinematics; the convergence test above stays exact)
+                    com_pos(m, d)  # Jacobians need com-based quantities, not just poses
+                    jac_site(m, d, jac, None, site)
+                    j = jac[:, dofs].copy()
+                    factor = j @ j.T
+                    factor += self._damping
+                    cholesky(factor, 0.0)
                 # damped least squares, dq = J^T (J J^T + lambda I)^-1 e, the 3 x 3 system solved
                 # by MuJoCo's Cholesky (no NumPy linalg call overhead)
-                qpos[adrs] = minimum(maximum(qpos[adrs] + j.T @ self._solve(j, error), lo), hi)
+                solve(y, factor, error)
+                qpos[adrs] = minimum(maximum(qpos[adrs] + j.T @ y, lo), hi)
             self.arm_q[side] = qpos[adrs].copy()
 
     def _solve(self, j: np.ndarray, rhs: np.ndarray) -> np.ndarray:
