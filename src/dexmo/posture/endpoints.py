@@ -66,7 +66,7 @@ def raise_endpoints(
         servos.elbow = base_elbow + lift * (0.5 - 0.5 * math.cos(math.pi * (k + 1) / steps))
         for s in sides:
             physics.set_control(f"{s}_elbow", servos.elbow)
-        servos.wheel_pd()
+        servos.hold_wheels()
         physics.step()
     while physics.time - start < RAISE_SECONDS + WATCH_SECONDS:
         physics.step()

@@ -73,7 +73,7 @@ def move_arms(
     steps = int(seconds / physics.timestep)
     monitor = PhaseMonitor(physics) if monitor is None else monitor
     if each_step is None:
-        servos.wheel_pd()
+        servos.hold_wheels()
     for k in range(steps):
         a = 0.5 - 0.5 * math.cos(math.pi * min(1.0, (k + 1) / steps))
         servos.shoulder = start_s + a * (shoulder - start_s)
@@ -194,7 +194,7 @@ def brace_phase(physics: UBotPhysics) -> Phase:
     braced = all(physics.support_forces().get(f"{s}_knuckle", 0.0) > 1.0 for s in SIDES)
     hold = _Servos(physics)
     slip = KnuckleSlip(physics)
-    hold.wheel_pd()
+    hold.hold_wheels()
     for _ in range(25):
         physics.step(10)
         slip.sample()

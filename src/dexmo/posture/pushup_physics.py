@@ -83,7 +83,7 @@ class _Servos:
         for act in self._elbows:
             ctrl[act] = self.elbow
 
-    def wheel_pd(self) -> None:
+    def hold_wheels(self) -> None:
         """Send the wheel references (the wheel actuators' position mode)."""
         self.wheels.apply()
 
@@ -112,7 +112,7 @@ def arms_to_pushup(
     start_s, start_e = servos.shoulder, servos.elbow
     steps = int(duration / physics.timestep)
     monitor = PhaseMonitor(physics)
-    servos.wheel_pd()
+    servos.hold_wheels()
     for k in range(steps):
         a = 0.5 - 0.5 * math.cos(math.pi * (k + 1) / steps)
         servos.shoulder = start_s + a * (target_shoulder - start_s)
@@ -160,7 +160,7 @@ def run_pushup(
         for w in SIDES:  # axle moves by -d_l4 with the knuckles fixed: x = r (q_w + theta1)
             servos.wheel[w] += -d_l4 / r - d_theta1
         servos.command_arms()
-        servos.wheel_pd()
+        servos.hold_wheels()
         monitor.advance(CONTROL_PERIOD_STEPS)
         slip.sample()
         theta1 = physics.body_tilt()
