@@ -62,11 +62,11 @@ def raise_endpoints(
     lift = 0.8
     steps = int(RAISE_SECONDS / physics.timestep)
     base_elbow = servos.elbow
+    servos.hold_wheels()  # the wheels hold where they are throughout
     for k in range(steps):
         servos.elbow = base_elbow + lift * (0.5 - 0.5 * math.cos(math.pi * (k + 1) / steps))
         for s in sides:
             physics.set_control(f"{s}_elbow", servos.elbow)
-        servos.hold_wheels()
         physics.step()
     while physics.time - start < RAISE_SECONDS + WATCH_SECONDS:
         physics.step()

@@ -10,11 +10,7 @@ them, once per control period.
 
 from __future__ import annotations
 
-from dexmo.ubot.mjcf import WHEEL_SERVO_GAINS
 from dexmo.ubot.physics import UBotPhysics
-
-WHEEL_KP, WHEEL_KD = WHEEL_SERVO_GAINS
-"""Gains of the wheel position servo (N m / rad, N m s / rad)."""
 
 WHEELS = ("left", "right")
 
