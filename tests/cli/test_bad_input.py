@@ -30,7 +30,9 @@ def test_a_negative_seed_is_refused_before_any_work(command, tmp_path):
     result = runner.invoke(app, [*command, "--seed", "-1", *extra])
     assert result.exit_code == 2, result.output
     text = flat(result.output)
-    assert "Invalid value for '--seed'" in text and "greater than or equal to 0" in text
+    assert "Invalid value for '--seed'" in text
+    # the bound in typer's words (< 0.29: "x>=0"; from 0.29, through pydantic: "greater than ...")
+    assert "x>=0" in text or "greater than or equal to 0" in text
     assert "Traceback" not in result.output
     assert not out.exists()  # sweep wrote no header-only CSV
 
