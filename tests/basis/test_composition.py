@@ -1,3 +1,5 @@
+import math
+
 import numpy as np
 import pytest
 from hypothesis import assume, given
@@ -8,6 +10,7 @@ from dexmo.basis import (
     CompositionError,
     Controller,
     ControlResource,
+    NonFiniteError,
     PriorityStack,
     QuadraticPotential,
     SensorResource,
@@ -225,3 +228,33 @@ def random_stack_fixed():
         linear_controller(f"c{k}", rng.normal(size=(2, 3)), np.zeros(2), np.ones(2), q)
         for k in range(3)
     ]
+
+
+def test_a_level_below_a_full_span_is_only_observed():
+    # the first level fixes both dofs: the second would be projected to zero, so update() reads
+    # its phi for the predicate and never asks for its Jacobian
+    q = control(2)
+    top = linear_controller("top", np.eye(2), np.zeros(2), np.ones(2), q)
+    asked = []
+    sensor = SensorResource(
+        "low", 1, lambda tau: tau[:1] * 3.0, {"q": lambda _tau: asked.append(1) or [[3.0, 0.0]]}
+    )
+    low = Controller("low", QuadraticPotential(), sensor, q, [1.0])
+    stack = low << top
+    tau = np.array([0.5, -0.25])
+    planned = PriorityStack([top, low]).plan(tau)
+    asked.clear()
+    np.testing.assert_allclose(stack.update(tau), planned.delta_tau, atol=1e-12)
+    assert asked == []
+    assert low.predicate.samples == 1
+    assert low.observe(tau) == pytest.approx(planned.levels[1].output.phi)
+    assert asked == []
+
+
+def test_an_observed_level_with_a_non_finite_phi_is_an_error():
+    q = control(2)
+    top = linear_controller("top", np.eye(2), np.zeros(2), np.ones(2), q)
+    sensor = SensorResource("bad", 1, lambda tau: [math.nan], {"q": lambda _tau: [[1.0, 0.0]]})
+    low = Controller("low", QuadraticPotential(), sensor, q, [1.0])
+    with pytest.raises(NonFiniteError, match="controller 'low'.*sensor resource 'bad'"):
+        (low << top).update(np.zeros(2))

@@ -180,11 +180,18 @@ class PriorityStack:
         The same update as ``plan(context, observe=True).delta_tau`` (tested), by a faster path:
         the nullspace of the levels above is held as orthonormal rows
         (:class:`~dexmo.basis.linalg.NullspaceBasis`) rather than as an explicit projector,
-        and no per-level plan is built."""
-        nullspace = NullspaceBasis(len(self.dofs))
+        and no per-level plan is built. A level below a full span (the levels above it fix
+        every dof) would be projected to zero: only its :math:`\\phi` is read, to step its
+        predicate (:meth:`Controller.observe`), so its Jacobian is neither computed nor
+        checked."""
+        n = len(self.dofs)
+        nullspace = NullspaceBasis(n)
         total: FloatArray | None = None
         last = len(self.levels) - 1
         for k, controller in enumerate(self.levels):
+            if nullspace.rank == n:
+                controller.observe(context)
+                continue
             delta, task = controller.step_terms(context)
             if not self._shared:
                 delta, task = self._embed(k, delta, task)

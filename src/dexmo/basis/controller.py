@@ -199,6 +199,19 @@ class Controller:
         self.predicate.observe(terms[0])
         return terms[5], terms[4]
 
+    def observe(self, context: Any) -> float:
+        """Feed the predicate :math:`\\phi` alone and return it: no Jacobian, no update. What a
+        composition does for a level with no nullspace left to act in (its update would be
+        projected to zero), whose convergence still forms the learning state."""
+        name = self.name
+        sigma = self.sensor.value(context, owner=name)
+        reference = self.reference.value(context, owner=name)
+        phi = float(self.potential.value(sigma, reference))
+        if not math.isfinite(phi):
+            raise NonFiniteError(f"controller {name!r}: non-finite phi = {phi}")
+        self.predicate.observe(phi)
+        return phi
+
     @property
     def state(self) -> PredicateValue:
         """The current four-valued predicate (``X``, ``-``, ``0``, ``1``)."""
