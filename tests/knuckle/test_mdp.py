@@ -149,3 +149,17 @@ def test_require_valid_agrees_with_why_invalid_on_every_state_and_action():
     for malformed in ((1, 0), (2,) + (0,) * 10, (1,) * 12):
         with pytest.raises(InvalidActionError, match="11 bits"):
             require_valid(malformed, Action((1,)), tables)
+
+
+def test_checked_action_is_require_valid():
+    mdp = KnuckleMDP()
+    for state in mdp.states[:40]:
+        valid = set(mdp.valid_action_indices(state))
+        for k, action in enumerate(mdp.actions):
+            reason = why_invalid(state, action, mdp.tables)
+            if reason is None:
+                assert mdp.checked_action(state, k) is action
+            else:
+                assert k not in valid
+                with pytest.raises(InvalidActionError, match="is invalid in state"):
+                    mdp.checked_action(state, k)

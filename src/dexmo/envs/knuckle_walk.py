@@ -37,7 +37,6 @@ from dexmo.knuckle.exceptions import PlantFault
 from dexmo.knuckle.plant import FALLEN, Plant
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.knuckle.tables import N_CONTROLLERS
-from dexmo.knuckle.validity import require_valid
 from dexmo.learn.experiment import FALL_REWARD
 from dexmo.learn.tasks import TASKS, get_task
 from dexmo.plants.quasistatic import QuasiStaticPlant
@@ -184,8 +183,7 @@ class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
         )
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        chosen = self.mdp.actions[self._action_index(action)]
-        require_valid(self.state, chosen, self.mdp.tables)
+        chosen = self.mdp.checked_action(self.state, self._action_index(action))
         try:
             result = self.plant.execute(chosen)
         except PlantFault as exc:

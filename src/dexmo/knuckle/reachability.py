@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 from dexmo.knuckle.actions import Action, State, allowable_actions
 from dexmo.knuckle.tables import KnuckleTables
 from dexmo.knuckle.transitions import DEFAULT_RULES, STABLE_QUADRUPED, TransitionRules
-from dexmo.knuckle.validity import check_state, is_stable, is_valid
+from dexmo.knuckle.validity import check_state, is_stable, is_valid, require_valid
 
 if TYPE_CHECKING:
     import networkx as nx
@@ -42,6 +42,7 @@ class KnuckleMDP:
             self.tables, concurrency=self.concurrency
         )
         self._valid_cache: dict[State, tuple[int, ...]] = {}
+        self._valid_sets: dict[State, frozenset[int]] = {}
         self.transitions: list[Transition] = []
         self.states: list[State] = []
         self._discover()
@@ -57,7 +58,19 @@ class KnuckleMDP:
                 if is_valid(state, a, self.tables) and is_stable(self.rules.next_state(state, a))
             )
             self._valid_cache[state] = cached
+            self._valid_sets[state] = frozenset(cached)
         return cached
+
+    def checked_action(self, state: State, k: int) -> Action:
+        """Action ``k``, which must be valid in ``state``
+        (:func:`~dexmo.knuckle.validity.require_valid`: an error naming the forbidding Table III
+        entries). Answered from the valid indices already computed for ``state`` when ``k`` is
+        one of them: every step of learning, since the learner chooses among them."""
+        action = self.actions[k]
+        known = self._valid_sets.get(state)
+        if known is None or k not in known:
+            require_valid(state, action, self.tables)
+        return action
 
     def valid_actions(self, state: State) -> tuple[Action, ...]:
         return tuple(self.actions[k] for k in self.valid_action_indices(check_state(state)))

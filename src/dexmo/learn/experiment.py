@@ -31,7 +31,6 @@ from dexmo.knuckle.actions import Action, State
 from dexmo.knuckle.exceptions import PlantFault
 from dexmo.knuckle.plant import FALLEN, Plant, StepResult, plant_name
 from dexmo.knuckle.reachability import KnuckleMDP
-from dexmo.knuckle.validity import require_valid
 from dexmo.learn.model_based import make_learner
 from dexmo.learn.qlearning import ALPHA, EPSILON, GAMMA, TabularLearner
 from dexmo.learn.success import succeeded
@@ -135,8 +134,7 @@ def run_policy(
     for _ in range(n):
         valid = mdp.valid_action_indices(state)
         k = choose(state, valid)
-        action = mdp.actions[k]
-        require_valid(state, action, mdp.tables)
+        action = mdp.checked_action(state, k)
         try:
             result = plant.execute(action)
         except PlantFault as exc:
@@ -188,8 +186,7 @@ class PlantSession:
         return self.state, self.mdp.valid_action_indices(self.state)
 
     def step(self, k: int) -> tuple[float, State, tuple[int, ...]]:
-        action = self.mdp.actions[k]
-        require_valid(self.state, action, self.mdp.tables)  # never execute an invalid action
+        action = self.mdp.checked_action(self.state, k)  # never execute an invalid action
         try:
             result = self.plant.execute(action)
         except PlantFault as exc:
