@@ -7,14 +7,16 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import typer
-from rich.progress import Progress
 
 from dexmo.cli.choices import EPISODE_LENGTH, LEARNERS, RULES, TASKS
 from dexmo.cli.limits import MAX_RUNS
 from dexmo.cli.paths import check_output_dir, check_output_file, fail
 
 if TYPE_CHECKING:
+    from collections.abc import Callable
+
     from dexmo.knuckle.transitions import TransitionRules
+    from dexmo.learn.runner import Summary
 
 
 def _rules(name: str) -> TransitionRules:
@@ -120,9 +122,9 @@ def learn_cmd(
 
     chosen = _rules(rules)
     factory = plant_factory(plant, chosen, reel_kg)
-    with Progress(transient=True, disable=as_json) as progress:
-        bar = progress.add_task(f"learning {task} ({learner}) on the {plant} plant", total=None)
-        summary = run_experiments(
+
+    def learn_runs(on_step: Callable[[int], None] | None) -> Summary:
+        return run_experiments(
             task,
             runs,
             seed,
@@ -131,8 +133,17 @@ def learn_cmd(
             episode_length=episode_length or None,
             learner=learner,
             plant=factory,
-            on_step=lambda _step: progress.advance(bar),
+            on_step=on_step,
         )
+
+    if as_json:  # no bar: nothing to advance at every step
+        summary = learn_runs(None)
+    else:
+        from rich.progress import Progress
+
+        with Progress(transient=True) as progress:
+            bar = progress.add_task(f"learning {task} ({learner}) on the {plant} plant", total=None)
+            summary = learn_runs(lambda _step: progress.advance(bar))
     if save_policy is not None:
         from dexmo.knuckle.reachability import KnuckleMDP
         from dexmo.learn.policy_file import PolicyFile

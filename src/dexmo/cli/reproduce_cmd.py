@@ -16,7 +16,6 @@ from pathlib import Path
 from typing import Any
 
 import typer
-from rich.progress import BarColumn, Progress, SpinnerColumn, TimeElapsedColumn
 
 from dexmo import atomic
 from dexmo.cli.paths import check_output_dir
@@ -57,6 +56,8 @@ def reproduce(
 ) -> None:
     """Reproduce the paper's results and write DIR/results.json and DIR/report.html."""
     check_output_dir(out, "--out")
+    from rich.progress import BarColumn, Progress, SpinnerColumn, TimeElapsedColumn
+
     build = Path(tempfile.mkdtemp(prefix=f".{out.name or 'reproduction'}.building-", dir=out))
     try:
         with Progress(

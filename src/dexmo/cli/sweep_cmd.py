@@ -6,7 +6,6 @@ import json
 from pathlib import Path
 
 import typer
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
 
 from dexmo.cli.limits import MAX_RUNS
 from dexmo.cli.paths import check_output_file
@@ -32,6 +31,8 @@ def sweep_cmd(
 
     check_plant(plant, reel_kg)
     check_output_file(out, "--out", (".csv",))
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
+
     from dexmo.knuckle.transitions import DEFAULT_RULES
     from dexmo.learn.sweep import SweepError, SweepInterrupted, check_inputs, sweep
 
