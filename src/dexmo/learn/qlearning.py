@@ -65,7 +65,13 @@ class TabularLearner:
     def best(self, state: State, valid: Sequence[int]) -> int:
         """The valid action of highest Q, the lowest index among equals."""
         row = self.values(state).tolist()  # Python floats: the same values, cheaper to index
-        return max(valid, key=lambda k: (row[k], -k))
+        best = valid[0]
+        top = row[best]
+        for k in valid:  # a plain loop: max() with a key builds a tuple per action
+            value = row[k]
+            if value > top or (value == top and k < best):
+                best, top = k, value
+        return best
 
     def select(self, state: State, valid: Sequence[int]) -> int:
         """epsilon-greedy over ``valid``."""

@@ -94,12 +94,14 @@ class Episode:
 
     def to_base(self, q: np.ndarray, pose: np.ndarray | None = None) -> np.ndarray:
         x, y, c, s = self._frame(self.pose if pose is None else pose)
-        dx, dy = q[0] - x, q[1] - y
-        return np.array([dx * c + dy * s, dy * c - dx * s])
+        qx, qy = q.tolist()  # Python floats: NumPy scalar arithmetic costs more than the copy
+        dx, dy = qx - x, qy - y
+        return np.array((dx * c + dy * s, dy * c - dx * s))
 
     def to_start(self, b: np.ndarray) -> np.ndarray:
         x, y, c, s = self._frame(self.pose)
-        return np.array([x + b[0] * c - b[1] * s, y + b[0] * s + b[1] * c])
+        bx, by = b.tolist()
+        return np.array((x + bx * c - by * s, y + bx * s + by * c))
 
     # --- physics ---------------------------------------------------------------------------
     def contacts_base(self, sides: tuple[int, ...]) -> list[np.ndarray]:
