@@ -224,22 +224,22 @@ class StanceTracker:
             if bias.any():
                 j = self._jacobian(side, q)
                 qpos[adrs] = minimum(maximum(q + bias - j.T @ self._solve(j, j @ bias), lo), hi)
-            factor = None
             for _ in range(IK_ITERATIONS):
                 kinematics(m, d)
                 error = target - site_xpos[site]
                 if float(error @ error) < tolerance:
                     break
-                if factor is None:
-                    # the Jacobian and the Cholesky factor of J J^T + lambda I at the first
-                    # step, kept for the rest (a chord method: each later step costs one forward
-                    # kinematics; the convergence test above stays exact)
-                    com_pos(m, d)  # Jacobians need com-based quantities, not just poses
-                    jac_site(m, d, jac, None, site)
-                    j = jac[:, dofs].copy()
-                    factor = self._factor(j)
+                # a Newton step, its Jacobian at this iterate: the arm is redundant (4 joints, a
+                # 3-D knuckle), so the method decides which solution it ends at. Keeping the
+                # first step's Jacobian for the rest (a chord method, 2026-12-16) was faster but
+                # ended elsewhere along the redundancy; the postures it left made raising a
+                # knuckle from the right tripod fall in physics learning (5 of 14 tries in the
+                # rotate gait's cycle, against 0 of 454) and no rotate run learned that gait
+                com_pos(m, d)  # Jacobians need com-based quantities, not just poses
+                jac_site(m, d, jac, None, site)
+                j = jac[:, dofs]
                 # damped least squares, dq = J^T (J J^T + lambda I)^-1 e
-                solve(y, factor, error)
+                solve(y, self._factor(j), error)
                 qpos[adrs] = minimum(maximum(qpos[adrs] + j.T @ y, lo), hi)
             self.arm_q[side] = qpos[adrs].copy()
 
