@@ -229,12 +229,10 @@ class StanceTracker:
                 error = target - site_xpos[site]
                 if float(error @ error) < tolerance:
                     break
-                # a Newton step, its Jacobian at this iterate: the arm is redundant (4 joints, a
-                # 3-D knuckle), so the method decides which solution it ends at. Keeping the
-                # first step's Jacobian for the rest (a chord method, 2026-12-16) was faster but
-                # ended elsewhere along the redundancy; the postures it left made raising a
-                # knuckle from the right tripod fall in physics learning (5 of 14 tries in the
-                # rotate gait's cycle, against 0 of 454) and no rotate run learned that gait
+                # a Newton step, the Jacobian at this iterate. The arm is redundant (4 joints, a
+                # 3-D knuckle), so the iteration decides which solution it ends at: keeping the
+                # first Jacobian for the whole solve (a chord method) was faster, but its
+                # postures made a rotate gait's raise fall in physics (README, on-line learning)
                 com_pos(m, d)  # Jacobians need com-based quantities, not just poses
                 jac_site(m, d, jac, None, site)
                 j = jac[:, dofs]
