@@ -42,7 +42,6 @@ class KnuckleMDP:
             self.tables, concurrency=self.concurrency
         )
         self._valid_cache: dict[State, tuple[int, ...]] = {}
-        self._valid_sets: dict[State, frozenset[int]] = {}
         self.transitions: list[Transition] = []
         self.states: list[State] = []
         self._discover()
@@ -58,7 +57,6 @@ class KnuckleMDP:
                 if is_valid(state, a, self.tables) and is_stable(self.rules.next_state(state, a))
             )
             self._valid_cache[state] = cached
-            self._valid_sets[state] = frozenset(cached)
         return cached
 
     def checked_action(self, state: State, k: int) -> Action:
@@ -67,7 +65,7 @@ class KnuckleMDP:
         entries). Answered from the valid indices already computed for ``state`` when ``k`` is
         one of them: every step of learning, since the learner chooses among them."""
         action = self.actions[k]
-        known = self._valid_sets.get(state)
+        known = self._valid_cache.get(state)
         if known is None or k not in known:
             require_valid(state, action, self.tables)
         return action

@@ -204,7 +204,6 @@ class StanceTracker:
         jac, qpos, site_xpos = self._jac, d.qpos, d.site_xpos
         kinematics, com_pos, jac_site = mujoco.mj_kinematics, mujoco.mj_comPos, mujoco.mj_jacSite
         maximum, minimum, tolerance = np.maximum, np.minimum, IK_TOLERANCE**2
-        solve, y = mujoco.mju_cholSolve, np.empty(3)
         for side, target in self.targets.items():
             key = self.desired.tobytes() + target.tobytes()  # the exact values, cheaply
             if side not in self.maximize_manipulability and self._solved.get(side) == key:
@@ -237,24 +236,17 @@ class StanceTracker:
                 jac_site(m, d, jac, None, site)
                 j = jac[:, dofs]
                 # damped least squares, dq = J^T (J J^T + lambda I)^-1 e
-                solve(y, self._factor(j), error)
-                qpos[adrs] = minimum(maximum(qpos[adrs] + j.T @ y, lo), hi)
+                qpos[adrs] = minimum(maximum(qpos[adrs] + j.T @ self._solve(j, error), lo), hi)
             self.arm_q[side] = qpos[adrs].copy()
 
-    def _factor(self, j: np.ndarray) -> np.ndarray:
-        """MuJoCo's Cholesky factor of the damped 3 x 3 system ``J J^T + lambda I`` (no NumPy
-        linalg call overhead), for ``mju_cholSolve``."""
-        a: np.ndarray = j @ j.T
+    def _solve(self, j: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+        """``(J J^T + lambda I)^-1 rhs`` for the 3 x 3 system, by MuJoCo's Cholesky (no NumPy
+        linalg call overhead): with ``J^T`` in front, the damped pseudoinverse applied."""
+        a = j @ j.T
         a += self._damping
         mujoco.mju_cholFactor(a, 0.0)
-        return a
-
-    def _solve(self, j: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-        """``(J J^T + lambda I)^-1 rhs``: with ``J^T`` in front, the damped pseudoinverse
-        applied."""
         y = np.empty(3)
-        rhs = rhs if rhs.flags.c_contiguous else np.ascontiguousarray(rhs)
-        mujoco.mju_cholSolve(y, self._factor(j), rhs)
+        mujoco.mju_cholSolve(y, a, rhs if rhs.flags.c_contiguous else np.ascontiguousarray(rhs))
         return y
 
     def joint_limit_distance(self) -> float:
