@@ -196,7 +196,7 @@ class PriorityStack:
             if not self._shared:
                 delta, task = self._embed(k, delta, task)
             if total is None:
-                total = delta.copy()
+                total = delta  # a fresh array (the controller's), summed into below
             else:
                 total += nullspace.project(delta)
             if k < last:

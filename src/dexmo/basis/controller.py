@@ -39,6 +39,10 @@ if TYPE_CHECKING:
     from dexmo.basis.composition import PriorityStack
 
 
+_Terms = tuple[float, FloatArray, FloatArray, "FloatArray | None", FloatArray, FloatArray]
+"""What :meth:`Controller._terms` computes (its docstring)."""
+
+
 @dataclass(frozen=True)
 class ControllerOutput:
     r"""Everything one controller computed in one step, for inspection and composition.
@@ -125,26 +129,25 @@ class Controller:
         once, on scalars of the result (a NaN or infinity in any resource reaches
         :math:`\\phi` or :math:`|J|^2`), and only then resource by resource, so the error still
         names the resource that read it."""
-        phi, sigma, reference, gradient, task, delta = self._terms(context)
+        phi, sigma, reference, gradient, task, delta = self._terms(context, gradient=True)
+        assert gradient is not None
         jacobian = gradient.reshape(1, -1)
         return ControllerOutput(self.name, self.dofs, phi, sigma, reference, jacobian, task, delta)
 
-    def _terms(
-        self, context: Any
-    ) -> tuple[float, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
-        """``(phi, sigma, reference, J as a vector, task_jacobian, delta_tau)``, checked finite."""
-        terms, check = self._compute(context, check_finite=False)
+    def _terms(self, context: Any, *, gradient: bool) -> _Terms:
+        """``(phi, sigma, reference, J as a vector, task_jacobian, delta_tau)``, checked finite;
+        without ``gradient`` (a composition's hot path) J of a sum-of-squares potential is
+        not formed and its slot is None."""
+        terms, check = self._compute(context, check_finite=False, gradient=gradient)
         if not math.isfinite(check):
-            self._compute(context, check_finite=True)  # names the resource that read it
+            self._compute(context, check_finite=True, gradient=gradient)  # names the resource
             raise NonFiniteError(
                 f"controller {self.name!r}: non-finite update (phi = {terms[0]}) from finite "
                 "resource values: the potential or its Jacobian overflowed"
             )
         return terms
 
-    def _compute(
-        self, context: Any, *, check_finite: bool
-    ) -> tuple[tuple[float, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray], float]:
+    def _compute(self, context: Any, *, check_finite: bool, gradient: bool) -> tuple[_Terms, float]:
         """The terms of :meth:`_terms` and a scalar that is finite iff every term is."""
         name = self.name
         sensor, reference_resource, control = self.sensor, self.reference, self.control
@@ -164,26 +167,33 @@ class Controller:
             # form (dexmo.basis.linalg), fused into the update -k J# phi. A non-finite value in
             # e or de/dtau makes phi or |J|^2 non-finite (0 * inf is NaN), so their sum is the
             # check.
-            phi = float(residual @ residual)
-            half_gradient = residual @ task
+            if residual.shape[0] == 1:
+                # one residual (a scalar sensor): e^T e and e^T de/dtau as products of the
+                # scalar e, the same roundings as the dot products they stand for
+                e = float(residual[0])
+                phi = e * e
+                half_gradient = e * task[0]
+            else:
+                phi = float(residual @ residual)
+                half_gradient = residual @ task
             norm2 = 4.0 * float(half_gradient @ half_gradient)
-            gradient = 2.0 * half_gradient
+            full = 2.0 * half_gradient if gradient else None
             check = phi + norm2
             if not math.isfinite(check):  # reported by the caller; compute nothing more
-                return (phi, sigma, reference, gradient, task, gradient), check
+                return (phi, sigma, reference, full, task, half_gradient), check
             if norm2 <= DEFAULT_ATOL * DEFAULT_ATOL:
-                delta = np.zeros(gradient.shape[0])
+                delta = np.zeros(half_gradient.shape[0])
             else:
                 scale = -2.0 * self.gain * phi / (norm2 + self.damping * self.damping)
                 delta = scale * half_gradient
-            return (phi, sigma, reference, gradient, task, delta), check
+            return (phi, sigma, reference, full, task, delta), check
         phi = potential.value(sigma, reference)
         grad = potential.gradient(sigma, reference)
-        gradient = grad.wrt_sensor @ s_sens + grad.wrt_reference @ r_sens
-        jacobian = gradient.reshape(1, -1)
+        row = grad.wrt_sensor @ s_sens + grad.wrt_reference @ r_sens
+        jacobian = row.reshape(1, -1)
         delta = -self.gain * phi * pseudoinverse(jacobian, damping=self.damping)[:, 0]
-        return (phi, sigma, reference, gradient, jacobian, delta), phi + float(delta.sum()) + float(
-            gradient.sum()
+        return (phi, sigma, reference, row, jacobian, delta), phi + float(delta.sum()) + float(
+            row.sum()
         )
 
     def step(self, context: Any) -> ControllerOutput:
@@ -195,7 +205,7 @@ class Controller:
     def step_terms(self, context: Any) -> tuple[FloatArray, FloatArray]:
         """:meth:`step` for a composition's hot path: feed the predicate and return only
         ``(delta_tau, task_jacobian)``, without building a :class:`ControllerOutput`."""
-        terms = self._terms(context)
+        terms = self._terms(context, gradient=False)
         self.predicate.observe(terms[0])
         return terms[5], terms[4]
 

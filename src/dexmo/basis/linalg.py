@@ -226,6 +226,10 @@ class NullspaceBasis:
             if m == n:
                 return
             r = rows[j]
+            if m == 0:  # the first row: nothing to orthogonalize against, its length is known
+                self._rows[0] = r / length
+                self.rank = 1
+                continue
             if m > start:
                 new = self._rows[start:m]
                 r = r - (r @ new.T) @ new
@@ -275,6 +279,10 @@ class NullspaceBasis:
             return vector
         if self.rank == self._rows.shape[0]:
             return np.zeros_like(vector)
+        if self.rank == 1:
+            q0 = self._rows[0]
+            single: FloatArray = vector - float(vector @ q0) * q0
+            return single
         q = self._rows[: self.rank]
         result: FloatArray = vector - (vector @ q.T) @ q
         return result

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -21,6 +22,12 @@ from dexmo.basis.exceptions import NonFiniteError, ShapeError, UnknownResourceEr
 from dexmo.basis.linalg import FloatArray
 
 Reader = Callable[[Any], ArrayLike]
+
+
+def _prefix(owner: str, separator: str) -> str:
+    """An error message's opening words naming the controller that read a resource, if any
+    (built only when an error is raised: the reads are on every control step's path)."""
+    return f"controller {owner!r}{separator}" if owner else ""
 
 
 @dataclass(frozen=True)
@@ -36,7 +43,7 @@ class ControlResource:
         if len(set(self.dofs)) != len(self.dofs):
             raise ShapeError(f"control resource {self.name!r} repeats a dof: {self.dofs}")
 
-    @property
+    @cached_property
     def dimension(self) -> int:
         return len(self.dofs)
 
@@ -81,13 +88,13 @@ class SensorResource:
         caller that checks its own result) that it is finite."""
         sigma = np.asarray(self._read(context), dtype=float).reshape(-1)
         if sigma.shape != (self.dimension,):
-            where = f"controller {owner!r}, " if owner else ""
+            where = _prefix(owner, ", ")
             raise ShapeError(
                 f"{where}sensor resource {self.name!r}: read a value of shape {sigma.shape}, "
                 f"expected ({self.dimension},)"
             )
         if check_finite and not np.isfinite(sigma).all():
-            where = f"controller {owner!r}, " if owner else ""
+            where = _prefix(owner, ", ")
             raise NonFiniteError(
                 f"{where}sensor resource {self.name!r}: non-finite value {sigma.tolist()}"
             )
@@ -103,24 +110,25 @@ class SensorResource:
     ) -> FloatArray:
         r"""Return :math:`\partial\sigma/\partial\tau` for ``control`` (``check_finite`` as in
         :meth:`value`)."""
-        where = f"controller {owner!r}: " if owner else ""
-        try:
-            fn = self._sensitivities[control.name]
-        except KeyError:
+        fn = self._sensitivities.get(control.name)
+        if fn is None:
+            where = _prefix(owner, ": ")
             raise UnknownResourceError(
                 f"{where}sensor resource {self.name!r} has no sensitivity to control resource "
                 f"{control.name!r} (it knows {sorted(self._sensitivities) or 'none'})"
-            ) from None
+            )
         jac = np.asarray(fn(context), dtype=float)
         if jac.ndim == 1 and self.dimension == 1:
             jac = jac.reshape(1, -1)
         if jac.shape != (self.dimension, control.dimension):
+            where = _prefix(owner, ": ")
             raise ShapeError(
                 f"{where}sensitivity of sensor resource {self.name!r} to control resource "
                 f"{control.name!r} has shape {jac.shape}, expected "
                 f"({self.dimension}, {control.dimension})"
             )
         if check_finite and not np.isfinite(jac).all():
+            where = _prefix(owner, ": ")
             raise NonFiniteError(
                 f"{where}sensitivity of sensor resource {self.name!r} to {control.name!r} is "
                 "not finite"
