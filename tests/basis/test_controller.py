@@ -77,6 +77,29 @@ def test_update_descends_a_convex_quadratic_under_small_gain(m, n, data):
     assert c.evaluate(tau).phi <= phi0 + 1e-12
 
 
+@given(st.integers(1, 3), st.integers(1, 5), st.data())
+def test_step_terms_is_evaluate_bit_for_bit_and_eq_of_sec_ii(m, n, data):
+    # step_terms (a composition's hot path) forms no gradient row and takes a scalar sensor's
+    # e^T e as a product: the update and task Jacobian must still be evaluate()'s exactly, and
+    # evaluate()'s the textbook -k J^T phi / (J J^T) with J = 2 e^T de/dtau
+    a = data.draw(arrays(float, (m, n), elements=elements))
+    b = data.draw(arrays(float, m, elements=elements))
+    ref = data.draw(arrays(float, m, elements=elements))
+    tau = data.draw(arrays(float, n, elements=elements))
+    c = linear_controller("lin", a, b, ref, control(n), gain=0.7)
+    out = c.evaluate(tau)
+    delta, task = c.step_terms(tau)
+    np.testing.assert_array_equal(delta, out.delta_tau)
+    np.testing.assert_array_equal(task, out.task_jacobian)
+    e = ref - (a @ tau + b)
+    jac = 2.0 * e @ -a
+    assert out.phi == pytest.approx(float(e @ e), rel=1e-12, abs=1e-300)
+    np.testing.assert_allclose(out.jacobian[0], jac, rtol=1e-12, atol=1e-12)
+    norm2 = float(jac @ jac)
+    expected = np.zeros(n) if norm2 <= 1e-20 else -0.7 * float(e @ e) * jac / norm2
+    np.testing.assert_allclose(delta, expected, rtol=1e-9, atol=1e-12)
+
+
 def test_first_order_change_of_phi_is_minus_gain_phi():
     a = np.array([[1.0, 2.0, -1.0]])
     c = linear_controller("lin", a, np.zeros(1), np.array([3.0]), control(3), gain=0.7)

@@ -57,8 +57,9 @@ class _Encoders:
 
     def read(self) -> SagittalPose:
         p = self.physics
-        theta2 = float(np.mean([p.shoulder_angle(s) for s in SIDES]))
-        theta3 = float(np.mean([p.elbow_angle(s) for s in SIDES]))
+        left, right = SIDES
+        theta2 = (p.shoulder_angle(left) + p.shoulder_angle(right)) / 2.0
+        theta3 = (p.elbow_angle(left) + p.elbow_angle(right)) / 2.0
         self.pose = closed_chain(theta2, theta3, p.params)
         return self.pose
 
@@ -148,8 +149,7 @@ def run_pushup(
     slip = KnuckleSlip(physics)
     while physics.time - start < max_time:
         pose = encoders.read()
-        plan = stack.plan(encoders, observe=True)
-        d2, d3 = plan.delta_tau
+        d2, d3 = stack.update(encoders)  # Eq. (2), every predicate stepped
         scale = max(abs(d2), abs(d3)) / (MAX_JOINT_RATE * dt)
         if scale > 1.0:
             d2, d3 = d2 / scale, d3 / scale
