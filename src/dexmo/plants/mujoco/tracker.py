@@ -140,6 +140,10 @@ class StanceTracker:
         self._trunk_ctrl = int(m.actuator("trunk_rotation").id)
         self._jac = np.zeros((3, m.nv))
         self._damping = IK_DAMPING * np.eye(3)
+        self._y = np.empty(3)
+        self._yaw = np.zeros(4)
+        self._pitch_tilt = math.nan
+        self._pitch_quat = np.zeros(4)
         self._solved: dict[str, bytes] = {}
         self.sag: dict[str, np.ndarray] = {}
         self.moving: set[str] = set()
@@ -152,6 +156,7 @@ class StanceTracker:
             s: (r[:, 0].copy(), r[:, 1].copy(), r[:, 0] + LIMIT_MARGIN, r[:, 1] - LIMIT_MARGIN)
             for s, r in self._range.items()
         }
+        self._band = {s: (b[2].tolist(), b[3].tolist()) for s, b in self._bounds.items()}
         self.targets = {
             s: physics.knuckle_position(s)
             for s in SIDES
@@ -196,11 +201,9 @@ class StanceTracker:
         d.qpos[self._trunk_qpos] = p.data.ctrl[self._trunk_ctrl]
         heading = float(self.desired[2])
         # the desired body: moved and turned, at the stance's body tilt (the arms hold it there)
-        yaw = np.array([math.cos(heading / 2), 0.0, 0.0, math.sin(heading / 2)])
-        pitch = np.array([math.cos(self.tilt / 2), 0.0, math.sin(self.tilt / 2), 0.0])
-        quat = np.zeros(4)
-        mujoco.mju_mulQuat(quat, yaw, pitch)
-        d.qpos[3:7] = quat
+        yaw = self._yaw
+        yaw[0], yaw[3] = math.cos(heading / 2), math.sin(heading / 2)
+        mujoco.mju_mulQuat(d.qpos[3:7], yaw, self._pitch())
         jac, qpos, site_xpos = self._jac, d.qpos, d.site_xpos
         kinematics, com_pos, jac_site = mujoco.mj_kinematics, mujoco.mj_comPos, mujoco.mj_jacSite
         maximum, minimum, tolerance = np.maximum, np.minimum, IK_TOLERANCE**2
@@ -215,12 +218,17 @@ class StanceTracker:
             qpos[adrs] = q
             # joint-limit avoidance in the nullspace of the knuckle task: the arm's fourth DOF
             # moves joints out of the LIMIT_MARGIN band without moving the knuckle (to first
-            # order); the Newton steps below then stay inside the joint ranges
-            bias = LIMIT_GAIN * (maximum(0.0, inner_lo - q) - maximum(0.0, q - inner_hi))
+            # order); the Newton steps below then stay inside the joint ranges. Most periods
+            # no joint is in the band: a scalar test first, then the bias only if one is
+            bias = None
+            band_lo, band_hi = self._band[side]
+            if any(a < b or a > c for a, b, c in zip(q.tolist(), band_lo, band_hi, strict=True)):
+                bias = LIMIT_GAIN * (maximum(0.0, inner_lo - q) - maximum(0.0, q - inner_hi))
             gain = self.maximize_manipulability.get(side)
             if gain is not None:
-                bias = bias + gain * manipulability_gradient(partial(self._jacobian, side), q)
-            if bias.any():
+                ascent = gain * manipulability_gradient(partial(self._jacobian, side), q)
+                bias = ascent if bias is None else bias + ascent
+            if bias is not None and bias.any():
                 j = self._jacobian(side, q)
                 qpos[adrs] = minimum(maximum(q + bias - j.T @ self._solve(j, j @ bias), lo), hi)
             for _ in range(IK_ITERATIONS):
@@ -235,9 +243,18 @@ class StanceTracker:
                 com_pos(m, d)  # Jacobians need com-based quantities, not just poses
                 jac_site(m, d, jac, None, site)
                 j = jac[:, dofs]
-                # damped least squares, dq = J^T (J J^T + lambda I)^-1 e
-                qpos[adrs] = minimum(maximum(qpos[adrs] + j.T @ self._solve(j, error), lo), hi)
+                # damped least squares, dq = J^T (J J^T + lambda I)^-1 e, clipped in place
+                step = qpos[adrs] + j.T @ self._solve(j, error)
+                qpos[adrs] = minimum(maximum(step, lo, out=step), hi, out=step)
             self.arm_q[side] = qpos[adrs].copy()
+
+    def _pitch(self) -> np.ndarray:
+        """The stance's body-tilt quaternion, for the current :attr:`tilt`."""
+        if self._pitch_tilt != self.tilt:
+            self._pitch_tilt = self.tilt
+            half = self.tilt / 2
+            self._pitch_quat = np.array([math.cos(half), 0.0, math.sin(half), 0.0])
+        return self._pitch_quat
 
     def _solve(self, j: np.ndarray, rhs: np.ndarray) -> np.ndarray:
         """``(J J^T + lambda I)^-1 rhs`` for the 3 x 3 system, by MuJoCo's Cholesky (no NumPy
@@ -245,7 +262,7 @@ class StanceTracker:
         a = j @ j.T
         a += self._damping
         mujoco.mju_cholFactor(a, 0.0)
-        y = np.empty(3)
+        y = self._y  # overwritten here, read by the caller before the next solve
         mujoco.mju_cholSolve(y, a, rhs if rhs.flags.c_contiguous else np.ascontiguousarray(rhs))
         return y
 
