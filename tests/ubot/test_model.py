@@ -311,3 +311,40 @@ def test_stepping_with_peaks_folds_every_step_and_the_hook_sees_every_step():
     again = np.zeros(b.model.nu)
     b.step(7, again)
     assert len(seen) == 7 and again.max() > 0.0
+
+
+@pytest.mark.parametrize("with_peaks", [False, True])
+def test_a_batch_skips_the_sensor_stage_but_its_last_step_bit_for_bit(with_peaks, monkeypatch):
+    # the sensors feed nothing back, so a batch computes them only in its last step: the
+    # state, the peaks and every sensor value after the batch equal a step-by-step run's
+    batched, stepwise = UBotPhysics(), UBotPhysics()
+    for physics in (batched, stepwise):
+        pose(physics, "quadruped")
+        physics.hold_wheels(0.3, -0.3)
+    peaks = np.zeros(batched.model.nu) if with_peaks else None
+    manual = np.zeros(stepwise.model.nu) if with_peaks else None
+    flags = batched.model.opt.disableflags
+    sensor_bit = int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+    original = mujoco.mj_step
+    calls: list[tuple[int, bool]] = []  # (steps, sensor stage on) per mj_step call
+
+    def recording(m, d, nstep=1):
+        calls.append((nstep, not m.opt.disableflags & sensor_bit))
+        original(m, d, nstep=nstep)
+
+    for _ in range(3):
+        calls.clear()
+        monkeypatch.setattr(mujoco, "mj_step", recording)
+        batched.step(10, peaks)
+        monkeypatch.setattr(mujoco, "mj_step", original)
+        steps = [on for n, on in calls for _ in range(n)]
+        assert steps == [False] * 9 + [True]
+        for _ in range(10):
+            stepwise.step(1, manual)
+        np.testing.assert_array_equal(batched.data.qpos, stepwise.data.qpos)
+        np.testing.assert_array_equal(batched.data.qvel, stepwise.data.qvel)
+        np.testing.assert_array_equal(batched.data.sensordata, stepwise.data.sensordata)
+        assert batched.paper_variables() == stepwise.paper_variables()
+    assert batched.model.opt.disableflags == flags  # the sensor stage is enabled again
+    if with_peaks:
+        np.testing.assert_array_equal(peaks, manual)

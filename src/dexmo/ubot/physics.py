@@ -135,6 +135,10 @@ class UBotPhysics:
         self._wheel_body = {w: m.body(w).id for w in WHEELS}
         self._wheel_servo = False  # as loaded: torque motors
         self._force = self.data.actuator_force
+        # sensors only report, and none of this model's keeps a history (delay, interval): a
+        # batch of steps computes them in its last step alone, where they are read (step())
+        stateful = m.sensor_delay.any() or m.sensor_interval.any() or m.sensor_history.any()
+        self._batch_sensor_skip = 0 if stateful else int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
         self._init_sensors()
         mujoco.mj_forward(m, self.data)
 
@@ -190,33 +194,50 @@ class UBotPhysics:
     def step(self, n: int = 1, peaks: np.ndarray | None = None) -> None:
         """Advance ``n`` steps; raise :class:`PhysicsError` if MuJoCo counted a warning. With
         ``peaks`` (one value per actuator) every step's |actuator force| is folded into it in
-        place, as a running maximum; without, and without an :attr:`on_step` hook, the ``n``
-        steps are one ``mj_step`` call.
+        place, as a running maximum; without, and without an :attr:`on_step` hook, the first
+        ``n - 1`` steps are one ``mj_step`` call.
 
         MuJoCo checks every step, in C, that qpos, qvel and qacc are finite and not huge; if
         one is not it counts a warning (``mjWARN_BADQPOS``/``BADQVEL``/``BADQACC``) and resets
         the state, so NaN, divergence and the other warnings (a full contact buffer, say) are
         all read here from MuJoCo's own counters: one read of a live view of them per call, a
         microsecond, instead of summing the state. The counters accumulate, so a fault inside
-        a batch of steps is reported at its end. A reported warning's counters are cleared."""
+        a batch of steps is reported at its end. A reported warning's counters are cleared.
+
+        Sensors feed nothing back into the dynamics, and nothing reads them inside a batch:
+        without a hook, a batch's steps but its last run with MuJoCo's sensor stage disabled
+        (``mjDSBL_SENSOR``; 10-15 % of a step here: the contact sensors, the subtree COM and
+        the accelerometer's post-constraint pass). The trajectory, and the sensor values after
+        the batch, are bit for bit those of a batch that computes them at every step
+        (tested)."""
         m, d = self.model, self.data
         if self.on_step is not None:
             self._step_with_hook(n, peaks, self.on_step)
-        elif peaks is not None and n == 1:
-            mujoco.mj_step(m, d)
-            np.maximum(peaks, np.abs(self._force), out=peaks)
-        elif peaks is not None:
-            # each step's forces copied into a row (a copy is a fifth of the cost of folding
-            # them in), folded into the peaks once after the batch
-            forces, force, step = np.empty((n, m.nu)), self._force, mujoco.mj_step
-            for k in range(n):
-                step(m, d)
-                forces[k] = force
-            np.maximum(peaks, np.abs(forces).max(axis=0, initial=0.0), out=peaks)
-        elif n == 1:
-            mujoco.mj_step(m, d)
+        elif n < 2:
+            if n == 1:
+                mujoco.mj_step(m, d)
+                if peaks is not None:
+                    np.maximum(peaks, np.abs(self._force), out=peaks)
         else:
-            mujoco.mj_step(m, d, nstep=n)
+            opt = m.opt
+            flags = opt.disableflags
+            opt.disableflags = flags | self._batch_sensor_skip
+            try:
+                if peaks is None:
+                    mujoco.mj_step(m, d, nstep=n - 1)
+                else:
+                    # each step's forces copied into a row (a copy is a fifth of the cost of
+                    # folding them in), folded into the peaks once after the batch
+                    forces, force, step = np.empty((n, m.nu)), self._force, mujoco.mj_step
+                    for k in range(n - 1):
+                        step(m, d)
+                        forces[k] = force
+            finally:
+                opt.disableflags = flags
+            mujoco.mj_step(m, d)
+            if peaks is not None:
+                forces[n - 1] = force
+                np.maximum(peaks, np.abs(forces).max(axis=0, initial=0.0), out=peaks)
         if any(self._warning_memory):
             kinds = self.warnings()
             self._warning_counts[:] = 0  # reported once: the next fault is reported afresh
