@@ -5,7 +5,8 @@
 1. **speed**: seeds 0 and 1 one after the other, wall and CPU time beside two ceilings: bare
    ``mj_step`` from the quadruped at rest for the same number of steps, and the time the tour's
    own ``mj_step`` calls take, with their share of the tour's CPU time (timed in a second run,
-   within which both are measured), the speed with no Python at all (targets:
+   within which both are measured), the speed with no Python at all, and the tour's speed as a
+   fraction of the bare ceiling, the form of the target that carries across machines (targets:
    issue 11 >= 40x in CPU time, issue 16 >= 80x; issue 16 measured a ceiling of about 120x,
    so 80x is two thirds of it);
 2. **robustness**: the tour from 100 seeds that no tuning used (``--seeds 1000:1100``, 2
@@ -86,8 +87,8 @@ def speed(seeds: list[int]) -> None:
             f"seed {seed}: {sim:.1f} s simulated; {sim / wall:.1f}x real time in wall time, "
             f"{sim / cpu:.1f}x in CPU time (targets >= 40x / >= 80x); ceilings: bare mj_step "
             f"from the quadruped {ceiling:.0f}x, the tour's own mj_step calls {inside:.0f}x; "
-            f"mj_step is {share:.0%} of the tour's CPU time (80x of 120x: 67 %); "
-            f"success={summary['success']}"
+            f"the tour runs at {sim / cpu / ceiling:.0%} of the bare ceiling (80x of 120x: "
+            f"67 %), and mj_step is {share:.0%} of its CPU time; success={summary['success']}"
         )
 
 
