@@ -219,23 +219,24 @@ class UBotPhysics:
                 if peaks is not None:
                     np.maximum(peaks, np.abs(self._force), out=peaks)
         else:
+            # with peaks, each step's forces are copied into a row (a copy is a fifth of the
+            # cost of folding them in) and folded into the peaks once after the batch
+            force, step = self._force, mujoco.mj_step
+            forces = None if peaks is None else np.empty((n, m.nu))
             opt = m.opt
             flags = opt.disableflags
             opt.disableflags = flags | self._batch_sensor_skip
             try:
-                if peaks is None:
-                    mujoco.mj_step(m, d, nstep=n - 1)
+                if forces is None:
+                    step(m, d, nstep=n - 1)
                 else:
-                    # each step's forces copied into a row (a copy is a fifth of the cost of
-                    # folding them in), folded into the peaks once after the batch
-                    forces, force, step = np.empty((n, m.nu)), self._force, mujoco.mj_step
                     for k in range(n - 1):
                         step(m, d)
                         forces[k] = force
             finally:
                 opt.disableflags = flags
-            mujoco.mj_step(m, d)
-            if peaks is not None:
+            step(m, d)
+            if forces is not None and peaks is not None:
                 forces[n - 1] = force
                 np.maximum(peaks, np.abs(forces).max(axis=0, initial=0.0), out=peaks)
         if any(self._warning_memory):
