@@ -258,3 +258,25 @@ def test_an_observed_level_with_a_non_finite_phi_is_an_error():
     low = Controller("low", QuadraticPotential(), sensor, q, [1.0])
     with pytest.raises(NonFiniteError, match="controller 'low'.*sensor resource 'bad'"):
         (low << top).update(np.zeros(2))
+
+
+def test_the_fast_update_writes_into_no_array_a_controller_returned():
+    # the sum starts from the top level's update without a copy: it must not be written to
+    class Cached(Controller):
+        def step_terms(self, context):
+            delta, task = super().step_terms(context)
+            self.returned = delta
+            return delta, task
+
+    q = control(3)
+    rng = np.random.default_rng(1)
+    levels = [
+        linear_controller(f"c{k}", rng.normal(size=(1, 3)), np.zeros(1), np.ones(1), q)
+        for k in range(3)
+    ]
+    top = Cached("top", QuadraticPotential(), levels[0].sensor, q, [1.0])
+    stack = PriorityStack([top, *levels[1:]])
+    tau = np.array([0.3, -0.2, 0.1])
+    total = stack.update(tau)
+    assert total is not top.returned
+    np.testing.assert_allclose(top.returned, stack.plan(tau).levels[0].contribution, atol=1e-12)

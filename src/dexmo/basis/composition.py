@@ -187,6 +187,7 @@ class PriorityStack:
         n = len(self.dofs)
         nullspace = NullspaceBasis(n)
         total: FloatArray | None = None
+        first = None
         last = len(self.levels) - 1
         for k, controller in enumerate(self.levels):
             if nullspace.rank == n:
@@ -196,7 +197,10 @@ class PriorityStack:
             if not self._shared:
                 delta, task = self._embed(k, delta, task)
             if total is None:
-                total = delta  # a fresh array (the controller's), summed into below
+                # the top level's own array: never written to (the first sum makes a new one)
+                total = first = delta
+            elif total is first:
+                total = total + nullspace.project(delta)
             else:
                 total += nullspace.project(delta)
             if k < last:
