@@ -142,8 +142,7 @@ class StanceTracker:
         self._damping = IK_DAMPING * np.eye(3)
         self._y = np.empty(3)
         self._yaw = np.zeros(4)
-        self._pitch_tilt = math.nan
-        self._pitch_quat = np.zeros(4)
+        self._pitch = np.zeros(4)
         self._solved: dict[str, bytes] = {}
         self.sag: dict[str, np.ndarray] = {}
         self.moving: set[str] = set()
@@ -201,9 +200,10 @@ class StanceTracker:
         d.qpos[self._trunk_qpos] = p.data.ctrl[self._trunk_ctrl]
         heading = float(self.desired[2])
         # the desired body: moved and turned, at the stance's body tilt (the arms hold it there)
-        yaw = self._yaw
+        yaw, pitch = self._yaw, self._pitch
         yaw[0], yaw[3] = math.cos(heading / 2), math.sin(heading / 2)
-        mujoco.mju_mulQuat(d.qpos[3:7], yaw, self._pitch())
+        pitch[0], pitch[2] = math.cos(self.tilt / 2), math.sin(self.tilt / 2)
+        mujoco.mju_mulQuat(d.qpos[3:7], yaw, pitch)
         jac, qpos, site_xpos = self._jac, d.qpos, d.site_xpos
         kinematics, com_pos, jac_site = mujoco.mj_kinematics, mujoco.mj_comPos, mujoco.mj_jacSite
         maximum, minimum, tolerance = np.maximum, np.minimum, IK_TOLERANCE**2
@@ -247,14 +247,6 @@ class StanceTracker:
                 step = qpos[adrs] + j.T @ self._solve(j, error)
                 qpos[adrs] = minimum(maximum(step, lo, out=step), hi, out=step)
             self.arm_q[side] = qpos[adrs].copy()
-
-    def _pitch(self) -> np.ndarray:
-        """The stance's body-tilt quaternion, for the current :attr:`tilt`."""
-        if self._pitch_tilt != self.tilt:
-            self._pitch_tilt = self.tilt
-            half = self.tilt / 2
-            self._pitch_quat = np.array([math.cos(half), 0.0, math.sin(half), 0.0])
-        return self._pitch_quat
 
     def _solve(self, j: np.ndarray, rhs: np.ndarray) -> np.ndarray:
         """``(J J^T + lambda I)^-1 rhs`` for the 3 x 3 system, by MuJoCo's Cholesky (no NumPy
