@@ -43,6 +43,25 @@ def test_gradient_ascent_on_manipulability_reaches_the_right_angled_elbow(seed):
     assert abs(q[1]) == pytest.approx(math.pi / 2, abs=1e-3)
 
 
+@pytest.mark.parametrize("seed", range(5))
+def test_the_batched_gradient_is_the_central_difference_of_manipulability_exactly(seed):
+    rng = np.random.default_rng(seed)
+    a = rng.normal(size=(3, 4, 4))  # a smooth 3 x 4 Jacobian field over 4 joints
+
+    def jacobian_of(q):
+        return np.sin(a @ q)
+
+    q, step = rng.normal(size=4), 1e-4
+    expected = np.zeros(4)
+    for i in range(4):
+        dq = np.zeros(4)
+        dq[i] = step
+        expected[i] = manipulability(jacobian_of(q + dq)) - manipulability(jacobian_of(q - dq))
+    expected /= 2 * step
+    assert manipulability_gradient(jacobian_of, q, step).tobytes() == expected.tobytes()
+    assert np.abs(expected).max() > 1e-3
+
+
 @pytest.mark.parametrize("seed", range(10))
 def test_the_manipulability_step_does_not_move_the_knuckle_to_first_order(seed):
     rng = np.random.default_rng(seed)

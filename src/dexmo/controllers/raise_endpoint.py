@@ -42,13 +42,21 @@ def manipulability(jacobian: np.ndarray) -> float:
 def manipulability_gradient(
     jacobian_of: Callable[[np.ndarray], np.ndarray], q: np.ndarray, step: float = 1e-4
 ) -> np.ndarray:
-    """Central-difference gradient of :func:`manipulability` over the arm joints ``q``."""
+    """Central-difference gradient of :func:`manipulability` over the arm joints ``q``. The
+    ``2 n`` Jacobians are stacked and their measures taken in one batched product and
+    determinant: each matrix gets the computation :func:`manipulability` gives it alone
+    (tested equal), without ``2 n`` rounds of NumPy call overhead (the raise controller asks
+    every control period)."""
     q = np.asarray(q, dtype=float)
-    grad = np.zeros_like(q)
+    probes = []
     for i in range(q.size):
-        dq = np.zeros_like(q)
-        dq[i] = step
-        grad[i] = manipulability(jacobian_of(q + dq)) - manipulability(jacobian_of(q - dq))
+        for sign in (step, -step):
+            dq = np.zeros_like(q)
+            dq[i] = sign
+            probes.append(np.asarray(jacobian_of(q + dq), dtype=float))
+    stack = np.stack(probes)
+    w = np.sqrt(np.maximum(0.0, np.linalg.det(stack @ stack.transpose(0, 2, 1))))
+    grad: np.ndarray = w[0::2] - w[1::2]
     return grad / (2.0 * step)
 
 

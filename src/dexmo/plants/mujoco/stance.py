@@ -47,13 +47,24 @@ SETTLE_S = 0.3
 
 def contact_points(physics: UBotPhysics, parts: tuple[str, ...]) -> list[np.ndarray]:
     """One floor point per loaded part of ``parts`` (the mean of its contact points: a wheel
-    touches the floor at several)."""
+    touches the floor at several), in the order the parts first appear among the contacts.
+
+    The means are summed in Python floats, row after row, and divided by the count: the
+    roundings of ``np.mean(points, axis=0)``, without its cost (a motion asks every control
+    period; tested equal)."""
     codes, positions, forces = physics.contact_arrays()
-    points: dict[str, list[np.ndarray]] = {}
-    for k, pos, f in zip(codes, positions, forces, strict=True):
-        if PARTS[k] in parts and f > 1e-6:
-            points.setdefault(PARTS[k], []).append(pos[:2])
-    return [np.mean(p, axis=0) for p in points.values()]
+    sums: dict[str, list[float]] = {}
+    for k, (x, y, _), f in zip(codes.tolist(), positions.tolist(), forces.tolist(), strict=True):
+        part = PARTS[k]
+        if part in parts and f > 1e-6:
+            total = sums.get(part)
+            if total is None:
+                sums[part] = [x, y, 1.0]
+            else:
+                total[0] += x
+                total[1] += y
+                total[2] += 1.0
+    return [np.array([x / n, y / n]) for x, y, n in sums.values()]
 
 
 def stance_parts(stance: str) -> tuple[str, ...]:

@@ -97,6 +97,63 @@ def _span(indices: list[int]) -> slice | np.ndarray:
     return np.array(indices)
 
 
+@dataclass(frozen=True)
+class _ArmLayout:
+    """What every tracker of one simulated robot needs of its model, looked up once: the arms'
+    qpos, dof and actuator indices, their joint ranges and :data:`LIMIT_MARGIN` bands, and the
+    scratch data the IK poses the desired body in. The trackers of a robot run one after
+    another, and each solve writes the scratch's whole qpos before it reads anything, so they
+    share one (an ``MjData`` costs more to make than a control period's IK)."""
+
+    model: mujoco.MjModel
+    scratch: mujoco.MjData
+    qpos_index: dict[str, slice | np.ndarray]
+    dof_index: dict[str, slice | np.ndarray]
+    actuator_index: dict[str, slice | np.ndarray]
+    site: dict[str, int]
+    trunk_qpos: int
+    trunk_ctrl: int
+    bounds: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]
+    """Per arm: the joint ranges' lower and upper ends and the band's inner edges."""
+    band: dict[str, tuple[list[float], list[float]]]
+    """The band's inner edges as Python floats, for a scalar test."""
+    limits: dict[str, tuple[list[float], list[float]]]
+    """The joint ranges' ends as Python floats."""
+
+    @classmethod
+    def of(cls, model: mujoco.MjModel) -> _ArmLayout:
+        joints = {s: [model.joint(f"{s}_{j}").id for j in ARM_JOINTS] for s in SIDES}
+        ranges = {s: model.jnt_range[ids] for s, ids in joints.items()}
+        bounds = {
+            s: (r[:, 0].copy(), r[:, 1].copy(), r[:, 0] + LIMIT_MARGIN, r[:, 1] - LIMIT_MARGIN)
+            for s, r in ranges.items()
+        }
+        return cls(
+            model,
+            mujoco.MjData(model),
+            {s: _span([int(model.jnt_qposadr[i]) for i in ids]) for s, ids in joints.items()},
+            {s: _span([int(model.jnt_dofadr[i]) for i in ids]) for s, ids in joints.items()},
+            {s: _span([model.actuator(f"{s}_{j}").id for j in ARM_JOINTS]) for s in SIDES},
+            {s: model.site(f"{s}_knuckle").id for s in SIDES},
+            int(model.jnt_qposadr[model.joint("trunk_rotation").id]),
+            int(model.actuator("trunk_rotation").id),
+            bounds,
+            {s: (b[2].tolist(), b[3].tolist()) for s, b in bounds.items()},
+            {s: (b[0].tolist(), b[1].tolist()) for s, b in bounds.items()},
+        )
+
+
+_LAYOUTS: weakref.WeakKeyDictionary[UBotPhysics, _ArmLayout] = weakref.WeakKeyDictionary()
+
+
+def _arm_layout(physics: UBotPhysics) -> _ArmLayout:
+    """The :class:`_ArmLayout` of ``physics``, built at its first tracker."""
+    layout = _LAYOUTS.get(physics)
+    if layout is None or layout.model is not physics.model:
+        layout = _LAYOUTS[physics] = _ArmLayout.of(physics.model)
+    return layout
+
+
 class StanceTracker:
     """A desired planar base pose -> wheel references, and arm IK that holds the loaded knuckles
     at their world contacts ("a change in y_z can be translated into position changes in each
@@ -118,27 +175,22 @@ class StanceTracker:
     def __init__(self, physics: UBotPhysics, tilt: float = DEFAULT_CONTROL.stance_tilt) -> None:
         self.physics = physics
         self.tilt = tilt
-        m = physics.model
-        self.scratch = mujoco.MjData(m)
+        layout = _arm_layout(physics)
+        self.scratch = layout.scratch
         self.r = physics.params.wheel_radius
         self.track = physics.params.track_width
         self.wheels = WheelServo(physics)
-        self.arm_q = {
-            s: np.array([physics.joint_angle(f"{s}_{j}") for j in ARM_JOINTS]) for s in SIDES
-        }
-        self.arm_dofs = {
-            s: [int(m.jnt_dofadr[m.joint(f"{s}_{j}").id]) for j in ARM_JOINTS] for s in SIDES
-        }
-        self.arm_qpos = {
-            s: [int(m.jnt_qposadr[m.joint(f"{s}_{j}").id]) for j in ARM_JOINTS] for s in SIDES
-        }
-        self.site = {s: m.site(f"{s}_knuckle").id for s in SIDES}
-        self._arm_qpos_idx = {s: _span(self.arm_qpos[s]) for s in SIDES}
-        self._arm_dof_idx = {s: _span(self.arm_dofs[s]) for s in SIDES}
-        self._arm_act = {s: _span([m.actuator(f"{s}_{j}").id for j in ARM_JOINTS]) for s in SIDES}
-        self._trunk_qpos = int(m.jnt_qposadr[m.joint("trunk_rotation").id])
-        self._trunk_ctrl = int(m.actuator("trunk_rotation").id)
-        self._jac = np.zeros((3, m.nv))
+        self.arm_q = {s: physics.data.qpos[layout.qpos_index[s]].copy() for s in SIDES}
+        self.site = layout.site
+        self._arm_qpos_idx = layout.qpos_index
+        self._arm_dof_idx = layout.dof_index
+        self._arm_act = layout.actuator_index
+        self._trunk_qpos = layout.trunk_qpos
+        self._trunk_ctrl = layout.trunk_ctrl
+        self._bounds = layout.bounds
+        self._band = layout.band
+        self._limits = layout.limits
+        self._jac = np.zeros((3, physics.model.nv))
         self._damping = IK_DAMPING * np.eye(3)
         self._y = np.empty(3)
         self._yaw = np.zeros(4)
@@ -149,13 +201,6 @@ class StanceTracker:
         """Arms whose knuckle target a controller moves (raise, place): not holding a contact."""
         self.maximize_manipulability: dict[str, float] = {}
         """Per arm, the gain of the raise controller's nullspace objective (empty: none)."""
-        self._range = {s: m.jnt_range[[m.joint(f"{s}_{j}").id for j in ARM_JOINTS]] for s in SIDES}
-        # per arm: the joint ranges and the LIMIT_MARGIN band's inner edges
-        self._bounds = {
-            s: (r[:, 0].copy(), r[:, 1].copy(), r[:, 0] + LIMIT_MARGIN, r[:, 1] - LIMIT_MARGIN)
-            for s, r in self._range.items()
-        }
-        self._band = {s: (b[2].tolist(), b[3].tolist()) for s, b in self._bounds.items()}
         self.targets = {
             s: physics.knuckle_position(s)
             for s in SIDES
@@ -262,8 +307,9 @@ class StanceTracker:
         """How close (rad) any held arm's joint reference is to its range (inf: none held)."""
         closest = float("inf")
         for side in self.targets:
-            q, r = self.arm_q[side], self._range[side]
-            closest = min(closest, float(np.min(q - r[:, 0])), float(np.min(r[:, 1] - q)))
+            lo, hi = self._limits[side]
+            for q, a, b in zip(self.arm_q[side].tolist(), lo, hi, strict=True):
+                closest = min(closest, q - a, b - q)
         return closest
 
     def _jacobian(self, side: str, q: np.ndarray) -> np.ndarray:

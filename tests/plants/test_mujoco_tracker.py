@@ -1,0 +1,77 @@
+"""The stance tracker's bookkeeping: what its trackers share, and the scalar forms of its checks."""
+
+import mujoco
+import numpy as np
+import pytest
+
+from dexmo.plants.mujoco.stance import contact_points
+from dexmo.plants.mujoco.tracker import StanceTracker
+from dexmo.ubot.mjcf import ARM_JOINTS
+from dexmo.ubot.physics import PARTS, UBotPhysics
+from dexmo.ubot.posing import pose
+
+
+def _quadruped() -> UBotPhysics:
+    physics = UBotPhysics()
+    pose(physics, "quadruped")
+    physics.step(100)  # settle onto the knuckles
+    return physics
+
+
+@pytest.fixture(scope="module")
+def physics() -> UBotPhysics:
+    return _quadruped()
+
+
+def test_trackers_of_one_robot_share_a_scratch_and_another_robot_has_its_own(physics):
+    first, second = StanceTracker(physics), StanceTracker(physics)
+    assert first.scratch is second.scratch
+    other = _quadruped()
+    assert StanceTracker(other).scratch is not first.scratch
+
+
+def test_the_ik_does_not_depend_on_what_the_shared_scratch_held():
+    fresh, dirtied = _quadruped(), _quadruped()
+    a = StanceTracker(fresh)
+    b = StanceTracker(dirtied)
+    assert set(a.targets) == {"left", "right"}  # both knuckles loaded: both arms solved
+    scratch = b.scratch
+    rng = np.random.default_rng(0)
+    scratch.qpos[:] = rng.normal(size=scratch.qpos.shape)
+    scratch.qvel[:] = rng.normal(size=scratch.qvel.shape)
+    mujoco.mj_forward(dirtied.model, scratch)  # every derived field now belongs to that pose
+    for tracker in (a, b):
+        tracker.move_base(0.004, 0.01)
+        tracker.move_base(0.004, -0.02)
+    for side in ("left", "right"):
+        assert a.arm_q[side].tobytes() == b.arm_q[side].tobytes()
+        assert not np.array_equal(a.arm_q[side], fresh.data.qpos[a._arm_qpos_idx[side]])
+
+
+def test_joint_limit_distance_is_the_closest_held_joint_to_its_range(physics):
+    tracker = StanceTracker(physics)
+    tracker.arm_q["left"] = np.array([0.1, -0.2, 0.3, -0.4])
+    expected = float("inf")
+    for side in tracker.targets:
+        ids = [physics.model.joint(f"{side}_{j}").id for j in ARM_JOINTS]
+        r = physics.model.jnt_range[ids]
+        q = tracker.arm_q[side]
+        expected = min(expected, float(np.min(q - r[:, 0])), float(np.min(r[:, 1] - q)))
+    assert tracker.joint_limit_distance() == expected
+    tracker.targets.clear()
+    assert tracker.joint_limit_distance() == float("inf")
+
+
+def test_contact_points_are_each_parts_mean_contact_point_exactly(physics):
+    codes, positions, forces = physics.contact_arrays()
+    parts = tuple(PARTS)
+    expected: dict[str, list[np.ndarray]] = {}
+    for k, pos, f in zip(codes, positions, forces, strict=True):
+        if f > 1e-6:
+            expected.setdefault(PARTS[k], []).append(pos[:2])
+    assert any(len(p) > 1 for p in expected.values())  # a part with several contacts
+    got = contact_points(physics, parts)
+    assert len(got) == len(expected) >= 4
+    for point, rows in zip(got, expected.values(), strict=True):
+        assert point.tobytes() == np.mean(rows, axis=0).tobytes()
+    assert len(contact_points(physics, ("left_wheel",))) == 1
