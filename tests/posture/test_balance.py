@@ -1,4 +1,5 @@
 import numpy as np
+import pytest
 
 from dexmo.posture.balance import DOCUMENTED_PUSH_N, balance, lqr_gain, pendulum_from_physics
 from dexmo.ubot.physics import UBotPhysics
@@ -12,6 +13,20 @@ def test_the_lqr_closed_loop_of_the_linear_model_is_stable():
     assert np.max(np.linalg.eigvals(a).real) > 0  # the open loop falls
     k = lqr_gain(model, 10.0)
     assert np.max(np.linalg.eigvals(a - b @ k).real) < 0
+
+
+def test_the_pendulum_is_read_once_per_robot_and_each_gain_is_a_new_array():
+    physics = UBotPhysics()
+    physics.data.qpos[2] += 0.3  # the pendulum is read off an upright copy, not this state
+    model = pendulum_from_physics(physics)
+    assert pendulum_from_physics(UBotPhysics()) is model  # same parameters: not recompiled
+    heavier = physics.params.with_changes(trunk_mass=physics.params.trunk_mass + 2.0)
+    heavy = pendulum_from_physics(UBotPhysics(heavier))
+    assert heavy.body_mass == pytest.approx(model.body_mass + 2.0)
+    k = lqr_gain(model, 10.0)
+    k[:] = 0.0
+    assert np.abs(lqr_gain(model, 10.0)).min() > 0.0
+    assert not np.array_equal(lqr_gain(model, 5.0), lqr_gain(model, 10.0))
 
 
 def test_balances_five_seconds_and_survives_the_documented_push():

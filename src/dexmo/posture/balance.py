@@ -19,10 +19,12 @@ comes from ``scipy.linalg.solve_continuous_are``. A small differential term damp
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 import scipy.linalg
 
+from dexmo.ubot.params import UBotParameters
 from dexmo.ubot.physics import UBotPhysics
 from dexmo.ubot.posing import pose
 
@@ -68,8 +70,14 @@ class PendulumModel:
 
 def pendulum_from_physics(physics: UBotPhysics) -> PendulumModel:
     """Read the pendulum parameters off a copy of the MuJoCo model posed upright (the given
-    physics is not touched)."""
-    physics = UBotPhysics(physics.params)
+    physics is not touched). The copy is compiled once per set of robot parameters: the tour
+    starts a balance controller several times."""
+    return _upright_pendulum(physics.params)
+
+
+@lru_cache(maxsize=8)
+def _upright_pendulum(params: UBotParameters) -> PendulumModel:
+    physics = UBotPhysics(params)
     pose(physics, "upright")
     m, d = physics.model, physics.data
     wheels = {m.body("left_wheel").id, m.body("right_wheel").id}
@@ -101,7 +109,12 @@ def pendulum_from_physics(physics: UBotPhysics) -> PendulumModel:
 
 
 def lqr_gain(model: PendulumModel, torque_limit: float) -> np.ndarray:
-    """K of the LQR (scipy's continuous algebraic Riccati solver)."""
+    """K of the LQR (scipy's continuous algebraic Riccati solver), a new array each call."""
+    return _lqr_gain(model, torque_limit).copy()
+
+
+@lru_cache(maxsize=8)
+def _lqr_gain(model: PendulumModel, torque_limit: float) -> np.ndarray:
     a, b = model.linear_system()
     q = np.diag(STATE_WEIGHTS)
     r = np.array([[1.0 / (2.0 * torque_limit) ** 2]])
