@@ -9,6 +9,7 @@ desired body pose with joint-limit avoidance in the arm's nullspace.
 from __future__ import annotations
 
 import math
+import operator
 import weakref
 from dataclasses import dataclass
 from functools import partial
@@ -267,7 +268,8 @@ class StanceTracker:
             # no joint is in the band: a scalar test first, then the bias only if one is
             bias = None
             band_lo, band_hi = self._band[side]
-            if any(a < b or a > c for a, b, c in zip(q.tolist(), band_lo, band_hi, strict=True)):
+            q_list = q.tolist()
+            if any(map(operator.lt, q_list, band_lo)) or any(map(operator.gt, q_list, band_hi)):
                 bias = LIMIT_GAIN * (maximum(0.0, inner_lo - q) - maximum(0.0, q - inner_hi))
             gain = self.maximize_manipulability.get(side)
             if gain is not None:
@@ -276,10 +278,14 @@ class StanceTracker:
             if bias is not None and bias.any():
                 j = self._jacobian(side, q)
                 qpos[adrs] = minimum(maximum(q + bias - j.T @ self._solve(j, j @ bias), lo), hi)
+            knuckle = site_xpos[site]  # a view: each mj_kinematics refreshes it
             for _ in range(IK_ITERATIONS):
                 kinematics(m, d)
-                error = target - site_xpos[site]
-                if float(error @ error) < tolerance:
+                error = target - knuckle
+                # |error|^2 in Python floats (a BLAS dot costs 2 us here); its rounding can
+                # differ from the dot's in the last bit, which moves the stop by that much
+                ex, ey, ez = error.tolist()
+                if ex * ex + ey * ey + ez * ez < tolerance:
                     break
                 # a Newton step, the Jacobian at this iterate. The arm is redundant (4 joints, a
                 # 3-D knuckle), so the iteration decides which solution it ends at: keeping the
@@ -300,7 +306,7 @@ class StanceTracker:
         a += self._damping
         mujoco.mju_cholFactor(a, 0.0)
         y = self._y  # overwritten here, read by the caller before the next solve
-        mujoco.mju_cholSolve(y, a, rhs if rhs.flags.c_contiguous else np.ascontiguousarray(rhs))
+        mujoco.mju_cholSolve(y, a, rhs)  # rhs: a fresh (contiguous) array at both callers
         return y
 
     def joint_limit_distance(self) -> float:
