@@ -8,7 +8,10 @@ side in one run:
   time in CPU time);
 * Q-learning steps (actions run to convergence) per wall and CPU second;
 * the bare ``mj_step`` ceiling: the same number of physics steps, nothing else, from the plant's
-  stable quadruped with its servo references held (so with the same contacts).
+  stable quadruped with its servo references held (so with the same contacts);
+* from a second, identical run with every ``mj_step`` call timed: the learning's own
+  ``mj_step`` calls as a real-time factor (its speed with no Python at all) and their share of
+  its CPU time, the form of the speed that carries across machines.
 
 BLAS runs single-threaded (as in ``benchmarks/tour.py``): the controllers' matrices are tiny.
 """
@@ -23,6 +26,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # before NumPy is imported
 
 import mujoco  # noqa: E402
 
+from _mj_timer import MjStepTimer  # noqa: E402
 from dexmo.knuckle.actions import Action  # noqa: E402
 from dexmo.knuckle.plant import StepResult  # noqa: E402
 from dexmo.learn.experiment import learn  # noqa: E402
@@ -81,6 +85,16 @@ def main() -> None:
     )
     print(f"  {actions / wall:.1f} actions per wall second, {actions / cpu:.1f} per CPU second")
     print(f"  {sim / actions:.2f} s simulated per action")
+    plant = TimedPlant(args.seed)
+    with MjStepTimer() as timer:
+        cpu0 = time.process_time()
+        learn(plant, "forward", seed=args.seed, steps=args.steps)
+        cpu = time.process_time() - cpu0
+    inside = plant.simulated_s / timer.seconds
+    print(
+        f"  second run, mj_step timed: its own mj_step calls {inside:.1f}x real time, "
+        f"{timer.seconds / cpu:.0%} of its CPU time"
+    )
 
 
 if __name__ == "__main__":

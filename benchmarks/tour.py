@@ -32,6 +32,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # before NumPy is imported (
 
 import mujoco  # noqa: E402
 
+from _mj_timer import MjStepTimer  # noqa: E402
 from dexmo.posture.tour import TOUR_PHASES, run_tour, tour_summary  # noqa: E402
 from dexmo.ubot.physics import UBotPhysics  # noqa: E402
 from dexmo.ubot.posing import pose  # noqa: E402
@@ -56,22 +57,11 @@ def mj_step_share(seed: int) -> tuple[float, float]:
     no Python at all (its steps cost more than the quadruped's at rest: moving contacts, more
     solver work), and how close it comes, measured within one run so that the machine's speed
     drifting between runs does not enter. The timing adds about 1 us per step."""
-    original = mujoco.mj_step
-    inside = [0.0]
-
-    def timed(m: mujoco.MjModel, d: mujoco.MjData, nstep: int = 1) -> None:
-        start = time.perf_counter()
-        original(m, d, nstep=nstep)
-        inside[0] += time.perf_counter() - start
-
-    mujoco.mj_step = timed
-    try:
+    with MjStepTimer() as timer:
         cpu0 = time.process_time()
         summary = tour_summary(run_tour(seed))
         cpu = time.process_time() - cpu0
-    finally:
-        mujoco.mj_step = original
-    return float(summary["simulated_s"]) / inside[0], inside[0] / cpu
+    return float(summary["simulated_s"]) / timer.seconds, timer.seconds / cpu
 
 
 def speed(seeds: list[int]) -> None:
