@@ -4,6 +4,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from dexmo.plants.mujoco.phase import PhaseMonitor
 from dexmo.plants.mujoco.stance import contact_points
 from dexmo.plants.mujoco.tracker import StanceTracker
 from dexmo.ubot.mjcf import ARM_JOINTS
@@ -75,3 +76,27 @@ def test_contact_points_are_each_parts_mean_contact_point_exactly(physics):
     for point, rows in zip(got, expected.values(), strict=True):
         assert point.tobytes() == np.mean(rows, axis=0).tobytes()
     assert len(contact_points(physics, ("left_wheel",))) == 1
+
+
+def test_a_monitors_peaks_are_every_steps_largest_force_in_any_grouping_of_steps():
+    stepped, monitored = _quadruped(), _quadruped()
+    rng = np.random.default_rng(3)
+    monitor = PhaseMonitor(monitored)
+    expected = np.zeros(stepped.model.nu)
+    # single steps across several buffer fills, a batch between them, the peaks read now and
+    # then; a small random change of control at every single step (unsaturated servos), so
+    # each step's forces differ
+    rows = PhaseMonitor.ROWS
+    base = stepped.data.ctrl.copy()
+    for group in ([1] * 5, [1] * (rows + 7), [10], [1] * (2 * rows + 1), [1] * 3):
+        for steps in group:
+            ctrl = base + rng.normal(0.0, 0.02, size=stepped.model.nu)
+            for physics in (stepped, monitored):
+                physics.data.ctrl[:] = ctrl
+            for _ in range(steps):
+                stepped.step()
+                np.maximum(expected, np.abs(stepped.data.actuator_force), out=expected)
+            monitor.advance(steps)
+        assert monitor.peaks.tobytes() == expected.tobytes()
+    assert monitored.data.qpos.tobytes() == stepped.data.qpos.tobytes()
+    assert monitor.peak_dict()["left_elbow"] == expected[stepped.model.actuator("left_elbow").id]

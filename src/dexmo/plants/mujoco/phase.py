@@ -74,17 +74,52 @@ class KnuckleSlip:
 
 class PhaseMonitor:
     """Bookkeeping of a phase: peak actuator torques at every physics step (the phase steps the
-    physics through :meth:`advance`) and knuckle slip once per control period."""
+    physics through :meth:`advance`) and knuckle slip once per control period.
+
+    Phases that step one step at a time (a controller acting at every step) have each step's
+    actuator forces copied into a row of a buffer, folded into :attr:`peaks` when the buffer
+    is full or the peaks are read: a running maximum is exact in any grouping, so the peaks are
+    those of folding every step at once (tested), for one copy a step instead of two array
+    operations."""
+
+    ROWS = 64
+    """Single steps buffered before they are folded into the peaks."""
 
     def __init__(self, physics: UBotPhysics, held: tuple[str, ...] = ()) -> None:
         self.physics = physics
         self.start = physics.time
-        self.peaks = np.zeros(physics.model.nu)
+        self._peaks = np.zeros(physics.model.nu)
+        self._rows = np.zeros((self.ROWS, physics.model.nu))
+        self._pending = 0
+        self._force = physics.data.actuator_force
         self._slip = KnuckleSlip(physics, held)
+
+    @property
+    def peaks(self) -> np.ndarray:
+        """Per actuator, the largest |force| of any step so far (N m; folded in place, so a
+        caller may pass it to :meth:`UBotPhysics.step` to fold further steps into it)."""
+        self._fold()
+        return self._peaks
+
+    def _fold(self) -> None:
+        if self._pending:
+            rows = np.abs(self._rows[: self._pending])
+            np.maximum(self._peaks, rows.max(axis=0), out=self._peaks)
+            self._pending = 0
 
     def advance(self, steps: int = 1) -> None:
         """Run ``steps`` physics steps, each one's |actuator force| folded into the peaks."""
-        self.physics.step(steps, self.peaks)
+        p = self.physics
+        if steps != 1 or p.on_step is not None:
+            p.step(steps, self.peaks)
+            return
+        try:
+            p.step()
+        finally:  # a faulted step's forces count too, as they do in UBotPhysics.step
+            self._rows[self._pending] = self._force
+            self._pending += 1
+            if self._pending == self.ROWS:
+                self._fold()
 
     def sample_slip(self) -> None:
         """Call once per control period (:class:`KnuckleSlip`)."""
