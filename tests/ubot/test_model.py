@@ -6,6 +6,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from dexmo.controllers.frames import forward_axis
 from dexmo.ubot import ClosedChainError, arm_angles_for, closed_chain
 from dexmo.ubot.mjcf import ACTUATED_JOINTS, ROBOT_XML, SCENE, SCENE_XML, robot_xml
 from dexmo.ubot.physics import (
@@ -220,6 +221,18 @@ def test_accessors_follow_a_changed_state(physics):
     before = physics.body_tilt()
     set_sagittal(physics, 0.4, math.pi - 2.0, 1.2)
     assert physics.body_tilt() == pytest.approx(0.4, abs=1e-9) != before
+
+
+def test_the_base_frame_is_the_axle_and_heading_of_each_state():
+    for physics in _perturbed_states(3):
+        for _ in range(2):
+            origin, forward = physics.base_frame()
+            assert origin == tuple(physics.axle_position()[:2].tolist())
+            assert forward == forward_axis(physics.heading())
+            assert physics.base_frame() is physics.base_frame()  # one per state
+            before = physics.base_frame()
+            physics.step(5)
+            assert physics.base_frame() is not before
 
 
 @pytest.mark.parametrize("field", ["qpos", "qvel"])

@@ -14,14 +14,18 @@ def forward_axis(heading: float) -> tuple[float, float]:
     return (math.cos(heading), math.sin(heading))
 
 
-def to_base(point: np.ndarray, origin: np.ndarray, forward: tuple[float, float]) -> np.ndarray:
+def to_base(
+    point: np.ndarray, origin: np.ndarray | tuple[float, float], forward: tuple[float, float]
+) -> np.ndarray:
     """World floor point -> base frame ``(right, forward)``."""
     dx, dy = float(point[0]) - float(origin[0]), float(point[1]) - float(origin[1])
     fx, fy = forward
     return np.array([dx * fy - dy * fx, dx * fx + dy * fy])
 
 
-def to_world(point: np.ndarray, origin: np.ndarray, forward: tuple[float, float]) -> np.ndarray:
+def to_world(
+    point: np.ndarray, origin: np.ndarray | tuple[float, float], forward: tuple[float, float]
+) -> np.ndarray:
     """Base-frame point ``(right, forward)`` -> world floor point (inverse of :func:`to_base`)."""
     r, f = float(point[0]), float(point[1])
     fx, fy = forward

@@ -68,6 +68,8 @@ def load_model(params: UBotParameters = DEFAULT_PARAMETERS, reel_kg: float = 0.0
 
 
 Point2 = tuple[float, float]
+BaseFrame = tuple[Point2, Point2]
+"""``(origin, forward)``: a floor point and a unit vector (:meth:`UBotPhysics.base_frame`)."""
 
 
 class PaperVariables(NamedTuple):
@@ -180,6 +182,7 @@ class UBotPhysics:
         self._read_stamp = -1
         self._readings: list[float] = []
         self._heading = self._tilt = 0.0
+        self._base_frame: BaseFrame | None = None
         self._contact_time = math.nan
         self._contact_stamp = -1
         self._contacts: list[float] = []
@@ -340,6 +343,7 @@ class UBotPhysics:
             h = math.atan2(s[x + 1], s[x]) if flat else math.atan2(s[z + 1], s[z])
             self._heading = h
             self._tilt = math.atan2(s[z] * math.cos(h) + s[z + 1] * math.sin(h), s[z + 2])
+            self._base_frame = None
         return self._readings
 
     # --- the paper's variables (Fig. 3) ---------------------------------------------------
@@ -348,6 +352,18 @@ class UBotPhysics:
         lies flat the body axis itself points forward."""
         self._fresh()
         return self._heading
+
+    def base_frame(self) -> BaseFrame:
+        """The base frame of Fig. 4 on the floor: ``((x, y) of the axle midpoint, (cos, sin) of
+        the heading)``, the ``(origin, forward)`` pair that
+        :func:`dexmo.controllers.frames.to_base` takes, as floats; one tuple per simulation
+        state (a stabilizer reads it three times a step)."""
+        s = self._fresh()
+        frame = self._base_frame
+        if frame is None:
+            a, h = self._axle_adr, self._heading
+            frame = self._base_frame = ((s[a], s[a + 1]), (math.cos(h), math.sin(h)))
+        return frame
 
     def body_tilt(self) -> float:
         """theta_1: attitude of the body axis relative to vertical, positive leaning forward."""

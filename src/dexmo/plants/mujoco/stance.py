@@ -25,7 +25,6 @@ from dexmo.controllers import (
     DEFAULT_CONTROL,
     STABILIZER_GAIN,
     ControlParameters,
-    forward_axis,
     limited_base_step,
     registered_zmp,
     stance_stabilizer,
@@ -98,17 +97,11 @@ class PhysicsStance:
         self.physics = physics
         self.zmp = np.asarray(zmp, dtype=float)
 
-    def _frame(self) -> tuple[np.ndarray, tuple[float, float]]:
-        p = self.physics
-        return p.axle_position()[:2], forward_axis(p.heading())
-
     def com_base(self) -> np.ndarray:
-        origin, forward = self._frame()
-        return to_base(self.physics.com_ground(), origin, forward)
+        return to_base(self.physics.com_ground(), *self.physics.base_frame())
 
     def zmp_base(self) -> np.ndarray:
-        origin, forward = self._frame()
-        return to_base(self.zmp, origin, forward)
+        return to_base(self.zmp, *self.physics.base_frame())
 
 
 def control_period(
