@@ -147,6 +147,30 @@ def _reference_zmp(physics: UBotPhysics, support: tuple[str, ...]) -> np.ndarray
     return (forces[mask, None] * positions[mask, :2]).sum(axis=0) / total
 
 
+def _masked_contact_arrays(physics: UBotPhysics) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:meth:`UBotPhysics.contact_arrays` by NumPy masks and fancy indexing."""
+    d, m = physics.data, physics.model
+    floor = m.geom("floor").id
+    geoms = d.contact.geom
+    rows = np.flatnonzero((geoms[:, 0] == floor) | (geoms[:, 1] == floor))
+    codes = physics._geom_part[geoms[rows, 0] + geoms[rows, 1] - floor]
+    address, efc = d.contact.efc_address[rows], d.efc_force
+    if efc.shape[0] == 0:
+        return codes, d.contact.pos[rows], np.zeros(rows.shape[0])
+    forces = np.abs(efc[np.clip(address, 0, efc.shape[0] - 1)]) * (address >= 0)
+    return codes, d.contact.pos[rows], forces
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_contact_arrays_equal_their_masked_numpy_form_exactly(seed):
+    for physics in _perturbed_states(seed):
+        fast, masked = physics.contact_arrays(), _masked_contact_arrays(physics)
+        for got, want in zip(fast, masked, strict=True):
+            assert got.dtype == want.dtype and got.shape == want.shape
+            assert got.tobytes() == want.tobytes()
+    assert physics.data.ncon > 0
+
+
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_sensor_zmp_and_forces_equal_the_per_contact_computation(seed):
     checked = 0

@@ -120,6 +120,7 @@ class UBotPhysics:
         for code, name in enumerate(QUADRUPED_SUPPORT):
             self._geom_part[m.geom(name).id] = code
         self._geom_part[self._floor] = -1
+        self._geom_part_list: list[int] = self._geom_part.tolist()
         self._stamp = 0
         self._warning_counts = self.data.warning.number  # a live view of MuJoCo's counters
         # the same memory as a memoryview: any() over 8 ints in C, a tenth of ndarray.any()
@@ -436,18 +437,22 @@ class UBotPhysics:
         if n == 0:
             result = (np.zeros(0, dtype=int), np.zeros((0, 3)), np.zeros(0))
         else:
+            # the contact list is short (a few to a few dozen): a loop over Python ints and
+            # floats costs a fifth of the NumPy masks and fancy indexing it replaces
             contact = d.contact
-            geoms = contact.geom
-            floor = self._floor
-            rows = np.flatnonzero((geoms[:, 0] == floor) | (geoms[:, 1] == floor))
-            other = geoms[rows, 0] + geoms[rows, 1] - floor
+            floor, part_of = self._floor, self._geom_part_list
             efc = d.efc_force
-            address = contact.efc_address[rows]
-            if efc.shape[0] == 0:  # contacts within margin, no active constraint yet
-                forces = np.zeros(rows.shape[0])
-            else:
-                forces = np.abs(efc[np.clip(address, 0, efc.shape[0] - 1)]) * (address >= 0)
-            result = (self._geom_part[other], contact.pos[rows], forces)
+            last = efc.shape[0] - 1  # -1: no constraint rows at all
+            rows, parts, forces = [], [], []
+            for i, ((g1, g2), a) in enumerate(
+                zip(contact.geom.tolist(), contact.efc_address.tolist(), strict=True)
+            ):
+                if g1 == floor or g2 == floor:
+                    rows.append(i)
+                    parts.append(part_of[g1 + g2 - floor])
+                    # no active constraint yet (a contact within its margin): no force
+                    forces.append(abs(float(efc[min(a, last)])) if a >= 0 and last >= 0 else 0.0)
+            result = (np.array(parts, dtype=int), contact.pos[rows], np.array(forces))
         self._contact_key = key
         self._contact_cache = result
         return result
