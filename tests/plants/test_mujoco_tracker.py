@@ -88,7 +88,8 @@ def test_a_monitors_peaks_are_every_steps_largest_force_in_any_grouping_of_steps
     # each step's forces differ
     rows = PhaseMonitor.ROWS
     base = stepped.data.ctrl.copy()
-    for group in ([1] * 5, [1] * (rows + 7), [10], [1] * (2 * rows + 1), [1] * 3):
+    schedule = ([1] * 5, [1] * (rows + 7), [10], [30, 30], [rows + 36], [1] * (2 * rows + 1), [3])
+    for group in schedule:
         for steps in group:
             ctrl = base + rng.normal(0.0, 0.02, size=stepped.model.nu)
             for physics in (stepped, monitored):

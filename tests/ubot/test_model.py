@@ -350,6 +350,29 @@ def test_stepping_with_peaks_folds_every_step_and_the_hook_sees_every_step():
     assert len(seen) == 7 and again.max() > 0.0
 
 
+@pytest.mark.parametrize("hooked", [False, True])
+def test_recorded_steps_are_each_steps_actuator_forces_and_the_same_trajectory(hooked):
+    recorded, stepwise = UBotPhysics(), UBotPhysics()
+    for physics in (recorded, stepwise):
+        pose(physics, "quadruped")
+        physics.hold_wheels(0.3, -0.3)
+    seen = []
+    if hooked:
+        recorded.on_step = lambda p: seen.append(p.time)
+    rows = np.full((12, recorded.model.nu), np.nan)
+    recorded.record_steps(rows)
+    expected = []
+    for _ in range(12):
+        stepwise.step()
+        expected.append(stepwise.data.actuator_force.copy())
+    assert rows.tobytes() == np.array(expected).tobytes()
+    assert recorded.data.qpos.tobytes() == stepwise.data.qpos.tobytes()
+    assert recorded.data.sensordata.tobytes() == stepwise.data.sensordata.tobytes()
+    assert len(seen) == (12 if hooked else 0)
+    with pytest.raises(ValueError, match="record_steps: forces must be n x"):
+        recorded.record_steps(np.zeros((3, recorded.model.nu + 1)))
+
+
 @pytest.mark.parametrize("with_peaks", [False, True])
 def test_a_batch_skips_the_sensor_stage_but_its_last_step_bit_for_bit(with_peaks, monkeypatch):
     # the sensors feed nothing back, so a batch computes them only in its last step: the

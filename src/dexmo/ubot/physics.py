@@ -217,38 +217,75 @@ class UBotPhysics:
         m, d = self.model, self.data
         if self.on_step is not None:
             self._step_with_hook(n, peaks, self.on_step)
-        elif n < 2:
+        elif peaks is None:
+            self._run(n, None)
+        elif n == 1:
+            mujoco.mj_step(m, d)
+            np.maximum(peaks, np.abs(self._force), out=peaks)
+        elif n > 1:
+            # each step's forces are copied into a row (a copy is a fifth of the cost of
+            # folding them in) and folded into the peaks once after the batch
+            forces = np.empty((n, m.nu))
+            self._run(n, forces)
+            np.maximum(peaks, np.abs(forces).max(axis=0), out=peaks)
+        self._raise_warnings()
+
+    def record_steps(self, forces: np.ndarray) -> None:
+        """Advance ``len(forces)`` steps as :meth:`step` does, writing each step's actuator
+        forces into its row of ``forces`` (``n x nu``) instead of folding them into peaks:
+        for a caller that folds many batches' rows at once
+        (:class:`dexmo.plants.mujoco.phase.PhaseMonitor`). Raises :class:`PhysicsError` as
+        :meth:`step` does, after every row is written."""
+        if forces.ndim != 2 or forces.shape[1] != self.model.nu:
+            raise ValueError(
+                f"record_steps: forces must be n x {self.model.nu} (actuators), got {forces.shape}"
+            )
+        hook = self.on_step
+        if hook is None:
+            self._run(forces.shape[0], forces)
+        else:
+            for row in forces:
+                mujoco.mj_step(self.model, self.data)
+                row[:] = self._force
+                hook(self)
+        self._raise_warnings()
+
+    def _run(self, n: int, forces: np.ndarray | None) -> None:
+        """``n`` steps without a hook, each one's actuator forces into a row of ``forces`` (if
+        given); without forces the first ``n - 1`` steps are one ``mj_step`` call. All but the
+        last run without MuJoCo's sensor stage (:meth:`step`)."""
+        m, d = self.model, self.data
+        if n < 2:
             if n == 1:
                 mujoco.mj_step(m, d)
-                if peaks is not None:
-                    np.maximum(peaks, np.abs(self._force), out=peaks)
-        else:
-            # with peaks, each step's forces are copied into a row (a copy is a fifth of the
-            # cost of folding them in) and folded into the peaks once after the batch
-            force, step = self._force, mujoco.mj_step
-            forces = None if peaks is None else np.empty((n, m.nu))
-            opt = m.opt
-            flags = opt.disableflags
-            opt.disableflags = flags | self._batch_sensor_skip
-            try:
-                if forces is None:
-                    step(m, d, nstep=n - 1)
-                else:
-                    for k in range(n - 1):
-                        step(m, d)
-                        forces[k] = force
-            finally:
-                opt.disableflags = flags
-            step(m, d)
-            if forces is not None and peaks is not None:
-                forces[n - 1] = force
-                np.maximum(peaks, np.abs(forces).max(axis=0, initial=0.0), out=peaks)
+                if forces is not None:
+                    forces[0] = self._force
+            return
+        force, step = self._force, mujoco.mj_step
+        opt = m.opt
+        flags = opt.disableflags
+        opt.disableflags = flags | self._batch_sensor_skip
+        try:
+            if forces is None:
+                step(m, d, nstep=n - 1)
+            else:
+                for k in range(n - 1):
+                    step(m, d)
+                    forces[k] = force
+        finally:
+            opt.disableflags = flags
+        step(m, d)
+        if forces is not None:
+            forces[n - 1] = force
+
+    def _raise_warnings(self) -> None:
+        """Raise :class:`PhysicsError` if MuJoCo counted a warning since the last report."""
         if any(self._warning_memory):
             kinds = self.warnings()
             self._warning_counts[:] = 0  # reported once: the next fault is reported afresh
             raise PhysicsError(
-                f"MuJoCo warning at t={d.time:.3f} s: {kinds} (a bad qpos, qvel or qacc means "
-                "NaN or divergence; MuJoCo has reset the state)"
+                f"MuJoCo warning at t={self.data.time:.3f} s: {kinds} (a bad qpos, qvel or qacc "
+                "means NaN or divergence; MuJoCo has reset the state)"
             )
 
     def _step_with_hook(

@@ -98,7 +98,7 @@ def _move_knuckle(
         fall = watch.check()
         if fall is not None:
             return monitor, fall
-        tracker.advance(monitor.peaks, min(period, steps - k))
+        tracker.advance(monitor, min(period, steps - k))
     monitor.sample_slip()
     return monitor, near_fall(physics, params)
 

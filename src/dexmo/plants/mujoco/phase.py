@@ -76,14 +76,14 @@ class PhaseMonitor:
     """Bookkeeping of a phase: peak actuator torques at every physics step (the phase steps the
     physics through :meth:`advance`) and knuckle slip once per control period.
 
-    Phases that step one step at a time (a controller acting at every step) have each step's
-    actuator forces copied into a row of a buffer, folded into :attr:`peaks` when the buffer
-    is full or the peaks are read: a running maximum is exact in any grouping, so the peaks are
-    those of folding every step at once (tested), for one copy a step instead of two array
-    operations."""
+    Each step's actuator forces are written into a row of a buffer
+    (:meth:`UBotPhysics.record_steps`) and folded into :attr:`peaks` when the buffer is full or
+    the peaks are read: one fold for several control periods instead of one a period (single
+    steps: instead of one a step). A running maximum is exact in any grouping, so the peaks
+    are those of folding every step at once (tested)."""
 
     ROWS = 64
-    """Single steps buffered before they are folded into the peaks."""
+    """Steps buffered before they are folded into the peaks; a longer batch folds its own."""
 
     def __init__(self, physics: UBotPhysics, held: tuple[str, ...] = ()) -> None:
         self.physics = physics
@@ -91,33 +91,34 @@ class PhaseMonitor:
         self._peaks = np.zeros(physics.model.nu)
         self._rows = np.zeros((self.ROWS, physics.model.nu))
         self._pending = 0
-        self._force = physics.data.actuator_force
         self._slip = KnuckleSlip(physics, held)
 
     @property
     def peaks(self) -> np.ndarray:
-        """Per actuator, the largest |force| of any step so far (N m; folded in place, so a
-        caller may pass it to :meth:`UBotPhysics.step` to fold further steps into it)."""
+        """Per actuator, the largest |force| (N m) of any step so far."""
         self._fold()
         return self._peaks
 
     def _fold(self) -> None:
-        if self._pending:
-            rows = np.abs(self._rows[: self._pending])
-            np.maximum(self._peaks, rows.max(axis=0), out=self._peaks)
+        n = self._pending
+        if n:
+            rows = self._rows[:n]
+            np.maximum(self._peaks, np.abs(rows).max(axis=0), out=self._peaks)
+            rows[:] = 0.0  # a row a faulted batch never reached counts as no force
             self._pending = 0
 
     def advance(self, steps: int = 1) -> None:
         """Run ``steps`` physics steps, each one's |actuator force| folded into the peaks."""
-        p = self.physics
-        if steps != 1 or p.on_step is not None:
-            p.step(steps, self.peaks)
+        if steps > self.ROWS:
+            self.physics.step(steps, self.peaks)
             return
+        if self._pending + steps > self.ROWS:
+            self._fold()
+        start = self._pending
+        self._pending += steps
         try:
-            p.step()
-        finally:  # a faulted step's forces count too, as they do in UBotPhysics.step
-            self._rows[self._pending] = self._force
-            self._pending += 1
+            self.physics.record_steps(self._rows[start : start + steps])
+        finally:
             if self._pending == self.ROWS:
                 self._fold()
 

@@ -110,7 +110,7 @@ def control_period(
     """Send the tracker's references and run one control period of ``steps`` physics steps;
     the near-fall it ends in, if any."""
     tracker.command()
-    tracker.advance(monitor.peaks, steps)
+    tracker.advance(monitor, steps)
     monitor.sample_slip()
     return watch.check()
 
@@ -146,7 +146,7 @@ def stabilize(
             break
     if fall is None:
         tracker.command()
-        tracker.advance(monitor.peaks, int(SETTLE_S / physics.timestep))
+        tracker.advance(monitor, int(SETTLE_S / physics.timestep))
         monitor.sample_slip()
     failures = (
         []

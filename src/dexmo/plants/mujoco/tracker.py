@@ -18,6 +18,7 @@ import mujoco
 import numpy as np
 
 from dexmo.controllers import DEFAULT_CONTROL, SIDES, manipulability_gradient
+from dexmo.plants.mujoco.phase import PhaseMonitor
 from dexmo.plants.mujoco.wheels import WheelServo
 from dexmo.ubot.mjcf import ARM_JOINTS
 from dexmo.ubot.physics import UBotPhysics
@@ -346,11 +347,11 @@ class StanceTracker:
                 q = q + offset
             p.data.ctrl[self._arm_act[side]] = q
 
-    def advance(self, peaks: np.ndarray, steps: int = 1) -> None:
-        """``steps`` physics steps with the wheels tracking their references, folding each
-        step's |actuator force| into ``peaks``."""
+    def advance(self, monitor: PhaseMonitor, steps: int = 1) -> None:
+        """``steps`` physics steps with the wheels tracking their references, each step's
+        |actuator force| in the ``monitor``'s peaks."""
         self.wheels.apply()
-        self.physics.step(steps, peaks)
+        monitor.advance(steps)
         self._references.time = self.physics.data.time
 
     def run(self, seconds: float) -> None:
