@@ -101,3 +101,5 @@ def test_a_monitors_peaks_are_every_steps_largest_force_in_any_grouping_of_steps
         assert monitor.peaks.tobytes() == expected.tobytes()
     assert monitored.data.qpos.tobytes() == stepped.data.qpos.tobytes()
     assert monitor.peak_dict()["left_elbow"] == expected[stepped.model.actuator("left_elbow").id]
+    with pytest.raises(ValueError, match="PhaseMonitor.advance: steps must be >= 0"):
+        monitor.advance(-1)

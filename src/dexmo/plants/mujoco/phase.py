@@ -109,6 +109,8 @@ class PhaseMonitor:
 
     def advance(self, steps: int = 1) -> None:
         """Run ``steps`` physics steps, each one's |actuator force| folded into the peaks."""
+        if steps < 0:
+            raise ValueError(f"PhaseMonitor.advance: steps must be >= 0, got {steps}")
         if steps > self.ROWS:
             self.physics.step(steps, self.peaks)
             return
