@@ -214,18 +214,12 @@ class UBotPhysics:
         the accelerometer's post-constraint pass). The trajectory, and the sensor values after
         the batch, are bit for bit those of a batch that computes them at every step
         (tested)."""
-        m, d = self.model, self.data
-        if self.on_step is not None:
-            self._step_with_hook(n, peaks, self.on_step)
-        elif peaks is None:
+        if peaks is None:
             self._run(n, None)
-        elif n == 1:
-            mujoco.mj_step(m, d)
-            np.maximum(peaks, np.abs(self._force), out=peaks)
-        elif n > 1:
+        elif n > 0:
             # each step's forces are copied into a row (a copy is a fifth of the cost of
             # folding them in) and folded into the peaks once after the batch
-            forces = np.empty((n, m.nu))
+            forces = np.empty((n, self.model.nu))
             self._run(n, forces)
             np.maximum(peaks, np.abs(forces).max(axis=0), out=peaks)
         self._raise_warnings()
@@ -240,28 +234,29 @@ class UBotPhysics:
             raise ValueError(
                 f"record_steps: forces must be n x {self.model.nu} (actuators), got {forces.shape}"
             )
-        hook = self.on_step
-        if hook is None:
-            self._run(forces.shape[0], forces)
-        else:
-            for row in forces:
-                mujoco.mj_step(self.model, self.data)
-                row[:] = self._force
-                hook(self)
+        self._run(forces.shape[0], forces)
         self._raise_warnings()
 
     def _run(self, n: int, forces: np.ndarray | None) -> None:
-        """``n`` steps without a hook, each one's actuator forces into a row of ``forces`` (if
-        given); without forces the first ``n - 1`` steps are one ``mj_step`` call. All but the
-        last run without MuJoCo's sensor stage (:meth:`step`)."""
+        """``n`` steps, each one's actuator forces into a row of ``forces`` (if given). With an
+        :attr:`on_step` hook, one ``mj_step`` at a time, the hook after each; without, all but
+        the last run without MuJoCo's sensor stage (:meth:`step`), and without forces the
+        first ``n - 1`` are one ``mj_step`` call."""
         m, d = self.model, self.data
+        force, step, hook = self._force, mujoco.mj_step, self.on_step
+        if hook is not None:
+            for k in range(n):
+                step(m, d)
+                if forces is not None:
+                    forces[k] = force
+                hook(self)
+            return
         if n < 2:
             if n == 1:
-                mujoco.mj_step(m, d)
+                step(m, d)
                 if forces is not None:
-                    forces[0] = self._force
+                    forces[0] = force
             return
-        force, step = self._force, mujoco.mj_step
         opt = m.opt
         flags = opt.disableflags
         opt.disableflags = flags | self._batch_sensor_skip
@@ -287,15 +282,6 @@ class UBotPhysics:
                 f"MuJoCo warning at t={self.data.time:.3f} s: {kinds} (a bad qpos, qvel or qacc "
                 "means NaN or divergence; MuJoCo has reset the state)"
             )
-
-    def _step_with_hook(
-        self, n: int, peaks: np.ndarray | None, hook: Callable[[UBotPhysics], None]
-    ) -> None:
-        for _ in range(n):
-            mujoco.mj_step(self.model, self.data)
-            if peaks is not None:
-                np.maximum(peaks, np.abs(self._force), out=peaks)
-            hook(self)
 
     def warning_count(self) -> int:
         return int(self.data.warning.number.sum())
