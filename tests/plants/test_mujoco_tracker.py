@@ -46,7 +46,7 @@ def test_the_ik_does_not_depend_on_what_the_shared_scratch_held():
         tracker.move_base(0.004, -0.02)
     for side in ("left", "right"):
         assert a.arm_q[side].tobytes() == b.arm_q[side].tobytes()
-        assert not np.array_equal(a.arm_q[side], fresh.data.qpos[a._arm_qpos_idx[side]])
+        assert not np.array_equal(a.arm_q[side], fresh.data.qpos[a._layout.qpos_index[side]])
 
 
 def test_joint_limit_distance_is_the_closest_held_joint_to_its_range(physics):

@@ -184,14 +184,7 @@ class StanceTracker:
         self.wheels = WheelServo(physics)
         self.arm_q = {s: physics.data.qpos[layout.qpos_index[s]].copy() for s in SIDES}
         self.site = layout.site
-        self._arm_qpos_idx = layout.qpos_index
-        self._arm_dof_idx = layout.dof_index
-        self._arm_act = layout.actuator_index
-        self._trunk_qpos = layout.trunk_qpos
-        self._trunk_ctrl = layout.trunk_ctrl
-        self._bounds = layout.bounds
-        self._band = layout.band
-        self._limits = layout.limits
+        self._layout = layout
         self._jac = np.zeros((3, physics.model.nv))
         self._damping = IK_DAMPING * np.eye(3)
         self._y = np.empty(3)
@@ -238,13 +231,13 @@ class StanceTracker:
     def _solve_arms(self) -> None:
         """IK: the arm angles that keep each held knuckle at its world point with the body at
         the desired pose (integrated from the commands, so measurement errors do not creep in)."""
-        p, m, d = self.physics, self.physics.model, self.scratch
+        p, m, d, layout = self.physics, self.physics.model, self.scratch, self._layout
         d.qpos[:] = p.data.qpos
         d.qpos[0], d.qpos[1] = self.desired[0], self.desired[1]
         # the trunk at its reference, not its measured twist: following the twist that a
         # one-arm stance's yaw torque gives the trunk (0.17 rad on the old 10 N m drive) made the
         # stance arm's references jump 0.7 rad when the carried knuckle landed
-        d.qpos[self._trunk_qpos] = p.data.ctrl[self._trunk_ctrl]
+        d.qpos[layout.trunk_qpos] = p.data.ctrl[layout.trunk_ctrl]
         heading = float(self.desired[2])
         # the desired body: moved and turned, at the stance's body tilt (the arms hold it there)
         yaw, pitch = self._yaw, self._pitch
@@ -259,16 +252,16 @@ class StanceTracker:
             if side not in self.maximize_manipulability and self._solved.get(side) == key:
                 continue  # nothing moved: keep the references, without nullspace drift
             self._solved[side] = key
-            adrs, dofs, site = self._arm_qpos_idx[side], self._arm_dof_idx[side], self.site[side]
+            adrs, dofs, site = layout.qpos_index[side], layout.dof_index[side], self.site[side]
             q = self.arm_q[side]
-            lo, hi, inner_lo, inner_hi = self._bounds[side]
+            lo, hi, inner_lo, inner_hi = layout.bounds[side]
             qpos[adrs] = q
             # joint-limit avoidance in the nullspace of the knuckle task: the arm's fourth DOF
             # moves joints out of the LIMIT_MARGIN band without moving the knuckle (to first
             # order); the Newton steps below then stay inside the joint ranges. Most periods
             # no joint is in the band: a scalar test first, then the bias only if one is
             bias = None
-            band_lo, band_hi = self._band[side]
+            band_lo, band_hi = layout.band[side]
             q_list = q.tolist()
             if any(map(operator.lt, q_list, band_lo)) or any(map(operator.gt, q_list, band_hi)):
                 bias = LIMIT_GAIN * (maximum(0.0, inner_lo - q) - maximum(0.0, q - inner_hi))
@@ -314,7 +307,7 @@ class StanceTracker:
         """How close (rad) any held arm's joint reference is to its range (inf: none held)."""
         closest = float("inf")
         for side in self.targets:
-            lo, hi = self._limits[side]
+            lo, hi = self._layout.limits[side]
             for q, a, b in zip(self.arm_q[side].tolist(), lo, hi, strict=True):
                 closest = min(closest, q - a, b - q)
         return closest
@@ -323,11 +316,11 @@ class StanceTracker:
         """The ``side`` knuckle's 3 x 4 position Jacobian over its arm joints at ``q`` (the
         scratch body's current pose)."""
         m, d = self.physics.model, self.scratch
-        d.qpos[self._arm_qpos_idx[side]] = q
+        d.qpos[self._layout.qpos_index[side]] = q
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)
         mujoco.mj_jacSite(m, d, self._jac, None, self.site[side])
-        result: np.ndarray = self._jac[:, self._arm_dof_idx[side]].copy()
+        result: np.ndarray = self._jac[:, self._layout.dof_index[side]].copy()
         return result
 
     def command(self) -> None:
@@ -337,7 +330,7 @@ class StanceTracker:
         for side, q in self.arm_q.items():
             offset = self.sag.get(side)
             if held == [side]:
-                measured = p.data.qpos[self._arm_qpos_idx[side]]
+                measured = p.data.qpos[self._layout.qpos_index[side]]
                 offset = self.sag.setdefault(side, np.zeros(len(ARM_JOINTS)))
                 offset += SAG_GAIN * (q - measured)
                 np.clip(offset, -SAG_LIMIT, SAG_LIMIT, out=offset)
@@ -345,7 +338,7 @@ class StanceTracker:
                 offset *= 1.0 - SAG_DECAY  # shared or no load: release the compensation
             if offset is not None:
                 q = q + offset
-            p.data.ctrl[self._arm_act[side]] = q
+            p.data.ctrl[self._layout.actuator_index[side]] = q
 
     def advance(self, monitor: PhaseMonitor, steps: int = 1) -> None:
         """``steps`` physics steps with the wheels tracking their references, each step's
