@@ -20,7 +20,6 @@ from dexmo.controllers import (
     DEFAULT_CONTROL,
     SIDE_SIGN,
     ControlParameters,
-    forward_axis,
     place_target,
     remaining_support_margin,
     to_base,
@@ -132,7 +131,7 @@ def place_target_world(
     physics: UBotPhysics, side: str, params: ControlParameters = DEFAULT_CONTROL
 ) -> np.ndarray:
     """World floor point where the ``side`` knuckle's tripod has COM = ZMP (module docstring)."""
-    origin, forward = physics.axle_position()[:2], forward_axis(physics.heading())
+    origin, forward = physics.base_frame()
     com = to_base(physics.com_ground(), origin, forward)
     wheels = [
         to_base(w, origin, forward) for w in contact_points(physics, ("left_wheel", "right_wheel"))
