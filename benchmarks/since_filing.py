@@ -42,7 +42,9 @@ from multiprocessing.connection import Connection
 from pathlib import Path
 
 FILED_AT = "f8cd323"
-"""main when issue 16 was filed: the commit the first session on it diffed its work against."""
+"""main when issue 16 measured the update and the tour: the first session on the issue diffed its
+work against this commit and measured 44 us and 39.5x on it. (The issue's ``dexmo learn`` target
+was measured later, on another protocol; this script does not compare it.)"""
 ISSUE_UPDATE_US = (40.0, 45.0)
 """``PriorityStack.update``, 2 levels at 2 DOF, as issue 16 measured it (us)."""
 ISSUE_TOUR_X = (41.0, 45.0)
