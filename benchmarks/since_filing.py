@@ -2,19 +2,22 @@
 
 Issue 16 set two targets in absolute numbers on the machine of the day: ``PriorityStack.update``
 under 20 us for 2 levels at 2 DOF (it measured 40-45 us) and the postural tour at >= 80x real
-time in CPU time (it measured 41-45x). This machine's speed has since drifted 3-5x (the same
-code runs that much slower on some days: the bare ``mj_step`` ceiling has been 30x and 160x), so
-an absolute number measured today says more about the day than about the code. This script
+time in CPU time (it measured 41-45x). This machine's speed has drifted since, by more for
+Python than for MuJoCo (on 2026-12-16 the code the issue measured ran 4-7x slower than on the
+issue's day, bare ``mj_step`` 2.3-3.5x; its ceiling has been anywhere from 30x to 160x), so an
+absolute number measured on a given day says more about the day than about the code. This script
 measures the one thing that carries across days: how much faster the current code is than the
 code the issue measured, both run on the same machine in the same minutes.
 
-It extracts ``src/dexmo`` of ``--rev`` (default :data:`FILED_AT`, main when the issue was filed)
-with ``git archive`` into a temporary folder and starts two worker processes, one importing that
-copy and one importing this checkout. The parent then asks them in turn, ABBA order, for
+It extracts ``src/dexmo`` of ``--rev`` (default :data:`FILED_AT`, main when the issue measured
+these) with ``git archive`` into a temporary folder and starts two worker processes, one
+importing that copy and one importing this checkout. The parent then asks them in turn, ABBA
+order, for
 
 * ``update``: the best microseconds per call of ``PriorityStack.update`` for 2 levels at 2 DOF
   with 1-row tasks (:mod:`basis`'s case), best of 7 repeats of 1,000 calls, asked
-  :data:`UPDATE_BURSTS` times in turn per round (the round keeps each worker's best), and
+  :data:`UPDATE_BURSTS` times in turn per round (the round keeps each worker's best); the two
+  codes' updates are checked equal first, and
 * ``tour``: one seed-0 tour (:func:`dexmo.posture.tour.run_tour`): simulated seconds per CPU
   second of the worker,
 
@@ -29,6 +32,7 @@ BLAS runs single-threaded in both workers (as in :mod:`tour`).
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import statistics
 import subprocess
@@ -40,6 +44,7 @@ import timeit
 from multiprocessing import get_context
 from multiprocessing.connection import Connection
 from pathlib import Path
+from typing import Any
 
 FILED_AT = "f8cd323"
 """main when issue 16 measured the update and the tour: the first session on the issue diffed its
@@ -56,7 +61,9 @@ TOUR_TARGET_X = 80.0
 REPO = Path(__file__).resolve().parent.parent
 
 
-def _update_us() -> float:
+def _update_case() -> tuple[Any, Any]:
+    """``(stack, tau)``: :mod:`basis`'s 2-level, 2-DOF case with 1-row tasks, built through the
+    public API that both codes share."""
     import numpy as np
 
     from dexmo.basis import (
@@ -76,8 +83,18 @@ def _update_us() -> float:
         controllers.append(
             Controller(f"c{k}", QuadraticPotential(), sensor, q, rng.normal(size=1), gain=0.5)
         )
-    stack, tau = PriorityStack(controllers), rng.normal(size=2)
+    return PriorityStack(controllers), rng.normal(size=2)
+
+
+def _update_us() -> float:
+    stack, tau = _update_case()
     return min(timeit.repeat(lambda: stack.update(tau), number=1000, repeat=7)) / 1000 * 1e6
+
+
+def _update_result() -> list[float]:
+    """The update that :func:`_update_us` times, as floats (the two codes must agree)."""
+    stack, tau = _update_case()
+    return [float(v) for v in stack.update(tau)]
 
 
 def _tour_speed() -> tuple[float, bool]:
@@ -97,8 +114,9 @@ def _worker(src: str, conn: Connection) -> None:
         conn.send(RuntimeError(f"worker for {src} imported dexmo from {dexmo.__file__}"))
         return
     conn.send("ready")
+    jobs = {"update": _update_us, "update_result": _update_result, "tour": _tour_speed}
     while (job := conn.recv()) != "stop":
-        conn.send(_update_us() if job == "update" else _tour_speed())
+        conn.send(jobs[job]())
 
 
 def _extract(rev: str, into: Path) -> Path:
@@ -154,6 +172,18 @@ def main(argv: list[str]) -> None:
                 raise SystemExit(f"since_filing.py: {ready}")
             conns[name] = parent
         try:
+            answers = {}
+            for name, conn in conns.items():
+                conn.send("update_result")
+                answers[name] = conn.recv()
+            if not all(
+                math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-12)
+                for a, b in zip(answers["then"], answers["now"], strict=True)
+            ):
+                raise SystemExit(
+                    f"since_filing.py: the two codes' updates differ: {answers['then']} "
+                    f"({args.rev}) against {answers['now']} (this checkout)"
+                )
             for r in range(args.rounds):
                 order = ["then", "now"] if r % 2 == 0 else ["now", "then"]
                 best = dict.fromkeys(order, float("inf"))
