@@ -39,6 +39,8 @@ trunk, head or an arm link) is ``"body"``."""
 _TAU = 2.0 * math.pi
 _NONE = (0.0, 0.0, 0.0)
 """The wrench of a part with no floor contact."""
+UNLOADED_N = 1e-9
+"""A normal force (N) at or below which a part, a stance or the body carries no load."""
 
 
 def wrap_angle(angle: float) -> float:
@@ -94,11 +96,6 @@ class PaperVariables(NamedTuple):
     """ZMP of the four-point stance (world x, y); None when unloaded."""
     zmp_left_tripod: Point2 | None
     zmp_right_tripod: Point2 | None
-
-
-def _centre(force: float, x_moment: float, y_moment: float) -> Point2 | None:
-    """Centre of pressure (x, y) from a normal force and its moments; None when unloaded."""
-    return (x_moment / force, y_moment / force) if force > 1e-9 else None
 
 
 class UBotPhysics:
@@ -178,6 +175,10 @@ class UBotPhysics:
         robot = m.sensor("robot_contact")
         self._contact_view = sd[clo : int(robot.adr[0]) + int(robot.dim[0])]
         self._contact_adr = [adr(f"{part}_contact") - clo for part in QUADRUPED_SUPPORT]
+        # a contact sensor's data: found (a), force (a+1..a+3), torque (a+4..a+6), pos
+        # (a+7..a+9); per support part, what its wrench is read from: found, force z, pos x,
+        # torque y, pos y, torque x
+        self._wrench_adr = [(a, a + 3, a + 7, a + 5, a + 8, a + 4) for a in self._contact_adr]
         self._robot_adr = int(robot.adr[0]) - clo
         self._read_time = math.nan
         self._read_stamp = -1
@@ -356,19 +357,24 @@ class UBotPhysics:
     # --- sensor readings -------------------------------------------------------------------
     def _fresh(self) -> list[float]:
         """``sensordata`` as floats, read once per simulation state (time and forward count)."""
-        if self.data.time != self._read_time or self._stamp != self._read_stamp:
-            self._read_time = self.data.time
-            self._read_stamp = self._stamp
-            s = self._readings = self._paper_view.tolist()
-            x, z = self._x_axis, self._z_axis
-            # heading: yaw of the body's forward axis on the floor (the body axis itself when
-            # the body lies flat); tilt: theta_1 of Fig. 3
-            flat = abs(s[z + 2]) > 0.5
-            h = math.atan2(s[x + 1], s[x]) if flat else math.atan2(s[z + 1], s[z])
-            self._heading = h
-            self._tilt = math.atan2(s[z] * math.cos(h) + s[z + 1] * math.sin(h), s[z + 2])
-            self._base_frame = None
+        time = self.data.time  # a property of the binding: read once
+        if time != self._read_time or self._stamp != self._read_stamp:
+            self._read_paper(time)
         return self._readings
+
+    def _read_paper(self, time: float) -> None:
+        """Read the paper's block of ``sensordata`` at simulation time ``time`` (:meth:`_fresh`)."""
+        self._read_time = time
+        self._read_stamp = self._stamp
+        s = self._readings = self._paper_view.tolist()
+        x, z = self._x_axis, self._z_axis
+        # heading: yaw of the body's forward axis on the floor (the body axis itself when the
+        # body lies flat); tilt: theta_1 of Fig. 3
+        flat = abs(s[z + 2]) > 0.5
+        h = math.atan2(s[x + 1], s[x]) if flat else math.atan2(s[z + 1], s[z])
+        self._heading = h
+        self._tilt = math.atan2(s[z] * math.cos(h) + s[z + 1] * math.sin(h), s[z + 2])
+        self._base_frame = None
 
     # --- the paper's variables (Fig. 3) ---------------------------------------------------
     def heading(self) -> float:
@@ -503,17 +509,21 @@ class UBotPhysics:
     def _fresh_contacts(self) -> list[float]:
         """The contact block of ``sensordata`` (as :meth:`_fresh`), with the support parts'
         wrenches (:meth:`_wrenches`) derived from it."""
-        if self.data.time != self._contact_time or self._stamp != self._contact_stamp:
-            self._contact_time = self.data.time
-            self._contact_stamp = self._stamp
-            c = self._contacts = self._contact_view.tolist()
-            wrench = []
-            for a in self._contact_adr:
-                # layout: found, force (a+1..a+3), torque (a+4..a+6), pos (a+7..a+9)
-                fz = c[a + 3] if c[a] else 0.0
-                wrench.append((fz, c[a + 7] * fz - c[a + 5], c[a + 8] * fz + c[a + 4]))
-            self._wrench = wrench
+        time = self.data.time
+        if time != self._contact_time or self._stamp != self._contact_stamp:
+            self._read_contacts(time)
         return self._contacts
+
+    def _read_contacts(self, time: float) -> None:
+        """Read the contact block at simulation time ``time`` (:meth:`_fresh_contacts`)."""
+        self._contact_time = time
+        self._contact_stamp = self._stamp
+        c = self._contacts = self._contact_view.tolist()
+        wrench = []
+        for found, fz_adr, px, ty, py, tx in self._wrench_adr:
+            fz = c[fz_adr] if c[found] else 0.0
+            wrench.append((fz, c[px] * fz - c[ty], c[py] * fz + c[tx]))
+        self._wrench = wrench
 
     def _found(self) -> list[int]:
         """Number of floor contacts per part of :data:`PARTS` (contact sensors)."""
@@ -561,7 +571,7 @@ class UBotPhysics:
         f, x, y = fz, c[a + 7] * fz - c[a + 5], c[a + 8] * fz + c[a + 4]
         for pf, px, py in self._wrench:
             f, x, y = f - pf, x - px, y - py
-        return (f, x, y) if f > 1e-9 else _NONE
+        return (f, x, y) if f > UNLOADED_N else _NONE
 
     def zmp(self, support: tuple[str, ...] = QUADRUPED_SUPPORT) -> np.ndarray | None:
         """Sec. III-B: sum p_i f_iz / sum f_iz over the floor contacts of the parts in
@@ -579,7 +589,7 @@ class UBotPhysics:
             f += fz
             mx += x
             my += y
-        if f <= 1e-9:
+        if f <= UNLOADED_N:
             return None
         return np.array((mx / f, my / f))
 
@@ -587,8 +597,12 @@ class UBotPhysics:
         """All of Fig. 3 and the ZMPs of the paper's three stances in one read: what a
         controller running at every physics step should call (see ``benchmarks/sim.py``).
         The same values as the accessors one by one (tested), in scalar arithmetic inline."""
-        s = self._fresh()
-        self._fresh_contacts()
+        time, stamp = self.data.time, self._stamp  # both blocks' freshness, read once
+        if time != self._read_time or stamp != self._read_stamp:
+            self._read_paper(time)
+        if time != self._contact_time or stamp != self._contact_stamp:
+            self._read_contacts(time)
+        s = self._readings
         tilt, h = self._tilt, self._heading
         ch, sh = math.cos(h), math.sin(h)
         a = self._axle_adr
@@ -607,6 +621,7 @@ class UBotPhysics:
         lk, rk = left[2], right[2]
         (lw, lwx, lwy), (rw, rwx, rwy), (lf, lfx, lfy), (rf, rfx, rfy) = self._wrench
         wheels, wx, wy = lw + rw, lwx + rwx, lwy + rwy
+        fq, fl, fr = wheels + lf + rf, wheels + lf, wheels + rf
         c = self._com_adr
         return PaperVariables(
             tilt,
@@ -619,9 +634,10 @@ class UBotPhysics:
             ),
             (s[c], s[c + 1], s[c + 2]),
             (lw, rw, lf, rf),
-            _centre(wheels + lf + rf, wx + lfx + rfx, wy + lfy + rfy),
-            _centre(wheels + lf, wx + lfx, wy + lfy),
-            _centre(wheels + rf, wx + rfx, wy + rfy),
+            # the three stances' centres of pressure (x, y); None when unloaded
+            ((wx + lfx + rfx) / fq, (wy + lfy + rfy) / fq) if fq > UNLOADED_N else None,
+            ((wx + lfx) / fl, (wy + lfy) / fl) if fl > UNLOADED_N else None,
+            ((wx + rfx) / fr, (wy + rfy) / fr) if fr > UNLOADED_N else None,
         )
 
     def head_top_height(self) -> float:
