@@ -9,12 +9,14 @@ from hypothesis import strategies as st
 from dexmo.controllers.frames import forward_axis
 from dexmo.ubot import ClosedChainError, arm_angles_for, closed_chain
 from dexmo.ubot.mjcf import ACTUATED_JOINTS, ROBOT_XML, SCENE, SCENE_XML, robot_xml
+from dexmo.ubot.params import DEFAULT_PARAMETERS
 from dexmo.ubot.physics import (
     LEFT_TRIPOD_SUPPORT,
     PARTS,
     QUADRUPED_SUPPORT,
     RIGHT_TRIPOD_SUPPORT,
     UBotPhysics,
+    load_model,
 )
 from dexmo.ubot.posing import POSTURES, pose, set_sagittal
 from dexmo.ubot.smoke import random_control_rollout
@@ -35,6 +37,28 @@ def test_one_second_of_random_control_has_no_warning_and_no_nan(seed):
 def test_checked_in_assets_match_the_parameter_set():
     assert ROBOT_XML.read_text() == robot_xml()
     assert SCENE_XML.read_text() == SCENE
+
+
+def _mjb(model: mujoco.MjModel) -> bytes:
+    buffer = np.zeros(mujoco.mj_sizeModel(model), dtype=np.uint8)
+    mujoco.mj_saveModel(model, None, buffer)
+    return buffer.tobytes()
+
+
+@pytest.mark.parametrize("reel_kg", [0.0, 5.0])
+def test_load_model_gives_a_fresh_compile_of_its_own(reel_kg):
+    """The compiled model is cached and copied: each copy is the whole model, byte for byte a
+    fresh compile of the XML, and changing one (as the wheel mode does) changes no other."""
+    fresh = mujoco.MjModel.from_xml_string(
+        SCENE, assets={"ubot5.xml": robot_xml(DEFAULT_PARAMETERS, reel_kg).encode()}
+    )
+    first = load_model(DEFAULT_PARAMETERS, reel_kg)
+    assert _mjb(first) == _mjb(fresh)
+    first.actuator_gainprm[0, 0] = 123.0
+    first.opt.timestep = 0.01
+    second = load_model(DEFAULT_PARAMETERS, reel_kg)
+    assert second is not first
+    assert _mjb(second) == _mjb(fresh)
 
 
 def test_scene_file_loads_from_disk():

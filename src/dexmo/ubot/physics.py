@@ -14,9 +14,11 @@ its forces; joint angles come from ``qpos`` as before.
 
 from __future__ import annotations
 
+import copy
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import NamedTuple
 
 import mujoco
@@ -64,7 +66,15 @@ class Contact:
 
 def load_model(params: UBotParameters = DEFAULT_PARAMETERS, reel_kg: float = 0.0) -> mujoco.MjModel:
     """Compile ``scene.xml`` with the robot written from ``params`` (and the inertial reel
-    carrying ``reel_kg``, :func:`dexmo.ubot.mjcf.reel_gravcomp`)."""
+    carrying ``reel_kg``, :func:`dexmo.ubot.mjcf.reel_gravcomp`): a model of its own, which the
+    caller may change (a copy of the one compiled model per parameter set and reel)."""
+    return copy.copy(_compiled_model(params, reel_kg))
+
+
+@lru_cache(maxsize=8)
+def _compiled_model(params: UBotParameters, reel_kg: float) -> mujoco.MjModel:
+    """The compiled model, never handed out itself: ``copy.copy`` of an ``MjModel`` copies all
+    of it (``mj_copyModel``), a tenth of the cost of compiling the XML again."""
     xml = robot_xml(params, reel_kg).encode()
     return mujoco.MjModel.from_xml_string(SCENE, assets={"ubot5.xml": xml})
 
