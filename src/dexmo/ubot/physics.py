@@ -185,11 +185,13 @@ class UBotPhysics:
         robot = m.sensor("robot_contact")
         self._contact_view = sd[clo : int(robot.adr[0]) + int(robot.dim[0])]
         self._contact_adr = [adr(f"{part}_contact") - clo for part in QUADRUPED_SUPPORT]
-        # a contact sensor's data: found (a), force (a+1..a+3), torque (a+4..a+6), pos
-        # (a+7..a+9); per support part, what its wrench is read from: found, force z, pos x,
-        # torque y, pos y, torque x
-        self._wrench_adr = [(a, a + 3, a + 7, a + 5, a + 8, a + 4) for a in self._contact_adr]
         self._robot_adr = int(robot.adr[0]) - clo
+        # a contact sensor's data: found (a), force (a+1..a+3), torque (a+4..a+6), pos
+        # (a+7..a+9); what a wrench is read from: found, force z, pos x, torque y, pos y,
+        # torque x, per support part, then for the whole robot
+        *self._wrench_adr, self._robot_wrench_adr = [
+            (a, a + 3, a + 7, a + 5, a + 8, a + 4) for a in [*self._contact_adr, self._robot_adr]
+        ]
         self._read_time = math.nan
         self._read_stamp = -1
         self._readings: list[float] = []
@@ -574,13 +576,13 @@ class UBotPhysics:
     def _body_wrench(self) -> tuple[float, float, float]:
         """:meth:`_wrenches` of the "body" part: the whole robot minus the support parts."""
         c = self._fresh_contacts()
-        a = self._robot_adr
-        if not c[a]:
+        found, fz_adr, px, ty, py, tx = self._robot_wrench_adr
+        if not c[found]:
             return _NONE
-        fz = c[a + 3]
-        f, x, y = fz, c[a + 7] * fz - c[a + 5], c[a + 8] * fz + c[a + 4]
-        for pf, px, py in self._wrench:
-            f, x, y = f - pf, x - px, y - py
+        fz = c[fz_adr]
+        f, x, y = fz, c[px] * fz - c[ty], c[py] * fz + c[tx]
+        for part_f, part_x, part_y in self._wrench:
+            f, x, y = f - part_f, x - part_x, y - part_y
         return (f, x, y) if f > UNLOADED_N else _NONE
 
     def zmp(self, support: tuple[str, ...] = QUADRUPED_SUPPORT) -> np.ndarray | None:
