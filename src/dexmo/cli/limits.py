@@ -8,11 +8,18 @@ MAX_CYCLES = 100_000
 """Gait cycles ``dexmo torques`` may integrate the drives' windings over (about a week)."""
 
 
-def check_reel(reel_kg: float) -> None:
-    """``--reel-kg`` must be below the robot's mass (a reel cannot carry more than all of it)."""
+def check_reel(reel_kg: float, *, knuckle_walking: bool = True) -> None:
+    """``--reel-kg`` must be at least 0 and below the robot's mass (a reel cannot carry more than
+    all of it); a knuckle-walking command (``knuckle_walking``) also needs the robot to stand
+    under it: at most ``UBotParameters.max_standing_reel`` (measured; the model README)."""
     from dexmo.cli.paths import fail
     from dexmo.ubot.params import DEFAULT_PARAMETERS
 
     total = DEFAULT_PARAMETERS.total_mass
     if not 0.0 <= reel_kg < total:
         raise fail(f"--reel-kg {reel_kg:g}: must be at least 0 and below the robot's {total:g} kg")
+    if knuckle_walking:
+        try:
+            DEFAULT_PARAMETERS.check_standing_reel(reel_kg)
+        except ValueError as exc:
+            raise fail(f"--reel-kg: {exc}") from None

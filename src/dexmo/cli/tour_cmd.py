@@ -20,7 +20,7 @@ def tour(
     ),
 ) -> None:
     """The Fig. 2 tour in MuJoCo: prone, quadruped, both tripods, balancing, back to prone."""
-    check_reel(reel_kg)
+    check_reel(reel_kg, knuckle_walking=False)  # the tour reports a phase that fails
     if video is not None:
         check_output_file(video, "--video", (".mp4",))
     from dexmo.posture.tour import run_tour, tour_summary

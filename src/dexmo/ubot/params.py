@@ -15,6 +15,8 @@ reachable: the quadruped at body tilt pi/6 with a vertical forelimb must reach t
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field, replace
 
 
@@ -134,6 +136,12 @@ class UBotParameters:
     reel_offload: float = 5.0
     """Fig. 9: the inertial reel reduced the effective mass by 5 kg (the analyses' default
     reel, ``--reel-kg 5``; the model carries no reel unless asked, :class:`UBotPhysics`)."""
+    max_standing_reel: float = 10.5
+    """The heaviest reel (kg) under which the simulated robot still stands on its knuckles:
+    the stable quadruped and both tripods hold on seeds 0-4 (measured on a 0.25 kg grid; at
+    10.75 kg one seed's left tripod fails, at 11 kg no tripod holds, at 11.5 kg not even the
+    quadruped). The knuckle-walking plant refuses a heavier reel up front. Measured for these
+    parameters: change the masses and measure it again (the model README says how)."""
 
     # --- actuation, contact ---------------------------------------------------------------
     torques: TorqueLimits = field(default_factory=TorqueLimits)
@@ -158,6 +166,17 @@ class UBotParameters:
             raise KeyError(f"no drive named {joint!r}")
         m = self.motors
         return MotorRating(m.continuous_fraction * peak, peak, m.thermal_time_constant_s)
+
+    def check_standing_reel(self, reel_kg: float) -> None:
+        """Raise :class:`ValueError`, naming the limit, for a reel under which the robot cannot
+        stand on its knuckles: ``reel_kg`` must be finite and in ``[0, max_standing_reel]``."""
+        limit = self.max_standing_reel
+        if not (math.isfinite(reel_kg) and 0.0 <= reel_kg <= limit):
+            raise ValueError(
+                f"reel {reel_kg:g} kg: the robot stands on its knuckles only under a reel of 0 "
+                f"to {limit:g} kg (the largest under which its quadruped and both tripods hold, "
+                f"measured: max_standing_reel in src/dexmo/ubot/README.md)"
+            )
 
     @property
     def arm_mass(self) -> float:

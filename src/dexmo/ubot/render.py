@@ -18,6 +18,7 @@ import imageio.v2 as imageio
 import mujoco
 import numpy as np
 
+from dexmo import MUJOCO_GL_BACKENDS
 from dexmo.atomic import atomic_path, temporary_sibling
 from dexmo.ubot.physics import UBotPhysics
 
@@ -58,6 +59,12 @@ class Camera:
         self.physics = physics
         self.camera = camera
         check_request(physics.model, camera, width, height)
+        invalid = os.environ.get("DEXMO_INVALID_MUJOCO_GL")
+        if invalid is not None:  # kept aside by dexmo/__init__.py: MuJoCo runs without OpenGL
+            raise RenderingUnavailable(
+                f"MUJOCO_GL={invalid!r} is not a backend MuJoCo knows: set MUJOCO_GL to one of "
+                f"{', '.join(MUJOCO_GL_BACKENDS)} (egl renders without a display)"
+            )
         try:
             self.renderer = mujoco.Renderer(physics.model, height, width)
         except Exception as exc:  # the GL backends raise a variety of types

@@ -23,11 +23,7 @@ class MuJoCoFactory:
     name: str = "mujoco"
 
     def __post_init__(self) -> None:
-        if not 0.0 <= self.reel_kg < self.params.total_mass:
-            raise ValueError(
-                f"MuJoCoFactory: reel_kg must be in [0, {self.params.total_mass:.1f}) kg "
-                f"(the robot's mass), got {self.reel_kg}"
-            )
+        self.params.check_standing_reel(self.reel_kg)
 
     def __call__(self, seed: int) -> MuJoCoPlant:
         return MuJoCoPlant(seed, self.params, self.control, self.rules, self.reel_kg)

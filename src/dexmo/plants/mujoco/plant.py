@@ -104,6 +104,7 @@ class MuJoCoPlant:
     ) -> None:
         if seed < 0:
             raise ValueError(f"MuJoCoPlant: seed must be >= 0, got {seed}")
+        params.check_standing_reel(reel_kg)
         self.physics = UBotPhysics(params, reel_kg=reel_kg)
         self.control = control
         self.rules = rules
@@ -132,9 +133,12 @@ class MuJoCoPlant:
         WheelServo(p).apply()
         p.step(int(SETTLE_S / p.timestep))
         self.stance = "quadruped"
-        self.zmp = stance_zmp(p, "quadruped", self.zmp_margin)
         self.motions: set[int] = set()
         self.placed = {"left": False, "right": False}
+        try:
+            self.zmp = stance_zmp(p, "quadruped", self.zmp_margin)
+        except ValueError as exc:  # fewer than three loaded supports: no polygon, no ZMP
+            raise PlantFault(f"MuJoCoPlant: the initial quadruped does not stand: {exc}") from None
         phase = stabilize(p, "quadruped", params=self.control, zmp=self.zmp)
         if not phase.success:
             raise PlantFault(f"MuJoCoPlant: the initial quadruped does not hold: {phase.note}")
