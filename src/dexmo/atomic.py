@@ -40,15 +40,36 @@ def _umask() -> int:
     return mask
 
 
+class WriteError(OSError):
+    """A result file that could not be written (a full disk, a lost permission), naming the
+    file: ``str()`` is ``PATH: reason``, e.g. ``out/p.json: No space left on device``."""
+
+    def __init__(self, path: Path, cause: OSError) -> None:
+        super().__init__(cause.errno, cause.strerror or str(cause), str(path))
+        self.path = Path(path)
+
+    def __str__(self) -> str:
+        return f"{self.path}: {self.strerror}"
+
+
 @contextlib.contextmanager
 def atomic_path(target: Path) -> Iterator[Path]:
     """Yield a temporary path beside ``target`` (same suffix); on success move it over
-    ``target``, on any exception delete it and leave ``target`` as it was."""
+    ``target``, on any exception delete it and leave ``target`` as it was. An :class:`OSError`
+    while the file is made or written becomes a :class:`WriteError` naming ``target``."""
     target = Path(target)
-    tmp = temporary_sibling(target)
+    try:
+        tmp = temporary_sibling(target)
+    except OSError as exc:
+        raise WriteError(target, exc) from exc
     try:
         yield tmp
         os.replace(tmp, target)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        if isinstance(exc, WriteError):
+            raise
+        raise WriteError(target, exc) from exc
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise

@@ -2,15 +2,16 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import typer
 
 from dexmo.cli.choices import EPISODE_LENGTH, LEARNERS, RULES, TASKS
-from dexmo.cli.limits import MAX_RUNS
-from dexmo.cli.paths import check_output_dir, check_output_file, fail
+from dexmo.cli.limits import MAX_RUNS, MAX_STEPS
+from dexmo.cli.paths import check_output_dir, check_output_file, fail, interrupted_exit_code
 
 if TYPE_CHECKING:
     from collections.abc import Callable
@@ -76,7 +77,9 @@ def learn_cmd(
     runs: int = typer.Option(10, min=1, max=MAX_RUNS, help="Independent experiments."),
     seed: int = typer.Option(0, min=0, help="Seed of the first experiment (then seed+1, ...)."),
     no_concurrency: bool = typer.Option(False, "--no-concurrency", help="Single controllers only."),
-    steps: int = typer.Option(0, min=0, help="Learn exactly N steps (0: stop at convergence)."),
+    steps: int = typer.Option(
+        0, min=0, max=MAX_STEPS, help="Learn exactly N steps (0: stop at convergence)."
+    ),
     episode_length: int = typer.Option(
         EPISODE_LENGTH,
         min=0,
@@ -136,24 +139,66 @@ def learn_cmd(
             on_step=on_step,
         )
 
-    if as_json:  # no bar: nothing to advance at every step
-        summary = learn_runs(None)
+    try:
+        summary = _with_progress(
+            learn_runs,
+            f"learning {task} ({learner}) on the {plant} plant",
+            runs * steps or None,
+            to_stderr=as_json,
+        )
+    except KeyboardInterrupt as exc:  # Ctrl-C, or SIGTERM / SIGHUP (guarded)
+        typer.echo("interrupted: the runs were stopped, nothing was written", err=True)
+        raise typer.Exit(interrupted_exit_code(exc)) from None
+    data = summary.to_dict()
+    # the numbers first: a policy file that cannot be written (a full disk) loses none of them
+    if as_json:
+        typer.echo(json.dumps(data))
     else:
-        from rich.progress import Progress
-
-        with Progress(transient=True) as progress:
-            bar = progress.add_task(f"learning {task} ({learner}) on the {plant} plant", total=None)
-            summary = learn_runs(lambda _step: progress.advance(bar))
+        _print_learning(data, task, learner, plant, runs)
     if save_policy is not None:
         from dexmo.knuckle.reachability import KnuckleMDP
         from dexmo.learn.policy_file import PolicyFile
 
         mdp = KnuckleMDP(rules=chosen, concurrency=not no_concurrency)
         PolicyFile.from_result(summary.results[0], mdp).write(save_policy)
-    data = summary.to_dict()
-    if as_json:
-        typer.echo(json.dumps(data))
-        return
+
+
+PROGRESS_EVERY = 64
+"""Learning steps between two advances of the progress bar (an advance costs far more than a
+quasi-static step)."""
+
+
+def _with_progress(
+    learn_runs: Callable[[Callable[[int], None] | None], Summary],
+    label: str,
+    total: int | None,
+    *,
+    to_stderr: bool,
+) -> Summary:
+    """``learn_runs(on_step)`` under a progress bar: on stdout, or with ``to_stderr`` (``--json``,
+    whose stdout is the JSON) on stderr when it is a terminal, else no bar."""
+    import sys
+
+    from rich.console import Console
+    from rich.progress import Progress
+
+    if to_stderr and not sys.stderr.isatty():
+        return learn_runs(None)
+    console = Console(stderr=True) if to_stderr else None
+    with Progress(transient=True, console=console) as progress:
+        bar = progress.add_task(label, total=total)
+        count = 0
+
+        def advance(_step: int) -> None:
+            nonlocal count
+            count += 1
+            if count % PROGRESS_EVERY == 0:
+                progress.advance(bar, PROGRESS_EVERY)
+
+        return learn_runs(advance)
+
+
+def _print_learning(data: dict[str, Any], task: str, learner: str, plant: str, runs: int) -> None:
     typer.echo(
         f"{task} ({learner}, {plant} plant): {data['mean']:.1f} ± {data['std']:.1f} steps "
         f"(paper: {data['paper_mean']}); "
@@ -177,10 +222,18 @@ def figures(
     seed: int = typer.Option(0, min=0, help="Seed."),
 ) -> None:
     """Write the Fig. 6, 7 and 8 reproductions."""
+    created = not out.exists()
     check_output_dir(out, "--out")
+    from dexmo.atomic import WriteError
     from dexmo.report.figures import write_figures_for_seed
 
-    result = write_figures_for_seed(out, seed)
+    try:
+        result = write_figures_for_seed(out, seed)
+    except (WriteError, KeyboardInterrupt):
+        if created:  # a directory this command made and could not fill goes again
+            with contextlib.suppress(OSError):
+                out.rmdir()
+        raise
     for name, path in result["files"].items():
         typer.echo(f"{name}: {out / path}")
 

@@ -4,6 +4,11 @@ MAX_RUNS = 10_000
 """Experiments one ``dexmo learn`` or ``dexmo sweep`` may ask for: about 15 minutes of
 quasi-static learning on one core with the paper's learner, far beyond the paper's 10."""
 
+MAX_STEPS = 1_000_000
+"""Learning steps ``--steps`` may ask of one run: about three minutes of quasi-static Q-learning
+on one core (the paper's runs fix their policy within 300 steps, dexmo's within 20,000,
+:data:`dexmo.learn.experiment.MAX_STEPS`)."""
+
 MAX_CYCLES = 100_000
 """Gait cycles ``dexmo torques`` may integrate the drives' windings over (about a week)."""
 

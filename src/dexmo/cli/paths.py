@@ -1,14 +1,21 @@
 """Output paths checked before any work starts: a clear message and exit 2, never a traceback
-after a long run."""
+after a long run; and :func:`guarded`, how every command meets a failed write or a signal."""
 
 from __future__ import annotations
 
+import contextlib
+import functools
 import os
+import signal
 import tempfile
-from collections.abc import Sequence
+import threading
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
+from typing import Any
 
 import typer
+
+from dexmo.atomic import WriteError
 
 
 def fail(message: str, code: int = 2) -> typer.Exit:
@@ -49,3 +56,56 @@ def check_output_dir(path: Path, option: str) -> Path:
         raise fail(f"{option} {path} is a file; give a directory")
     _writable_dir(path, option)
     return path
+
+
+def guarded(command: Callable[..., None]) -> Callable[..., None]:
+    """``command`` as the CLI runs it: SIGTERM and SIGHUP end it as Ctrl-C does (each command's
+    interrupt handling cleans up and keeps finished work), and a result file that cannot be
+    written is ``error: PATH: reason`` with exit 1, not a traceback."""
+
+    @functools.wraps(command)
+    def run(*args: Any, **kwargs: Any) -> None:
+        with interrupt_on_termination():
+            try:
+                command(*args, **kwargs)
+            except WriteError as exc:
+                raise fail(str(exc), code=1) from None
+
+    return run
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM or SIGHUP, raised where Ctrl-C would raise :class:`KeyboardInterrupt` so that the
+    same clean-up runs."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
+def interrupted_exit_code(exc: KeyboardInterrupt) -> int:
+    """The shell's code for a command ended by ``exc``: 128 + the signal's number (130 for
+    Ctrl-C, 143 for SIGTERM, 129 for SIGHUP)."""
+    return 128 + (exc.signum if isinstance(exc, Terminated) else signal.SIGINT)
+
+
+@contextlib.contextmanager
+def interrupt_on_termination() -> Iterator[None]:
+    """Raise :class:`KeyboardInterrupt` on SIGTERM and SIGHUP while the block runs (in the main
+    thread; elsewhere signals cannot be handled and nothing changes)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    names = [name for name in ("SIGTERM", "SIGHUP") if hasattr(signal, name)]
+    previous = {name: signal.getsignal(getattr(signal, name)) for name in names}
+
+    def interrupt(signum: int, _frame: object) -> None:
+        raise Terminated(signum)
+
+    for name in names:
+        signal.signal(getattr(signal, name), interrupt)
+    try:
+        yield
+    finally:
+        for name, handler in previous.items():
+            signal.signal(getattr(signal, name), handler)

@@ -3,22 +3,30 @@
 The reproduction is built in a hidden temporary directory inside ``--out`` and moved out of it
 only when complete, each file with :func:`os.replace`, ``results.json`` last; files an earlier
 run wrote (listed in its ``results.json``) that this run did not write are removed. An
-interrupted or failed run leaves ``--out`` exactly as it was, and says so.
+interrupted (Ctrl-C, SIGTERM, SIGHUP) or failed run leaves ``--out`` exactly as it was, and
+says so. A run holds a lock on ``--out`` (:func:`output_lock`) from start to publish, so a
+second run into the same directory refuses at once instead of mixing its files with the
+first's; build directories that killed runs left behind are removed at the next start.
 """
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
+import re
 import shutil
+import socket
 import tempfile
+import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import typer
 
 from dexmo import atomic
-from dexmo.cli.paths import check_output_dir
+from dexmo.cli.paths import Terminated, check_output_dir, fail, interrupted_exit_code
 
 
 def run_reproduction(build: Path, **kwargs: Any) -> dict[str, Any]:
@@ -56,9 +64,18 @@ def reproduce(
 ) -> None:
     """Reproduce the paper's results and write DIR/results.json and DIR/report.html."""
     check_output_dir(out, "--out")
+    with output_lock(out):
+        removed = remove_stale_builds(out)
+        if removed:
+            typer.echo(f"removed {removed} unfinished build(s) of killed runs from {out}", err=True)
+        _reproduce_into(out, quick, seed)
+    typer.echo(f"wrote {out / 'results.json'} and {out / 'report.html'}")
+
+
+def _reproduce_into(out: Path, quick: bool, seed: int) -> None:
     from rich.progress import BarColumn, Progress, SpinnerColumn, TimeElapsedColumn
 
-    build = Path(tempfile.mkdtemp(prefix=f".{out.name or 'reproduction'}.building-", dir=out))
+    build = Path(tempfile.mkdtemp(prefix=f"{BUILD_PREFIX}{out.name or 'reproduction'}.", dir=out))
     try:
         with Progress(
             SpinnerColumn(),
@@ -75,13 +92,78 @@ def reproduce(
 
             results = run_reproduction(build, quick=quick, seed=seed, progress=advance)
         publish(build, out, results)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:  # Ctrl-C, or SIGTERM / SIGHUP (guarded)
         kept = "the earlier results are kept" if (out / "results.json").exists() else "nothing"
-        typer.echo(f"interrupted: {out} left as it was ({kept}); nothing of this run was written")
-        raise typer.Exit(130) from None
+        how = f"by {exc}" if isinstance(exc, Terminated) else ""
+        typer.echo(
+            f"interrupted{' ' + how if how else ''}: {out} left as it was ({kept}); "
+            "nothing of this run was written"
+        )
+        raise typer.Exit(interrupted_exit_code(exc)) from None
     finally:
         shutil.rmtree(build, ignore_errors=True)
-    typer.echo(f"wrote {out / 'results.json'} and {out / 'report.html'}")
+
+
+BUILD_PREFIX = ".dexmo-build."
+"""How a run's hidden build directory inside ``--out`` begins (then the output's name and a
+random suffix)."""
+
+_STALE_BUILD = re.compile(r"^\.(dexmo-build\..+|.+\.building-.+)$")
+"""Build directories of runs that were killed before they could clean up: this code's, and
+the ``.NAME.building-XXXX`` of earlier versions."""
+
+LOCK_NAME = ".dexmo-reproduce.lock"
+"""The lock file inside ``--out``: it holds the pid and start time of the run writing there."""
+
+
+def remove_stale_builds(out: Path) -> int:
+    """Remove the build directories that killed runs left in ``out`` (called with the output
+    lock held, so no live run is building there); return how many."""
+    stale = [p for p in out.iterdir() if p.is_dir() and _STALE_BUILD.match(p.name)]
+    for path in stale:
+        shutil.rmtree(path, ignore_errors=True)
+    return len(stale)
+
+
+@contextlib.contextmanager
+def output_lock(out: Path) -> Iterator[None]:
+    """Hold an exclusive lock on ``out`` while the block runs, or exit 2 naming the run that
+    holds it: two reproductions into one directory would mix their files. The lock is the
+    kernel's (``flock``), so a killed run releases it; on a platform without ``fcntl`` there
+    is none."""
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - Windows
+        yield
+        return
+    path = out / LOCK_NAME
+    while True:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.read(fd, 200).decode(errors="replace").strip() or "another process"
+            os.close(fd)
+            raise fail(
+                f"--out {out}: another dexmo reproduce is writing there ({holder}); wait for "
+                "it to finish, or give another --out"
+            ) from None
+        try:
+            same = os.fstat(fd).st_ino == os.stat(path).st_ino
+        except FileNotFoundError:
+            same = False
+        if same:  # not a lock file its last holder removed while we waited to open it
+            break
+        os.close(fd)
+    try:
+        os.ftruncate(fd, 0)
+        started = time.strftime("%Y-%m-%d %H:%M:%S")
+        os.write(fd, f"pid {os.getpid()} on {socket.gethostname()}, since {started}".encode())
+        yield
+    finally:
+        with contextlib.suppress(OSError):
+            path.unlink()
+        os.close(fd)
 
 
 def register(app: typer.Typer) -> None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import typer
 
 from dexmo import __version__
+from dexmo.cli.paths import guarded
 
 app = typer.Typer(
     name="dexmo",
@@ -50,6 +51,11 @@ def _register() -> None:
     tour_cmd.register(app)
     torques_cmd.register(app)
     walk_cmd.register(app)
+    groups = [group.typer_instance for group in app.registered_groups if group.typer_instance]
+    for typer_app in (app, *groups):
+        for info in typer_app.registered_commands:
+            if info.callback is not None:
+                info.callback = guarded(info.callback)
 
 
 _register()

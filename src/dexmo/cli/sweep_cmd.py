@@ -7,8 +7,8 @@ from pathlib import Path
 
 import typer
 
-from dexmo.cli.limits import MAX_RUNS
-from dexmo.cli.paths import check_output_file
+from dexmo.cli.limits import MAX_RUNS, MAX_STEPS
+from dexmo.cli.paths import check_output_file, interrupted_exit_code
 
 
 def sweep_cmd(
@@ -23,7 +23,9 @@ def sweep_cmd(
     reel_kg: float = typer.Option(
         0.0, "--reel-kg", min=0.0, help="Weight (kg) the inertial reel of Fig. 9 carries (mujoco)."
     ),
-    steps: int = typer.Option(0, min=0, help="Learn exactly N steps (0: stop at convergence)."),
+    steps: int = typer.Option(
+        0, min=0, max=MAX_STEPS, help="Learn exactly N steps (0: stop at convergence)."
+    ),
     out: Path = typer.Option(Path("sweep.csv"), help="CSV of one row per run."),
 ) -> None:
     """Run independent learning experiments and write one row per run plus a summary."""
@@ -34,7 +36,13 @@ def sweep_cmd(
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
 
     from dexmo.knuckle.transitions import DEFAULT_RULES
-    from dexmo.learn.sweep import SweepError, SweepInterrupted, check_inputs, sweep
+    from dexmo.learn.sweep import (
+        SweepError,
+        SweepInterrupted,
+        SweepWriteError,
+        check_inputs,
+        sweep,
+    )
 
     factory = plant_factory(plant, DEFAULT_RULES, reel_kg)
     try:
@@ -63,8 +71,13 @@ def sweep_cmd(
         typer.echo(f"error: {exc}", err=True)
         raise typer.Exit(2) from exc
     except SweepInterrupted as exc:
+        typer.echo(json.dumps(exc.summary))
         typer.echo(f"interrupted: {exc}", err=True)
-        raise typer.Exit(130) from exc
+        raise typer.Exit(interrupted_exit_code(exc.interrupt)) from exc
+    except SweepWriteError as exc:  # the runs finished: their numbers are printed all the same
+        typer.echo(json.dumps(exc.summary))
+        typer.echo(f"error: {exc}", err=True)
+        raise typer.Exit(1) from exc
     typer.echo(json.dumps(summary))
 
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import typer
 
 from dexmo.cli.limits import check_reel
-from dexmo.cli.paths import check_output_file
+from dexmo.cli.paths import check_output_file, fail
 
 
 def tour(
@@ -47,6 +47,8 @@ def tour(
             )
         if summary["skipped"]:
             typer.echo(f"not run (an earlier phase failed): {', '.join(summary['skipped'])}")
+    if "write_error" in summary:  # the tour ran and is reported; its video could not be
+        raise fail(summary["write_error"], code=1)
     if not summary["success"]:
         raise typer.Exit(1)
 

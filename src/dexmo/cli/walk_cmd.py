@@ -8,6 +8,7 @@ from typing import Any
 
 import typer
 
+from dexmo.atomic import WriteError
 from dexmo.cli.choices import TASKS
 from dexmo.cli.paths import check_output_file, fail
 from dexmo.cli.plant_choice import check_plant
@@ -74,6 +75,8 @@ def walk_cmd(
     def run() -> Any:
         return walk(robot, mdp, chosen.chooser(mdp), actions, task=chosen.task, seed=seed)
 
+    video_error: WriteError | None = None
+    result: Any = None
     if video is not None:
         from dexmo.report.walk_video import recording
         from dexmo.ubot.render import RenderingUnavailable
@@ -84,6 +87,10 @@ def walk_cmd(
         except RenderingUnavailable as exc:
             typer.echo(f"error: {exc}", err=True)
             raise typer.Exit(3) from exc
+        except WriteError as exc:
+            if result is None:  # the video could not start: nothing ran
+                raise
+            video_error = exc  # the walk ran: report it, then the video that failed
     else:
         result = run()
     data = result.to_dict()
@@ -97,6 +104,8 @@ def walk_cmd(
         typer.echo(json.dumps(data))
     else:
         _print(data)
+    if video_error is not None:
+        raise fail(str(video_error), code=1)
     if data["falls"]:
         raise typer.Exit(1)
 
@@ -114,6 +123,14 @@ def _print(data: dict[str, Any]) -> None:
         f"{data['axle_displacement_m']:.3f} m from its start, {data['falls']} falls, "
         f"{data['simulated_s']:.0f} s simulated"
     )
+    unseen = data["policy"]["states_not_in_policy"]
+    if unseen:
+        typer.echo(
+            f"policy: {unseen} of the {len(data['actions'])} actions were taken in states the "
+            "policy does not name (each took the state's first valid action)"
+        )
+    else:
+        typer.echo("policy: every state met is named in the policy")
 
 
 def register(app: typer.Typer) -> None:

@@ -24,6 +24,7 @@ zero-argument callable returning a :class:`~dexmo.knuckle.plant.Plant`.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from functools import partial
 from typing import Any
@@ -60,6 +61,28 @@ class ValidActionSpace(spaces.Discrete):
         return super().sample(mask=mask, probability=probability)
 
 
+def _check_arguments(
+    task: object, concurrency: object, plant: object, render_mode: object, reel_kg: object
+) -> None:
+    """A :class:`TypeError` naming the keyword argument whose value is of the wrong type
+    (``gymnasium.make`` passes whatever it is given)."""
+    if not isinstance(task, str):
+        raise TypeError(f"task must be a string, one of {', '.join(TASKS)}; got {task!r}")
+    if not isinstance(concurrency, (bool, np.bool_)):
+        raise TypeError(f"concurrency must be True or False, got {concurrency!r}")
+    if not (isinstance(plant, str) or callable(plant)):
+        raise TypeError(
+            f"plant must be {' or '.join(map(repr, PLANTS))}, or a zero-argument callable "
+            f"returning a dexmo.knuckle.plant.Plant; got {plant!r}"
+        )
+    if render_mode is not None and not isinstance(render_mode, str):
+        raise TypeError(f"render_mode must be a string or None, got {render_mode!r}")
+    if isinstance(reel_kg, bool) or not isinstance(reel_kg, (int, float, np.integer, np.floating)):
+        raise TypeError(f"reel_kg must be a number of kilograms, got {reel_kg!r}")
+    if not math.isfinite(float(reel_kg)):
+        raise ValueError(f"reel_kg must be finite, got {reel_kg!r}")
+
+
 class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
     """The knuckle-walking MDP (module docstring).
 
@@ -81,6 +104,7 @@ class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
         render_mode: str | None = None,
         reel_kg: float = 0.0,
     ) -> None:
+        _check_arguments(task, concurrency, plant, render_mode, reel_kg)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
                 f"unknown render_mode {render_mode!r}; choose one of "
@@ -98,7 +122,7 @@ class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
             if plant == "mujoco":
                 from dexmo.plants.mujoco import MuJoCoFactory
 
-                self._factory = MuJoCoFactory(reel_kg=reel_kg)
+                self._factory = MuJoCoFactory(reel_kg=float(reel_kg))
                 plant = partial(self._factory, 0)
             else:
                 plant = QuasiStaticPlant

@@ -16,11 +16,34 @@ from typing import Any, TypeVar
 T = TypeVar("T")
 
 
-def process_pool(workers: int) -> ProcessPoolExecutor:
+class ProcessPool(ProcessPoolExecutor):
+    """A :class:`~concurrent.futures.ProcessPoolExecutor` that, left by an exception (Ctrl-C,
+    or SIGTERM turned into one by :func:`dexmo.cli.paths.guarded`), ends its workers at once
+    instead of waiting for their runs to finish: only the parent gets a SIGTERM, and a
+    physics run takes minutes."""
+
+    def __exit__(self, exc_type: Any, exc: Any, tb: Any) -> bool | None:
+        if exc_type is not None:
+            self.terminate()
+            return None
+        return super().__exit__(exc_type, exc, tb)
+
+    def terminate(self) -> None:
+        """Cancel what has not started and end the workers now."""
+        processes = list((getattr(self, "_processes", None) or {}).values())
+        self.shutdown(wait=False, cancel_futures=True)
+        for process in processes:
+            if process.is_alive():
+                process.terminate()
+        for process in processes:
+            process.join(timeout=5.0)
+
+
+def process_pool(workers: int) -> ProcessPool:
     """A pool of ``workers`` spawned processes."""
     if workers < 1:
         raise ValueError(f"process_pool: workers must be >= 1, got {workers}")
-    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+    return ProcessPool(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
 
 
 def in_fresh_process(fn: Callable[..., T], /, *args: Any, **kwargs: Any) -> T:

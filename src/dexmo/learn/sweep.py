@@ -15,6 +15,7 @@ ends with no row leaves an existing output file as it was.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import os
@@ -30,7 +31,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from dexmo.atomic import atomic_path, temporary_sibling, write_text
+from dexmo.atomic import WriteError, atomic_path, temporary_sibling, write_text
 from dexmo.knuckle.plant import PlantFactory
 from dexmo.learn.pool import process_pool
 from dexmo.learn.runner import PAPER_CONVERGENCE_STEPS, ExperimentJob, run_job
@@ -66,7 +67,23 @@ class SweepError(RuntimeError):
 
 
 class SweepInterrupted(RuntimeError):
-    """Ctrl-C during a sweep; the finished rows are on disk."""
+    """Ctrl-C (or SIGTERM) during a sweep; the finished rows are on disk, and :attr:`summary`
+    says how many."""
+
+    def __init__(self, message: str, summary: dict[str, Any], interrupt: KeyboardInterrupt) -> None:
+        super().__init__(message)
+        self.summary = summary
+        self.interrupt = interrupt
+        """What stopped it: Ctrl-C, or a signal turned into one (its ``signum``)."""
+
+
+class SweepWriteError(RuntimeError):
+    """The sweep ran, but its CSV or summary could not be written (a full disk); the message
+    names the file and where the finished rows are, :attr:`summary` has the numbers."""
+
+    def __init__(self, message: str, summary: dict[str, Any]) -> None:
+        super().__init__(message)
+        self.summary = summary
 
 
 @dataclass(frozen=True)
@@ -155,15 +172,12 @@ def probe_ray_cluster(address: str, timeout: float = RAY_PROBE_TIMEOUT_S) -> Non
 
 
 def _local(specs: list[RunSpec], workers: int) -> Iterator[dict[str, Any]]:
-    pool = process_pool(workers)
-    try:
+    with process_pool(workers) as pool:
         pending = {pool.submit(run_one, s) for s in specs}
         while pending:
             done, pending = wait(pending, return_when=FIRST_COMPLETED)
             for future in done:
                 yield future.result()
-    finally:
-        pool.shutdown(wait=False, cancel_futures=True)
 
 
 def _ray(specs: list[RunSpec], workers: int, address: str | None) -> Iterator[dict[str, Any]]:
@@ -221,33 +235,99 @@ def sweep(
     specs = [RunSpec(task, seed + k, concurrency, factory, steps) for k in range(runs)]
     rows: list[dict[str, Any]] = []
     start = time.perf_counter()
-    partial = temporary_sibling(out)
+    try:
+        partial = temporary_sibling(out)
+    except OSError as exc:
+        raise SweepError(f"{out}: cannot start the sweep's row file ({exc.strerror})") from None
+    journal = _Journal(partial)
     try:
         source = _local(specs, workers) if backend == "local" else _ray(specs, workers, address)
-        with partial.open("w", newline="") as handle:
-            writer = csv.DictWriter(handle, fieldnames=ROW_FIELDS)
-            writer.writeheader()
-            for row in source:
-                rows.append(row)
-                writer.writerow(row)
-                handle.flush()
-                if on_row is not None:
-                    on_row(row)
-    except KeyboardInterrupt:
-        _finish(rows, out)
-        _summary(task, backend, rows, runs, time.perf_counter() - start, out)
+        for row in source:
+            rows.append(row)
+            journal.add(row)
+            if on_row is not None:
+                on_row(row)
+    except KeyboardInterrupt as interrupt:
+        summary = _save(task, backend, rows, runs, start, out, journal)
         raise SweepInterrupted(
             f"interrupted after {len(rows)} of {runs} runs; finished rows kept in {out}"
             if rows
-            else f"interrupted before any run finished; {out} left as it was"
+            else f"interrupted before any run finished; {out} left as it was",
+            summary,
+            interrupt,
         ) from None
     except BaseException:
-        _finish(rows, out)
+        _save(task, backend, rows, runs, start, out, journal)
         raise
     finally:
-        partial.unlink(missing_ok=True)
-    _finish(rows, out)
-    return _summary(task, backend, rows, runs, time.perf_counter() - start, out)
+        journal.close()
+    return _save(task, backend, rows, runs, start, out, journal)
+
+
+class _Journal:
+    """The rows of a running sweep, appended to ``path`` as each run finishes (so that they
+    survive a killed process). A write that fails (a full disk) stops the journal, not the
+    sweep: the rows are still collected, and :attr:`complete` says whether ``path`` has all."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self.complete = True
+        self._handle = path.open("w", newline="")
+        self._writer = csv.DictWriter(self._handle, fieldnames=ROW_FIELDS)
+        self._write(self._writer.writeheader)
+
+    def add(self, row: dict[str, Any]) -> None:
+        self._write(lambda: self._writer.writerow(row))
+
+    def _write(self, write: Callable[[], object]) -> None:
+        if not self.complete:
+            return
+        try:
+            write()
+            self._handle.flush()
+        except OSError:
+            self.complete = False
+
+    def close(self) -> None:
+        with contextlib.suppress(OSError):
+            self._handle.close()
+
+    def discard(self) -> None:
+        self.close()
+        self.path.unlink(missing_ok=True)
+
+
+def _save(
+    task: str,
+    backend: str,
+    rows: list[dict[str, Any]],
+    requested: int,
+    start: float,
+    out: Path,
+    journal: _Journal,
+) -> dict[str, Any]:
+    """Write the rows in seed order to ``out`` (atomically; with no rows ``out`` is left alone)
+    and the summary beside it, then drop the journal. If a file cannot be written the journal
+    is kept when it holds every row, and :class:`SweepWriteError` says where the rows are."""
+    summary = _summary(task, backend, rows, requested, time.perf_counter() - start, out)
+    try:
+        _finish(rows, out)
+        write_text(_summary_path(out), json.dumps(summary, indent=2) + "\n")
+    except WriteError as exc:
+        journal.close()
+        if journal.complete and rows:
+            where = f"the {len(rows)} finished rows are kept in {journal.path}"
+        else:
+            journal.discard()
+            where = "no file holds the rows: they are in the printed summary's 'row_data'"
+            summary["row_data"] = rows
+        raise SweepWriteError(f"{exc}; {where}", summary) from None
+    journal.discard()
+    return summary
+
+
+def _summary_path(out: Path) -> Path:
+    return out.with_suffix(out.suffix + ".summary.json")
 
 
 def _finish(rows: list[dict[str, Any]], out: Path) -> None:
@@ -279,7 +359,6 @@ def _summary(
         "wall_s": wall,
         "rows": str(out),
     }
-    write_text(out.with_suffix(out.suffix + ".summary.json"), json.dumps(summary, indent=2) + "\n")
     return summary
 
 

@@ -19,10 +19,12 @@ def record_tour(
     strip_frames: int = 6,
     reel_kg: float = 0.0,
 ) -> dict[str, Any]:
-    """Run the tour while recording an MP4 (and, optionally, a Fig. 5 style strip of frames)."""
+    """Run the tour while recording an MP4 (and, optionally, a Fig. 5 style strip of frames).
+    A file that cannot be written (a full disk) leaves its target as it was and is named in the
+    summary's ``write_error``; the tour's numbers are kept."""
     import imageio.v2 as imageio
 
-    from dexmo.atomic import atomic_path
+    from dexmo.atomic import WriteError, atomic_path
     from dexmo.ubot.render import VideoRecorder
 
     recorder: dict[str, VideoRecorder] = {}
@@ -42,9 +44,13 @@ def record_tour(
         raise
     if "r" in recorder:
         thumbnails = recorder["r"].thumbnails
-        if strip is not None and thumbnails:
-            picks = np.linspace(0, len(thumbnails) - 1, strip_frames).round().astype(int)
-            with atomic_path(strip) as tmp:
-                imageio.imwrite(tmp, np.concatenate([thumbnails[i] for i in picks], axis=1))
-        recorder["r"].close()
+        try:
+            if strip is not None and thumbnails:
+                picks = np.linspace(0, len(thumbnails) - 1, strip_frames).round().astype(int)
+                with atomic_path(strip) as tmp:
+                    imageio.imwrite(tmp, np.concatenate([thumbnails[i] for i in picks], axis=1))
+            recorder["r"].close()
+        except WriteError as exc:  # the tour ran: keep its numbers, say what was not written
+            recorder["r"].abort()
+            summary["write_error"] = str(exc)
     return summary

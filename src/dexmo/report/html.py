@@ -11,7 +11,6 @@ from typing import Any
 import matplotlib
 
 from dexmo import atomic
-from dexmo.atomic import atomic_path
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -19,6 +18,12 @@ import networkx as nx  # noqa: E402
 
 from dexmo import __version__  # noqa: E402
 from dexmo.posture.graph import transition_graph  # noqa: E402
+from dexmo.report.style import (  # noqa: E402
+    READABLE_TEXT_PX,
+    min_text_px,
+    natural_width_px,
+    save_figure,
+)
 
 CSS = """
 body { font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto; color: #222;
@@ -32,14 +37,49 @@ figure { margin: 1.5em 0; } figcaption { color: #555; font-size: 0.92em; }
 img, svg, video { max-width: 100%; height: auto; }
 .grid { display: grid; grid-template-columns: 1fr 1fr; gap: 1em; }
 code { background: #f4f6f8; padding: 0 0.25em; }
-td { overflow-wrap: break-word; }
+.num { white-space: nowrap; } /* 9.53e-04 would break after its hyphen */
 .quick { background: #fff4e5; border: 2px solid #f79009; padding: 0.6em 1em; font-weight: 600; }
 @media (max-width: 700px) {
-  body { font-size: 13px; padding: 0 0.4em; }
-  th, td { padding: 0.3em 0.25em; overflow-wrap: anywhere; }
-  .grid { grid-template-columns: 1fr; } table { table-layout: fixed; }
+  body { font-size: 13px; padding: 0 0.4em; margin: 1em auto; }
+  th, td { padding: 0.3em 0.35em; min-width: 6.5em; }
+  /* a table or figure wider than the screen scrolls sideways in its own box: text breaks only
+     between words, never inside a number, and a figure keeps the width at which its smallest
+     text stays readable (--min-w, from the figure file) */
+  table { display: block; overflow-x: auto; }
+  figure { overflow-x: auto; margin: 1em 0; }
+  figure img { min-width: var(--min-w, 0); }
+  .grid { grid-template-columns: 1fr; }
 }
 """
+
+PAGE_SCRIPT = r"""
+const inBox = e => e.parentElement && e.parentElement.closest("table, figure");
+const wide = [...document.querySelectorAll("body *")].filter(e => !inBox(e) && e.getBoundingClientRect().right > document.documentElement.clientWidth + 1).map(e => e.id || e.tagName);
+document.body.dataset.overflow = wide.length ? wide.slice(0, 5).join(",") : "none";
+const shown = [...document.querySelectorAll("figure img[data-text-px]")].map(img => Number(img.dataset.textPx) * img.getBoundingClientRect().width / img.naturalWidth);
+document.body.dataset.figureTextPx = shown.length ? Math.min(...shown).toFixed(1) : "none";
+let broken = 0;
+const walker = document.createTreeWalker(document.body, NodeFilter.SHOW_TEXT);
+for (let node = walker.nextNode(); node; node = walker.nextNode()) {
+  if (node.parentElement.closest("script, style")) continue;
+  for (const m of node.data.matchAll(/[-+\u2212]?\d[\d.,]*(?:e[-+]?\d+)?/g)) {
+    const range = document.createRange();
+    range.setStart(node, m.index); range.setEnd(node, m.index + m[0].length);
+    const tops = new Set([...range.getClientRects()].map(r => Math.round(r.top)));
+    if (tops.size > 1) broken += 1;
+  }
+}
+document.body.dataset.brokenNumbers = String(broken);
+document.body.dataset.ready = "1";
+"""
+"""The report's self-check, read by the tests through headless Chromium: ``data-overflow``
+(elements outside the screen, other than inside a sideways-scrolling table or figure),
+``data-figure-text-px`` (the smallest figure text as shown, CSS px), ``data-broken-numbers``
+(numbers the layout broke over two lines)."""
+
+VIEWPORT = '<meta name="viewport" content="width=device-width, initial-scale=1">'
+"""Without it a phone lays the page out 980 px wide and shrinks it, and never applies the
+narrow styles."""
 
 
 def _data_uri(path: Path, mime: str) -> str:
@@ -47,10 +87,17 @@ def _data_uri(path: Path, mime: str) -> str:
 
 
 def _figure(path: Path, caption: str, element_id: str) -> str:
+    """A figure whose image, on a narrow screen, is never shown so small that its smallest text
+    falls below :data:`READABLE_TEXT_PX` (:mod:`dexmo.report.style`)."""
     mime = {".svg": "image/svg+xml", ".png": "image/png"}[path.suffix]
+    text_px = min_text_px(path)
+    sizing = ""
+    if text_px is not None:
+        min_width = natural_width_px(path) * min(1.0, READABLE_TEXT_PX / text_px)
+        sizing = f' data-text-px="{text_px:.2f}" style="--min-w: {min_width:.0f}px"'
     return (
-        f'<figure id="{element_id}"><img alt="{html.escape(caption)}" src="{_data_uri(path, mime)}">'
-        f"<figcaption>{html.escape(caption)}</figcaption></figure>"
+        f'<figure id="{element_id}"><img alt="{html.escape(caption)}"{sizing} '
+        f'src="{_data_uri(path, mime)}"><figcaption>{html.escape(caption)}</figcaption></figure>'
     )
 
 
@@ -79,10 +126,7 @@ def draw_transition_graph(path: Path) -> Path:
     ax.set_ylim(-1.3, 1.75)
     ax.axis("off")
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def _num(value: float | None, fmt: str = ".3f") -> str:
@@ -382,7 +426,7 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
     }
     push_rows = "".join(
         f"<tr><td>{names[r['order']]}</td><td>{html.escape(r['start'].replace('_', ' '))}</td>"
-        f"<td>{r['iterations']}</td><td>{r['final_theta1_error_rad']:.2e} rad</td>"
+        f"<td>{r['iterations']}</td><td><span class=\"num\">{r['final_theta1_error_rad']:.2e}</span> rad</td>"
         f"<td>{r['mean_forelimb_error_rad']:.3f} rad</td><td>{r['worst_forelimb_error_rad']:.3f} rad</td>"
         f"<td>{r['forelimb_error_growth_rad']:.3f} rad</td></tr>"
         for r in push.values()
@@ -428,7 +472,7 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
     )
     torques_html = _torques_section(results, media)
     body = f"""<!doctype html>
-<html lang="en"><head><meta charset="utf-8"><title>dexmo reproduction report</title>
+<html lang="en"><head><meta charset="utf-8">{VIEWPORT}<title>dexmo reproduction report</title>
 <style>{CSS}</style></head><body>
 <h1>Dexterous Mobility with the uBot-5: reproduction</h1>
 <p class="sub">Kuindersma, Hannigan, Ruiken, Grupen, ICAR 2009 &middot; dexmo {html.escape(__version__)}</p>
@@ -467,11 +511,7 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
 <table id="environment"><tbody>
 {"".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(str(v))}</td></tr>" for k, v in env.items())}
 </tbody></table>
-<script>
-const wide = [...document.querySelectorAll("body *")].filter(e => e.getBoundingClientRect().right > document.documentElement.clientWidth + 1).map(e => e.id || e.tagName);
-document.body.dataset.overflow = wide.length ? wide.slice(0, 5).join(",") : "none";
-document.body.dataset.ready = "1";
-</script>
+<script>{PAGE_SCRIPT}</script>
 </body></html>
 """
     path = out / "report.html"

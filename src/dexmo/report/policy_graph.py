@@ -7,13 +7,12 @@ from pathlib import Path
 
 import matplotlib
 
-from dexmo.atomic import atomic_path
-
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import networkx as nx  # noqa: E402
 
 from dexmo.learn.experiment import Trace  # noqa: E402
+from dexmo.report.style import save_figure  # noqa: E402
 
 
 def state_label(state: tuple[int, ...]) -> str:
@@ -53,8 +52,4 @@ def draw_policy_graph(trace: Trace, title: str, path: Path) -> Path:
     ax.set_title(f"{title}\nnodes: converged controllers (Table I ids); edges: action")
     ax.axis("off")
     fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)

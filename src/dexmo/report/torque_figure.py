@@ -7,13 +7,12 @@ from pathlib import Path
 
 import matplotlib
 
-from dexmo.atomic import atomic_path
-
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from dexmo.analysis.gait import GaitAnalysis  # noqa: E402
+from dexmo.report.style import save_figure  # noqa: E402
 from dexmo.ubot.mjcf import ARM_JOINTS  # noqa: E402
 
 
@@ -41,8 +40,4 @@ def torque_figure(analyses: list[GaitAnalysis], path: Path, side: str = "left") 
     fig.legend(handles, names, loc="lower center", ncol=len(names), frameon=False)
     fig.suptitle(f"{analyses[0].task} gait: static arm torques per action")
     fig.tight_layout(rect=(0.0, 0.06, 1.0, 0.97))
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=110)

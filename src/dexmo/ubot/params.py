@@ -16,7 +16,6 @@ reachable: the quadruped at body tilt pi/6 with a vertical forelimb must reach t
 from __future__ import annotations
 
 import math
-
 from dataclasses import dataclass, field, replace
 
 

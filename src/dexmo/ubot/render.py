@@ -10,6 +10,7 @@ length of the video) into a temporary file that replaces the target only when co
 
 from __future__ import annotations
 
+import errno
 import os
 from pathlib import Path
 from typing import Any
@@ -19,7 +20,7 @@ import mujoco
 import numpy as np
 
 from dexmo import MUJOCO_GL_BACKENDS
-from dexmo.atomic import atomic_path, temporary_sibling
+from dexmo.atomic import WriteError, atomic_path, temporary_sibling
 from dexmo.ubot.physics import UBotPhysics
 
 
@@ -123,11 +124,19 @@ class VideoRecorder:
         self.camera = Camera(physics, camera, width, height)
         self.fps = fps
         self.path = Path(path)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._tmp = temporary_sibling(self.path)
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self._tmp = temporary_sibling(self.path)
+        except OSError as exc:
+            self.camera.close()
+            raise WriteError(self.path, exc) from exc
         self._writer = imageio.get_writer(
             self._tmp, format="FFMPEG", fps=fps, codec="libx264", macro_block_size=8
         )
+        self._finished = False
+        self.error: WriteError | None = None
+        """Why the video could not be written, once a frame failed (the run goes on without
+        frames; :meth:`close` raises it)."""
         self.frames_written = 0
         self.thumbnails: list[np.ndarray] = []
         self._thumbnail_every = thumbnail_every_s
@@ -140,10 +149,14 @@ class VideoRecorder:
         t = self.camera.physics.time
         if t + 1.0 / self.fps < self._next:  # the clock went back: a reset
             self._next = self._next_thumbnail = t
-        if t + 1e-9 < self._next:
+        if t + 1e-9 < self._next or self.error is not None:
             return
         frame = self.camera.frame()
-        self._writer.append_data(frame)
+        try:
+            self._writer.append_data(frame)
+        except OSError as exc:  # the encoder could not write (a full disk): stop recording
+            self.error = WriteError(self.path, _first_line(exc))
+            return
         self.frames_written += 1
         self._next = t + 1.0 / self.fps
         if t + 1e-9 >= self._next_thumbnail:
@@ -151,14 +164,60 @@ class VideoRecorder:
             self._next_thumbnail = t + self._thumbnail_every
 
     def close(self) -> Path:
-        """Finish the file and move it over :attr:`path`."""
-        self._writer.close()
-        self.camera.close()
-        os.replace(self._tmp, self.path)
+        """Finish the file and move it over :attr:`path`; a :class:`~dexmo.atomic.WriteError`
+        (and :attr:`path` left as it was) if the encoder could not write it whole."""
+        self._finish()
+        if self.error is None and not _complete_mp4(self._tmp):
+            self.error = WriteError(
+                self.path, OSError(errno.EIO, "the encoder did not finish the file (disk full?)")
+            )
+        if self.error is not None:
+            self._tmp.unlink(missing_ok=True)
+            raise self.error
+        try:
+            os.replace(self._tmp, self.path)
+        except OSError as exc:
+            self._tmp.unlink(missing_ok=True)
+            raise WriteError(self.path, exc) from exc
         return self.path
 
     def abort(self) -> None:
-        """Stop without touching :attr:`path` (the temporary file is deleted)."""
-        self._writer.close()
-        self.camera.close()
+        """Stop without touching :attr:`path` (the temporary file is deleted); after
+        :meth:`close`, only the deletion."""
+        self._finish()
         self._tmp.unlink(missing_ok=True)
+
+    def _finish(self) -> None:
+        if not self._finished:
+            self._finished = True
+            self._writer.close()
+            self.camera.close()
+
+
+def _first_line(exc: OSError) -> OSError:
+    """``exc`` with only the first line of its message (imageio appends ffmpeg's whole command
+    line and log)."""
+    text = str(exc).strip().splitlines()
+    return OSError(exc.errno or errno.EIO, text[0] if text else type(exc).__name__)
+
+
+def _complete_mp4(path: Path) -> bool:
+    """Is ``path`` an MP4 whose top-level boxes fill the file exactly and include ``moov``
+    (which ffmpeg writes last)? A write cut short by a full disk leaves neither."""
+    size = path.stat().st_size
+    seen_moov = False
+    with path.open("rb") as handle:
+        offset = 0
+        while offset < size:
+            handle.seek(offset)
+            header = handle.read(16)
+            if len(header) < 8:
+                return False
+            length = int.from_bytes(header[:4], "big")
+            if length == 1 and len(header) == 16:  # a 64-bit size follows the box type
+                length = int.from_bytes(header[8:16], "big")
+            if length < 8:
+                return False
+            seen_moov |= header[4:8] == b"moov"
+            offset += length
+    return seen_moov and offset == size
