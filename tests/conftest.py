@@ -39,3 +39,37 @@ def not_ray_address():
     stop.set()
     thread.join()
     server.close()
+
+
+@pytest.fixture
+def small_disk(tmp_path):
+    """``fill(free_pages)``: a 64 KiB tmpfs mounted in ``tmp_path``, filled until at most
+    ``free_pages`` 4 KiB pages are left (0: a full disk, where making an empty file still
+    succeeds but writing any byte fails with ENOSPC). Needs root (CI runs as root); skipped
+    where mounting is not allowed."""
+    import subprocess
+
+    mount = tmp_path / "small"
+    mount.mkdir()
+    made = subprocess.run(
+        ["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", str(mount)], capture_output=True
+    )
+    if made.returncode != 0:
+        pytest.skip(f"cannot mount a small tmpfs here: {made.stderr.decode().strip()}")
+
+    def fill(free_pages: int = 0):
+        pages = []
+        while True:
+            page = mount / f".filler-{len(pages)}"
+            try:
+                page.write_bytes(b"\0" * 4096)
+            except OSError:
+                page.unlink(missing_ok=True)
+                break
+            pages.append(page)
+        for page in pages[:free_pages]:
+            page.unlink()
+        return mount
+
+    yield fill
+    subprocess.run(["umount", "-l", str(mount)], check=False)

@@ -33,3 +33,27 @@ def test_a_failed_write_leaves_the_old_file_and_no_temporary(tmp_path):
         raise RuntimeError("crash")
     assert path.read_text() == "old"
     assert [p.name for p in tmp_path.iterdir()] == ["r.txt"]
+
+
+def test_a_write_that_fails_names_the_target_and_keeps_the_old_file(tmp_path, monkeypatch):
+    import errno
+
+    path = tmp_path / "r.json"
+    path.write_text("old")
+
+    def full(*_args, **_kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(os, "replace", full)
+    with pytest.raises(atomic.WriteError) as caught:
+        atomic.write_text(path, "new")
+    assert str(caught.value) == f"{path}: No space left on device"
+    assert caught.value.errno == errno.ENOSPC and caught.value.path == path
+    assert path.read_text() == "old"
+    assert [p.name for p in tmp_path.iterdir()] == ["r.json"]
+
+
+def test_other_exceptions_pass_through_unchanged(tmp_path):
+    with pytest.raises(KeyError), atomic.atomic_path(tmp_path / "r.txt"):
+        raise KeyError("not a write")
+    assert list(tmp_path.iterdir()) == []

@@ -1,8 +1,10 @@
 import json
+import re
 
 import pytest
 
 from dexmo.report.browser import BrowserUnavailable, chromium, inspect_page
+from dexmo.report.style import READABLE_TEXT_PX
 from dexmo.reproduce import run_reproduction
 
 SMALL_PHYSICS = {"physics_runs": 1, "physics_steps": 20}
@@ -83,3 +85,28 @@ def test_report_fits_a_phone_and_says_quick_mode(quick_report, tmp_path):
     assert 'data-ready="1"' in check.dom
     assert 'data-overflow="none"' in check.dom, check.dom[check.dom.find("data-overflow") :][:80]
     assert 'id="quick-mode"' in check.dom
+    assert '<meta name="viewport" content="width=device-width' in check.dom
+    # no number broken over two lines (the page script measures every number's line boxes)
+    assert 'data-broken-numbers="0"' in check.dom
+    # every figure's smallest text, as shown 420 px wide, at least the readable size
+    shown = re.search(r'data-figure-text-px="([0-9.]+)"', check.dom)
+    assert shown is not None and float(shown.group(1)) >= READABLE_TEXT_PX - 0.05
+
+
+def test_the_page_script_would_see_a_broken_number_and_small_figure_text(tmp_path):
+    need_chromium()
+    from dexmo.report.html import CSS, PAGE_SCRIPT, VIEWPORT
+
+    page = tmp_path / "bad.html"
+    # a column 3 characters wide breaks 9.53e-04 after its hyphen; a 2000 px wide image with
+    # 10 px text shown 400 px wide has 2 px text
+    page.write_text(
+        f"<html><head>{VIEWPORT}<style>{CSS}</style></head><body>"
+        '<p style="width: 3ch">9.53e-04</p><figure><img data-text-px="10" '
+        'src="data:image/svg+xml,%3Csvg xmlns=%22http://www.w3.org/2000/svg%22 '
+        'width=%222000%22 height=%2210%22/%3E" style="width: 400px"></figure>'
+        f"<script>{PAGE_SCRIPT}</script></body></html>"
+    )
+    check = inspect_page(page, tmp_path / "bad.png", width=420, height=400)
+    assert 'data-broken-numbers="1"' in check.dom
+    assert 'data-figure-text-px="2.0"' in check.dom

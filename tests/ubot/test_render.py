@@ -72,3 +72,51 @@ def test_bad_render_requests_say_what_is_wrong(camera, width, height, message):
     with pytest.raises(RenderRequestError) as err:
         Camera(UBotPhysics(), camera, width, height)
     assert message in str(err.value)
+
+
+def test_a_video_cut_short_is_not_taken_for_a_whole_one(tmp_path):
+    from dexmo.ubot.render import _complete_mp4
+
+    physics = UBotPhysics()
+    try:
+        video = VideoRecorder(physics, tmp_path / "v.mp4", fps=20, width=96, height=64)
+    except RenderingUnavailable as exc:
+        pytest.skip(str(exc))
+    for _ in range(100):
+        video.maybe_capture()
+        physics.step()
+    path = video.close()
+    assert _complete_mp4(path)
+    data = path.read_bytes()
+    for cut in (len(data) - 1, len(data) // 2, 7):
+        (tmp_path / "cut.mp4").write_bytes(data[:cut])
+        assert not _complete_mp4(tmp_path / "cut.mp4"), cut
+
+
+def test_a_frame_the_encoder_cannot_write_stops_the_recording_and_close_names_the_file(
+    tmp_path, monkeypatch
+):
+    import errno
+
+    from dexmo.atomic import WriteError
+
+    physics = UBotPhysics()
+    target = tmp_path / "v.mp4"
+    target.write_bytes(b"earlier run")
+    try:
+        video = VideoRecorder(physics, target, fps=20, width=96, height=64)
+    except RenderingUnavailable as exc:
+        pytest.skip(str(exc))
+
+    def full(_frame):
+        raise OSError(errno.ENOSPC, "No space left on device\n\nFFMPEG COMMAND: ...")
+
+    monkeypatch.setattr(video._writer, "append_data", full)
+    for _ in range(50):
+        video.maybe_capture()  # the run goes on: no exception here
+        physics.step()
+    assert video.frames_written == 0 and isinstance(video.error, WriteError)
+    with pytest.raises(WriteError, match=r"v\.mp4: No space left on device$"):
+        video.close()
+    assert target.read_bytes() == b"earlier run"
+    assert [p.name for p in tmp_path.iterdir()] == ["v.mp4"]

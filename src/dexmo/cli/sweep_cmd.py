@@ -33,6 +33,7 @@ def sweep_cmd(
 
     check_plant(plant, reel_kg)
     check_output_file(out, "--out", (".csv",))
+    from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
 
     from dexmo.knuckle.transitions import DEFAULT_RULES
@@ -52,6 +53,7 @@ def sweep_cmd(
             BarColumn(),
             MofNCompleteColumn(),
             TimeElapsedColumn(),
+            console=Console(stderr=True),  # stdout is the summary's JSON alone
         ) as progress:
             bar = progress.add_task(f"{task} on the {plant} plant, {backend}", total=runs)
             summary = sweep(

@@ -306,13 +306,15 @@ def _save(
     out: Path,
     journal: _Journal,
 ) -> dict[str, Any]:
-    """Write the rows in seed order to ``out`` (atomically; with no rows ``out`` is left alone)
-    and the summary beside it, then drop the journal. If a file cannot be written the journal
-    is kept when it holds every row, and :class:`SweepWriteError` says where the rows are."""
+    """Write the rows in seed order to ``out`` (atomically) and the summary beside it, then
+    drop the journal; with no rows, write nothing (an earlier ``out`` stays as it was). If a
+    file cannot be written the journal is kept when it holds every row, and
+    :class:`SweepWriteError` says where the rows are."""
     summary = _summary(task, backend, rows, requested, time.perf_counter() - start, out)
     try:
-        _finish(rows, out)
-        write_text(_summary_path(out), json.dumps(summary, indent=2) + "\n")
+        if rows:
+            _finish(rows, out)
+            write_text(_summary_path(out), json.dumps(summary, indent=2) + "\n")
     except WriteError as exc:
         journal.close()
         if journal.complete and rows:
@@ -331,9 +333,7 @@ def _summary_path(out: Path) -> Path:
 
 
 def _finish(rows: list[dict[str, Any]], out: Path) -> None:
-    """Write ``rows`` in seed order to ``out`` atomically; with no rows, leave ``out`` alone."""
-    if not rows:
-        return
+    """Write ``rows`` in seed order to ``out`` atomically."""
     rows.sort(key=lambda r: r["seed"])
     with atomic_path(out) as tmp, tmp.open("w", newline="") as handle:
         writer = csv.DictWriter(handle, fieldnames=ROW_FIELDS)

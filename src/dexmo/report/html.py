@@ -426,7 +426,7 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
     }
     push_rows = "".join(
         f"<tr><td>{names[r['order']]}</td><td>{html.escape(r['start'].replace('_', ' '))}</td>"
-        f"<td>{r['iterations']}</td><td><span class=\"num\">{r['final_theta1_error_rad']:.2e}</span> rad</td>"
+        f'<td>{r["iterations"]}</td><td><span class="num">{r["final_theta1_error_rad"]:.2e}</span> rad</td>'
         f"<td>{r['mean_forelimb_error_rad']:.3f} rad</td><td>{r['worst_forelimb_error_rad']:.3f} rad</td>"
         f"<td>{r['forelimb_error_growth_rad']:.3f} rad</td></tr>"
         for r in push.values()

@@ -135,12 +135,13 @@ class UBotParameters:
     reel_offload: float = 5.0
     """Fig. 9: the inertial reel reduced the effective mass by 5 kg (the analyses' default
     reel, ``--reel-kg 5``; the model carries no reel unless asked, :class:`UBotPhysics`)."""
-    max_standing_reel: float = 10.5
-    """The heaviest reel (kg) under which the simulated robot still stands on its knuckles:
-    the stable quadruped and both tripods hold on seeds 0-4 (measured on a 0.25 kg grid; at
-    10.75 kg one seed's left tripod fails, at 11 kg no tripod holds, at 11.5 kg not even the
-    quadruped). The knuckle-walking plant refuses a heavier reel up front. Measured for these
-    parameters: change the masses and measure it again (the model README says how)."""
+    max_standing_reel: float = 10.0
+    """The heaviest reel (kg) under which the simulated robot still stands on its knuckles: from
+    every seed's settled quadruped the quadruped and both tripod stabilizers hold (measured,
+    ``benchmarks/reel_limit.py``: 10.0 kg on seeds 0-299; 10.25 kg held on seeds 0-99 but not
+    on one of 100-199; at 10.5 kg 2 of 25 quadrupeds fail; from 11.5 kg none stands). The
+    knuckle-walking plant refuses a heavier reel up front. Measured for these parameters:
+    change a mass and measure it again (the model README's row)."""
 
     # --- actuation, contact ---------------------------------------------------------------
     torques: TorqueLimits = field(default_factory=TorqueLimits)

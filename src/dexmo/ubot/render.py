@@ -197,7 +197,7 @@ class VideoRecorder:
 def _first_line(exc: OSError) -> OSError:
     """``exc`` with only the first line of its message (imageio appends ffmpeg's whole command
     line and log)."""
-    text = str(exc).strip().splitlines()
+    text = (exc.strerror or str(exc)).strip().splitlines()
     return OSError(exc.errno or errno.EIO, text[0] if text else type(exc).__name__)
 
 
