@@ -80,3 +80,10 @@ def write_text(target: Path, text: str) -> Path:
     with atomic_path(Path(target)) as tmp:
         tmp.write_text(text)
     return Path(target)
+
+
+def probe_writable(directory: Path) -> None:
+    """Raise :class:`OSError` unless a byte can be written to a new file in ``directory``: a
+    full disk lets an empty file be made, so the probe writes (and then removes) one byte."""
+    with tempfile.TemporaryFile(dir=directory, buffering=0) as handle:
+        handle.write(b"\0")

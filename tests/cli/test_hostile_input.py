@@ -83,7 +83,7 @@ def test_the_environment_and_the_factory_refuse_such_a_reel():
 
     with pytest.raises(ValueError, match=f"0 to {LIMIT:g} kg"):
         gym.make("dexmo/KnuckleWalk-v0", plant="mujoco", reel_kg=15.0)
-    with pytest.raises(ValueError, match="reel 11 kg"):
+    with pytest.raises(ValueError, match="reel_kg 11: the robot stands"):
         MuJoCoFactory(reel_kg=11.0)
 
 
@@ -155,15 +155,55 @@ def test_the_text_output_says_how_many_actions_the_policy_did_not_cover(tmp_path
 
 
 # --- F5: a full disk ------------------------------------------------------------------------
-def test_learn_prints_its_numbers_before_a_policy_file_fails_on_a_full_disk(small_disk):
-    disk = small_disk(0)
+@pytest.mark.parametrize(
+    ("command", "target"),
+    [
+        (["learn", "--runs", "1", "--save-policy"], "p.json"),
+        (["sweep", "--runs", "1", "--out"], "s.csv"),
+        (["render", "--out"], "a.png"),
+        (["figures", "--out"], "figs"),
+        (["tour", "--video"], "t.mp4"),
+        (["reproduce", "--out"], "repro"),
+    ],
+)
+def test_a_disk_that_is_full_already_is_refused_before_any_work(small_disk, command, target):
+    disk = small_disk(0)  # an empty file can still be made there, a byte not
+    text = refused(runner.invoke(app, [*command, str(disk / target)]))
+    assert "not writable (No space left on device)" in text
+    assert [p.name for p in disk.iterdir() if not p.name.startswith(".filler")] == []
+
+
+@pytest.fixture
+def fills_during(monkeypatch):
+    """``fills_during(module, name, fill)``: the disk fills up (``fill()``) as soon as the
+    function ``module.name`` has returned: after the checks, before the results are written."""
+
+    def patch(module, name, fill):
+        real = getattr(module, name)
+
+        def then_full(*args, **kwargs):
+            value = real(*args, **kwargs)
+            fill()
+            return value
+
+        monkeypatch.setattr(module, name, then_full)
+
+    return patch
+
+
+def test_learn_prints_its_numbers_before_a_policy_file_fails_on_a_full_disk(
+    small_disk, fills_during
+):
+    import dexmo.learn.runner as runner_module
+
+    disk = small_disk(8)
+    fills_during(runner_module, "run_experiments", small_disk)
     result = runner.invoke(
         app, ["learn", "--runs", "1", "--json", "--save-policy", str(disk / "p.json")]
     )
     assert result.exit_code == 1, result.output
     assert json.loads(result.stdout)["convergence_steps"]  # the summary came first
     assert f"error: {disk / 'p.json'}: No space left on device" in result.stderr
-    assert not (disk / "p.json").exists()
     assert [p.name for p in disk.iterdir() if not p.name.startswith(".filler")] == []
 
 
@@ -181,36 +221,34 @@ def test_a_sweep_that_cannot_write_its_csv_keeps_the_rows_in_its_journal(small_d
     assert not out.exists()
 
 
-def test_a_sweep_on_a_disk_with_no_room_at_all_prints_its_rows(small_disk):
-    disk = small_disk(0)
-    result = runner.invoke(app, ["sweep", "--runs", "2", "--out", str(disk / "s.csv")])
-    assert result.exit_code == 1, result.output
-    summary = json.loads(result.stdout)
-    assert [row["seed"] for row in summary["row_data"]] == [0, 1]
-    assert "no file holds the rows" in result.stderr
+def test_a_sweep_whose_disk_fills_before_its_first_row_returns_the_rows(small_disk, fills_during):
+    import importlib
+
+    sweep_module = importlib.import_module("dexmo.learn.sweep")  # dexmo.learn.sweep: a function
+    disk = small_disk(8)
+    fills_during(sweep_module, "check_inputs", small_disk)  # full once the checks have passed
+    with pytest.raises(sweep_module.SweepWriteError, match="no file holds the rows") as caught:
+        sweep_module.sweep("forward", 2, 0, disk / "s.csv")
+    assert [row["seed"] for row in caught.value.summary["row_data"]] == [0, 1]
     assert [p.name for p in disk.iterdir() if not p.name.startswith(".filler")] == []
 
 
-def test_render_on_a_full_disk_names_the_file(small_disk):
-    disk = small_disk(0)
-    result = runner.invoke(app, ["render", "--out", str(disk / "a.png")])
-    assert result.exit_code in (1, 3), result.output  # 3: no OpenGL here
-    if result.exit_code == 1:
-        assert f"error: {disk / 'a.png'}: No space left on device" in result.output
-    assert "Traceback" not in result.output
-    assert [p.name for p in disk.iterdir() if not p.name.startswith(".filler")] == []
+def test_figures_on_a_disk_that_fills_leave_no_empty_directory(small_disk, fills_during):
+    import dexmo.report.figures as figures
 
-
-def test_figures_on_a_full_disk_leave_no_empty_directory(small_disk):
-    disk = small_disk(0)
+    disk = small_disk(8)
+    fills_during(figures, "learn_all", small_disk)
     result = runner.invoke(app, ["figures", "--out", str(disk / "figs")])
     assert result.exit_code == 1, result.output
     assert "No space left on device" in result.output and "Traceback" not in result.output
     assert not (disk / "figs").exists()
 
 
-def test_a_walk_whose_video_fails_reports_the_walk_then_the_video(small_disk):
-    disk = small_disk(0)
+def test_a_walk_whose_video_fails_reports_the_walk_then_the_video(small_disk, fills_during):
+    import dexmo.ubot.render as render
+
+    disk = small_disk(8)
+    fills_during(render, "VideoRecorder", small_disk)  # the recorder started, then full
     video = disk / "w.mp4"
     result = runner.invoke(app, ["walk", "--actions", "2", "--json", "--video", str(video)])
     if result.exit_code == 3:
@@ -285,8 +323,8 @@ def test_a_signal_ends_a_reproduction_like_ctrl_c_and_leaves_nothing(tmp_path, s
     assert wait_for(lambda: any(p.name.startswith(".dexmo-build.") for p in out.iterdir()))
     time.sleep(1.0)
     proc.send_signal(sig)
-    stdout, _ = proc.communicate(timeout=60)
-    assert proc.returncode == 128 + sig, stdout
+    stdout, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 128 + sig, stdout + stderr
     assert f"interrupted by {sig.name}" in stdout and "earlier results are kept" in stdout
     assert sorted(p.name for p in out.iterdir()) == ["results.json"]
 
@@ -431,3 +469,17 @@ def test_a_render_mode_that_is_not_a_string_is_named():
 
     with pytest.raises(TypeError, match="render_mode must be a string or None, got 1"):
         KnuckleWalkEnv(render_mode=1)  # type: ignore[arg-type]
+
+
+def test_a_signal_that_lands_in_an_import_is_still_an_interruption():
+    from dexmo.cli.paths import Terminated, interrupted_exit_code, interruption
+
+    try:
+        try:
+            raise Terminated(signal.SIGTERM)
+        except Terminated as exc:
+            raise ImportError("initialization failed") from exc  # what a C extension does
+    except ImportError as wrapped:
+        stop = interruption(wrapped)
+    assert isinstance(stop, Terminated) and interrupted_exit_code(stop) == 143
+    assert interruption(ValueError("no signal")) is None

@@ -11,7 +11,13 @@ import typer
 
 from dexmo.cli.choices import EPISODE_LENGTH, LEARNERS, RULES, TASKS
 from dexmo.cli.limits import MAX_RUNS, MAX_STEPS
-from dexmo.cli.paths import check_output_dir, check_output_file, fail, interrupted_exit_code
+from dexmo.cli.paths import (
+    check_output_dir,
+    check_output_file,
+    fail,
+    interrupted_exit_code,
+    interruption,
+)
 
 if TYPE_CHECKING:
     from collections.abc import Callable
@@ -146,9 +152,12 @@ def learn_cmd(
             runs * steps or None,
             to_stderr=as_json,
         )
-    except KeyboardInterrupt as exc:  # Ctrl-C, or SIGTERM / SIGHUP (guarded)
+    except BaseException as exc:  # Ctrl-C, or SIGTERM / SIGHUP (guarded)
+        stop = interruption(exc)
+        if stop is None:
+            raise
         typer.echo("interrupted: the runs were stopped, nothing was written", err=True)
-        raise typer.Exit(interrupted_exit_code(exc)) from None
+        raise typer.Exit(interrupted_exit_code(stop)) from None
     data = summary.to_dict()
     # the numbers first: a policy file that cannot be written (a full disk) loses none of them
     if as_json:

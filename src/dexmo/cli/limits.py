@@ -25,6 +25,6 @@ def check_reel(reel_kg: float, *, knuckle_walking: bool = True) -> None:
         raise fail(f"--reel-kg {reel_kg:g}: must be at least 0 and below the robot's {total:g} kg")
     if knuckle_walking:
         try:
-            DEFAULT_PARAMETERS.check_standing_reel(reel_kg)
+            DEFAULT_PARAMETERS.check_standing_reel(reel_kg, name="--reel-kg")
         except ValueError as exc:
-            raise fail(f"--reel-kg: {exc}") from None
+            raise fail(str(exc)) from None

@@ -7,7 +7,6 @@ import contextlib
 import functools
 import os
 import signal
-import tempfile
 import threading
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
@@ -15,7 +14,7 @@ from typing import Any
 
 import typer
 
-from dexmo.atomic import WriteError
+from dexmo.atomic import WriteError, probe_writable
 
 
 def fail(message: str, code: int = 2) -> typer.Exit:
@@ -25,13 +24,18 @@ def fail(message: str, code: int = 2) -> typer.Exit:
 
 
 def _writable_dir(directory: Path, option: str) -> None:
+    """``directory`` exists (made if missing) and takes a byte (:func:`probe_writable`); if not,
+    exit 2 naming why, and remove the directories this check made."""
+    missing = [d for d in (directory, *directory.parents) if not d.exists()]
     try:
         directory.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryFile(dir=directory):
-            pass
-    except FileExistsError:
-        raise fail(f"{option} {directory}: a file is in the way of that directory") from None
+        probe_writable(directory)
     except OSError as exc:
+        for made in missing:  # deepest first
+            with contextlib.suppress(OSError):
+                made.rmdir()
+        if isinstance(exc, FileExistsError):
+            raise fail(f"{option} {directory}: a file is in the way of that directory") from None
         reason = exc.strerror or str(exc)
         raise fail(f"{option} {directory}: the directory is not writable ({reason})") from None
 
@@ -70,6 +74,12 @@ def guarded(command: Callable[..., None]) -> Callable[..., None]:
                 command(*args, **kwargs)
             except WriteError as exc:
                 raise fail(str(exc), code=1) from None
+            except Exception as exc:
+                stop = interruption(exc)
+                if stop is None:
+                    raise
+                typer.echo(f"interrupted by {str(stop) or 'Ctrl-C'}", err=True)
+                raise typer.Exit(interrupted_exit_code(stop)) from None
 
     return run
 
@@ -81,6 +91,18 @@ class Terminated(KeyboardInterrupt):
     def __init__(self, signum: int) -> None:
         super().__init__(signal.Signals(signum).name)
         self.signum = signum
+
+
+def interruption(exc: BaseException) -> KeyboardInterrupt | None:
+    """The Ctrl-C or :class:`Terminated` behind ``exc``, if any: itself, or the cause or context
+    it was raised from. A signal that lands while a C extension initializes (a NumPy import)
+    reaches the caller as an ``ImportError`` raised from it."""
+    seen: BaseException | None = exc
+    while seen is not None:
+        if isinstance(seen, KeyboardInterrupt):
+            return seen
+        seen = seen.__cause__ or seen.__context__
+    return None
 
 
 def interrupted_exit_code(exc: KeyboardInterrupt) -> int:

@@ -26,7 +26,13 @@ from typing import Any
 import typer
 
 from dexmo import atomic
-from dexmo.cli.paths import Terminated, check_output_dir, fail, interrupted_exit_code
+from dexmo.cli.paths import (
+    Terminated,
+    check_output_dir,
+    fail,
+    interrupted_exit_code,
+    interruption,
+)
 
 
 def run_reproduction(build: Path, **kwargs: Any) -> dict[str, Any]:
@@ -92,14 +98,16 @@ def _reproduce_into(out: Path, quick: bool, seed: int) -> None:
 
             results = run_reproduction(build, quick=quick, seed=seed, progress=advance)
         publish(build, out, results)
-    except KeyboardInterrupt as exc:  # Ctrl-C, or SIGTERM / SIGHUP (guarded)
+    except BaseException as exc:  # Ctrl-C, or SIGTERM / SIGHUP (guarded)
+        stop = interruption(exc)
+        if stop is None:
+            raise
         kept = "the earlier results are kept" if (out / "results.json").exists() else "nothing"
-        how = f"by {exc}" if isinstance(exc, Terminated) else ""
+        how = f" by {stop}" if isinstance(stop, Terminated) else ""
         typer.echo(
-            f"interrupted{' ' + how if how else ''}: {out} left as it was ({kept}); "
-            "nothing of this run was written"
+            f"interrupted{how}: {out} left as it was ({kept}); nothing of this run was written"
         )
-        raise typer.Exit(interrupted_exit_code(exc)) from None
+        raise typer.Exit(interrupted_exit_code(stop)) from None
     finally:
         shutil.rmtree(build, ignore_errors=True)
 

@@ -23,7 +23,6 @@ import socket
 import statistics
 import subprocess
 import sys
-import tempfile
 import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, wait
@@ -31,7 +30,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from dexmo.atomic import WriteError, atomic_path, temporary_sibling, write_text
+from dexmo.atomic import WriteError, atomic_path, probe_writable, temporary_sibling, write_text
 from dexmo.knuckle.plant import PlantFactory
 from dexmo.learn.pool import process_pool
 from dexmo.learn.runner import PAPER_CONVERGENCE_STEPS, ExperimentJob, run_job
@@ -126,8 +125,7 @@ def check_inputs(task: str, backend: str, out: Path) -> None:
     if not parent.is_dir():
         raise SweepError(f"output directory {parent} does not exist")
     try:
-        with tempfile.TemporaryFile(dir=parent):
-            pass
+        probe_writable(parent)
     except OSError as exc:
         raise SweepError(f"output directory {parent} is not writable ({exc.strerror})") from None
     if out.exists() and not os.access(out, os.W_OK):

@@ -167,13 +167,14 @@ class UBotParameters:
         m = self.motors
         return MotorRating(m.continuous_fraction * peak, peak, m.thermal_time_constant_s)
 
-    def check_standing_reel(self, reel_kg: float) -> None:
-        """Raise :class:`ValueError`, naming the limit, for a reel under which the robot cannot
-        stand on its knuckles: ``reel_kg`` must be finite and in ``[0, max_standing_reel]``."""
+    def check_standing_reel(self, reel_kg: float, name: str = "reel_kg") -> None:
+        """Raise :class:`ValueError`, naming the argument (``name``) and the limit, for a reel
+        under which the robot cannot stand on its knuckles: ``reel_kg`` must be finite and in
+        ``[0, max_standing_reel]``."""
         limit = self.max_standing_reel
         if not (math.isfinite(reel_kg) and 0.0 <= reel_kg <= limit):
             raise ValueError(
-                f"reel {reel_kg:g} kg: the robot stands on its knuckles only under a reel of 0 "
+                f"{name} {reel_kg:g}: the robot stands on its knuckles only under a reel of 0 "
                 f"to {limit:g} kg (the largest under which its quadruped and both tripods hold, "
                 f"measured: max_standing_reel in src/dexmo/ubot/README.md)"
             )
