@@ -14,8 +14,8 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "dexmo"
 ORDER = (
     "basis",
     "ubot",
-    "controllers",
     "knuckle",
+    "controllers",
     "plants",
     "posture",
     "learn",

@@ -34,6 +34,7 @@ from dexmo.analysis.torques import static_torques
 from dexmo.controllers import DEFAULT_CONTROL
 from dexmo.knuckle.actions import Action
 from dexmo.knuckle.tables import MOTION, PLACE_LEFT, PLACE_RIGHT, RAISE_LEFT, RAISE_RIGHT
+from dexmo.knuckle.vocabulary import STANCE_OF
 from dexmo.learn.experiment import learn
 from dexmo.plants.mujoco.endpoints import raise_endpoint
 from dexmo.plants.mujoco.stance import stabilize, stance_zmp
@@ -65,9 +66,6 @@ DYNAMIC_PROBES = ((4,), (5,), (6,), (7,), (2, 9), (3, 8))
 
 RAISED_HOLD_S = 0.5
 """How long a raised endpoint is held up before the torques are read (s)."""
-
-TRIPOD_OF = {1: "quadruped", 2: "left_tripod", 3: "right_tripod"}
-
 
 GAIT_PREFIX = 6
 """Actions run before the cycle is looked for (the approach from the quadruped)."""
@@ -226,7 +224,7 @@ def pose_configuration(
         # arm's own mass moves the COM toward it and the robot tips onto that knuckle (tried:
         # a posed left tripod with the right endpoint up fell forward to tilt 0.82). So the
         # stance is stabilized in physics, as the MuJoCo plant does, and the endpoint raised.
-        stance = TRIPOD_OF[config.stance]
+        stance = STANCE_OF[config.stance]
         zmp = stance_zmp(physics, stance, DEFAULT_CONTROL.mujoco_zmp_margin)
         for phase in (
             stabilize(physics, stance, zmp=zmp),

@@ -6,14 +6,7 @@ them. Their shared numbers live in :mod:`dexmo.controllers.parameters`."""
 from dexmo.controllers.context import ArmContext, StanceContext
 from dexmo.controllers.frames import forward_axis, to_base, to_world
 from dexmo.controllers.motion import DIRECTION, MOTIONS, MotionPredicate, motion_direction
-from dexmo.controllers.parameters import (
-    DEFAULT_CONTROL,
-    LEFT,
-    RIGHT,
-    SIDE_SIGN,
-    SIDES,
-    ControlParameters,
-)
+from dexmo.controllers.parameters import DEFAULT_CONTROL, ControlParameters
 from dexmo.controllers.place_endpoint import place_target
 from dexmo.controllers.pushup import pushup_controller
 from dexmo.controllers.raise_endpoint import (
@@ -26,7 +19,6 @@ from dexmo.controllers.raise_endpoint import (
 from dexmo.controllers.stabilizer import (
     STABILIZER_GAIN,
     STABILIZER_RESOURCE,
-    STANCES,
     limited_base_step,
     registered_zmp,
     stance_stabilizer,
@@ -36,14 +28,9 @@ from dexmo.controllers.stabilizer import (
 __all__ = [
     "DEFAULT_CONTROL",
     "DIRECTION",
-    "LEFT",
     "MOTIONS",
-    "RIGHT",
-    "SIDES",
-    "SIDE_SIGN",
     "STABILIZER_GAIN",
     "STABILIZER_RESOURCE",
-    "STANCES",
     "ArmContext",
     "ControlParameters",
     "MotionPredicate",

@@ -11,14 +11,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-SIDES = ("left", "right")
-"""Endpoint (arm) names, in the order of Table I's left/right controllers."""
-
-LEFT, RIGHT = -1, +1
-"""Side signs in the base frame of Fig. 4 (``x`` to the robot's right)."""
-
-SIDE_SIGN = {"left": LEFT, "right": RIGHT}
-
 
 @dataclass(frozen=True)
 class ControlParameters:

@@ -25,10 +25,8 @@ from dexmo.basis import (
     SensorResource,
 )
 from dexmo.controllers.context import StanceContext
+from dexmo.knuckle.vocabulary import STANCES
 from dexmo.ubot.support import nearest_safe_point
-
-STANCES = ("quadruped", "left_tripod", "right_tripod")
-"""Stances in the order of Table I's controllers 1-3."""
 
 STABILIZER_RESOURCE = ControlResource("base", ("y_z", "alpha"))
 """tau = [y_z alpha] of Sec. III-B."""

@@ -9,11 +9,12 @@ from collections.abc import Callable
 
 import numpy as np
 
+from dexmo.knuckle.vocabulary import SIDES
 from dexmo.plants.mujoco import Phase
 from dexmo.plants.mujoco.phase import KnuckleSlip, PhaseMonitor
 from dexmo.posture.balance import BalanceController
 from dexmo.posture.pushup import VERTICAL_TILT
-from dexmo.posture.pushup_physics import SIDES, _Servos, run_pushup
+from dexmo.posture.pushup_physics import _Servos, run_pushup
 from dexmo.ubot.physics import UBotPhysics, wrap_angle
 from dexmo.ubot.posing import PRONE_ARMS, UPRIGHT_ARMS
 from dexmo.ubot.sagittal import arm_angles_for

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from dexmo.knuckle.vocabulary import SIDES
 from dexmo.plants.mujoco.phase import KnuckleSlip, PhaseMonitor
 from dexmo.plants.mujoco.wheels import WheelServo
 from dexmo.posture.pushup import pushup_controller
@@ -29,8 +30,6 @@ MAX_JOINT_RATE = 0.8
 """Largest arm reference rate (rad/s); the update is scaled down uniformly to respect it."""
 
 
-SIDES = ("left", "right")
-BRACE_SIDES = ("left", "right")
 
 
 @dataclass

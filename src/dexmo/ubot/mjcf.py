@@ -13,14 +13,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
+from dexmo.ubot.params import DEFAULT_PARAMETERS, SIDES, UBotParameters
 
 ASSETS = Path(__file__).parent / "assets"
 ROBOT_XML = ASSETS / "ubot5.xml"
 SCENE_XML = ASSETS / "scene.xml"
 
 ARM_JOINTS = ("shoulder_pitch", "shoulder_roll", "upper_arm_rotation", "elbow")
-SIDES = ("left", "right")
 ACTUATED_JOINTS = (
     "left_wheel",
     "right_wheel",

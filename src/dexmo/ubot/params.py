@@ -18,6 +18,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 
+SIDES = ("left", "right")
+"""The robot's two arms, left first: every name of a side-specific model element begins with
+one (``left_elbow``, ``right_knuckle``), and Table I's left and right controllers follow it."""
+
 
 @dataclass(frozen=True)
 class ArmJointLimits:

@@ -24,8 +24,8 @@ from typing import NamedTuple
 import mujoco
 import numpy as np
 
-from dexmo.ubot.mjcf import ACTUATED_JOINTS, SCENE, SIDES, WHEEL_SERVO_GAINS, robot_xml
-from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
+from dexmo.ubot.mjcf import ACTUATED_JOINTS, SCENE, WHEEL_SERVO_GAINS, robot_xml
+from dexmo.ubot.params import DEFAULT_PARAMETERS, SIDES, UBotParameters
 
 WHEELS = ("left_wheel", "right_wheel")
 KNUCKLES = ("left_knuckle", "right_knuckle")

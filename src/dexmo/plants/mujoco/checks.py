@@ -17,6 +17,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from dexmo.controllers import DEFAULT_CONTROL, ControlParameters
+from dexmo.knuckle.vocabulary import STANCE_SIDES
 from dexmo.ubot.physics import UBotPhysics
 from dexmo.ubot.support import stability_margin
 
@@ -35,12 +36,6 @@ WHEEL_TIP = 0.03
 
 WHEEL_LIFT_PERSIST_S = 1.0
 """A wheel that stays lifted this long (s) means the stance has failed."""
-
-STANCE_KNUCKLES = {
-    "quadruped": ("left", "right"),
-    "left_tripod": ("left",),
-    "right_tripod": ("right",),
-}
 
 
 def near_fall(physics: UBotPhysics, params: ControlParameters = DEFAULT_CONTROL) -> str | None:
@@ -122,7 +117,7 @@ def stance_failures(
     if fall is not None:
         failures.append(fall)
     forces = physics.support_forces()
-    knuckles = STANCE_KNUCKLES[stance]
+    knuckles = STANCE_SIDES[stance]
     parts = ("left_wheel", "right_wheel", *(f"{s}_knuckle" for s in knuckles))
     unloaded = [p for p in parts if forces.get(p, 0.0) <= params.support_load]
     if unloaded:

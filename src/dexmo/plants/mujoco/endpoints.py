@@ -18,13 +18,13 @@ import numpy as np
 
 from dexmo.controllers import (
     DEFAULT_CONTROL,
-    SIDE_SIGN,
     ControlParameters,
     place_target,
     remaining_support_margin,
     to_base,
     to_world,
 )
+from dexmo.knuckle.vocabulary import SIDE_SIGN, SIDES
 from dexmo.plants.mujoco.checks import NearFallWatch, near_fall, slip_failure
 from dexmo.plants.mujoco.phase import Phase, PhaseMonitor
 from dexmo.plants.mujoco.stance import contact_points, loaded_knuckles
@@ -110,7 +110,7 @@ def raise_endpoint(
 ) -> Phase:
     """Lift the ``side`` knuckle off the floor, guarded by the remaining support polygon."""
     name = f"raise {side} endpoint"
-    others = [f"{s}_knuckle" for s in ("left", "right") if s != side]
+    others = [f"{s}_knuckle" for s in SIDES if s != side]
     remaining = contact_points(physics, ("left_wheel", "right_wheel", *others))
     margin = remaining_support_margin(physics.com_ground(), remaining)
     if margin < 0.0:

@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from dexmo.controllers import DEFAULT_CONTROL
+from dexmo.knuckle.vocabulary import SIDES
 from dexmo.ubot.physics import UBotPhysics
 
 SUPPORT_LOAD = DEFAULT_CONTROL.support_load
@@ -47,7 +48,7 @@ class KnuckleSlip:
     than :data:`LIFT_OFF_S`: a knuckle that lifts off and lands elsewhere has not slipped, and a
     contact that flickers for a step or two under a rocking body keeps its anchor."""
 
-    def __init__(self, physics: UBotPhysics, sides: tuple[str, ...] = ("left", "right")) -> None:
+    def __init__(self, physics: UBotPhysics, sides: tuple[str, ...] = SIDES) -> None:
         self.physics = physics
         self.sides = sides
         self.anchors: dict[str, tuple[float, float]] = {}

@@ -50,18 +50,24 @@ from dexmo.knuckle.exceptions import PlantFault
 from dexmo.knuckle.plant import PEAK_TORQUE_KEY, StepResult
 from dexmo.knuckle.tables import (
     CONTROLLERS,
-    LEFT_TRIPOD,
     MOTION,
     N_CONTROLLERS,
     PLACE_LEFT,
     PLACE_RIGHT,
-    QUADRUPED,
     RAISE_LEFT,
     RAISE_RIGHT,
-    RIGHT_TRIPOD,
     STABILITY,
 )
 from dexmo.knuckle.transitions import DEFAULT_RULES, TransitionRules
+from dexmo.knuckle.vocabulary import (
+    PLACE_OF,
+    RAISE_OF,
+    SIDE_OF,
+    SIDES,
+    STANCE_ID,
+    STANCE_OF,
+    TRIPOD_OF,
+)
 from dexmo.plants.mujoco.endpoints import place_endpoint, raise_endpoint
 from dexmo.plants.mujoco.motion import run_motion
 from dexmo.plants.mujoco.phase import Phase
@@ -77,10 +83,6 @@ from dexmo.plants.mujoco.wheels import WheelServo
 from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
 from dexmo.ubot.physics import UBotPhysics
 from dexmo.ubot.posing import pose
-
-STANCE_OF = {QUADRUPED: "quadruped", LEFT_TRIPOD: "left_tripod", RIGHT_TRIPOD: "right_tripod"}
-SIDE_OF = {RAISE_LEFT: "left", RAISE_RIGHT: "right", PLACE_LEFT: "left", PLACE_RIGHT: "right"}
-TRIPOD_OF = {"left": "left_tripod", "right": "right_tripod"}
 
 INITIAL_NOISE = 0.01
 """Std (rad) of the seeded perturbation of the initial arm angles."""
@@ -125,7 +127,7 @@ class MuJoCoPlant:
     def _start_quadruped(self, rng: np.random.Generator) -> None:
         p = self.physics
         pose(p, "quadruped")
-        for side in ("left", "right"):
+        for side in SIDES:
             noises = rng.normal(0.0, INITIAL_NOISE, 2)
             for joint, noise in zip(("shoulder_pitch", "elbow"), noises, strict=True):
                 name = f"{side}_{joint}"
@@ -284,14 +286,11 @@ class MuJoCoPlant:
         parts = stance_parts(self.stance)
         supported = all(loads.get(part, 0.0) > c.support_load for part in parts)
         near = float(np.linalg.norm(p.com_ground() - self.zmp)) <= c.allowable_distance
-        stance_id = next(k for k, v in STANCE_OF.items() if v == self.stance)
-        bits[stance_id - 1] = int(supported and near)
+        bits[STANCE_ID[self.stance] - 1] = int(supported and near)
         for m in self.motions:
             bits[m - 1] = 1
-        for side, raise_id, place_id in (
-            ("left", RAISE_LEFT, PLACE_LEFT),
-            ("right", RAISE_RIGHT, PLACE_RIGHT),
-        ):
+        for side in SIDES:
+            raise_id, place_id = RAISE_OF[side], PLACE_OF[side]
             height = float(p.knuckle_position(side)[2]) - p.params.knuckle_radius
             bits[raise_id - 1] = int(height >= c.raised_height / 2)
             bits[place_id - 1] = int(self.placed[side] and self._knuckle_down(side))

@@ -30,8 +30,8 @@ from dexmo.controllers import (
     stance_stabilizer,
     to_base,
 )
+from dexmo.knuckle.vocabulary import SIDES, STANCE_SIDES
 from dexmo.plants.mujoco.checks import (
-    STANCE_KNUCKLES,
     NearFallWatch,
     slip_failure,
     stance_failures,
@@ -68,7 +68,7 @@ def contact_points(physics: UBotPhysics, parts: tuple[str, ...]) -> list[np.ndar
 
 def stance_parts(stance: str) -> tuple[str, ...]:
     """The support parts of ``stance``: both wheels and its knuckles."""
-    return ("left_wheel", "right_wheel", *(f"{s}_knuckle" for s in STANCE_KNUCKLES[stance]))
+    return ("left_wheel", "right_wheel", *(f"{s}_knuckle" for s in STANCE_SIDES[stance]))
 
 
 def stance_zmp(physics: UBotPhysics, stance: str, margin: float | None = None) -> np.ndarray:
@@ -84,9 +84,7 @@ def loaded_knuckles(
     physics: UBotPhysics, params: ControlParameters = DEFAULT_CONTROL
 ) -> tuple[str, ...]:
     forces = physics.support_forces()
-    return tuple(
-        s for s in ("left", "right") if forces.get(f"{s}_knuckle", 0.0) > params.support_load
-    )
+    return tuple(s for s in SIDES if forces.get(f"{s}_knuckle", 0.0) > params.support_load)
 
 
 class PhysicsStance:

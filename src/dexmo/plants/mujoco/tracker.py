@@ -17,7 +17,8 @@ from functools import partial
 import mujoco
 import numpy as np
 
-from dexmo.controllers import DEFAULT_CONTROL, SIDES, manipulability_gradient
+from dexmo.controllers import DEFAULT_CONTROL, manipulability_gradient
+from dexmo.knuckle.vocabulary import SIDES
 from dexmo.plants.mujoco.phase import PhaseMonitor
 from dexmo.plants.mujoco.wheels import WheelServo
 from dexmo.ubot.mjcf import ARM_JOINTS

@@ -10,9 +10,8 @@ them, once per control period.
 
 from __future__ import annotations
 
+from dexmo.knuckle.vocabulary import SIDES
 from dexmo.ubot.physics import UBotPhysics
-
-WHEELS = ("left", "right")
 
 
 class WheelServo:
@@ -21,7 +20,7 @@ class WheelServo:
 
     def __init__(self, physics: UBotPhysics) -> None:
         self.physics = physics
-        self.ref = {w: physics.joint_angle(f"{w}_wheel") for w in WHEELS}
+        self.ref = {w: physics.joint_angle(f"{w}_wheel") for w in SIDES}
 
     def apply(self) -> None:
         """Send the references (position mode from now on). Call after moving them, before the

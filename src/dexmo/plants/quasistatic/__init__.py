@@ -4,7 +4,7 @@ MuJoCo. :mod:`~dexmo.plants.quasistatic.plant` explains the model; one transitio
 :mod:`~dexmo.plants.quasistatic.config`; its geometry in
 :mod:`~dexmo.plants.quasistatic.geometry`."""
 
-from dexmo.controllers.parameters import LEFT, RIGHT
+from dexmo.knuckle.vocabulary import LEFT, RIGHT
 from dexmo.plants.quasistatic.config import (
     SUPPORT_OF,
     Configuration,

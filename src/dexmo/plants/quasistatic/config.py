@@ -3,25 +3,18 @@ frame (:mod:`dexmo.plants.quasistatic.plant` explains the model)."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
+from types import MappingProxyType
 
 import numpy as np
 
 from dexmo.controllers import (
     DEFAULT_CONTROL,
 )
-from dexmo.controllers.parameters import LEFT, RIGHT
 from dexmo.controllers.stabilizer import STABILIZER_GAIN
-from dexmo.knuckle.tables import (
-    LEFT_TRIPOD,
-    PLACE_LEFT,
-    PLACE_RIGHT,
-    QUADRUPED,
-    RAISE_LEFT,
-    RAISE_RIGHT,
-    RIGHT_TRIPOD,
-)
 from dexmo.knuckle.transitions import DEFAULT_RULES, TransitionRules
+from dexmo.knuckle.vocabulary import LEFT, SIDE_SIGN, STANCE_OF, STANCE_SIDES
 from dexmo.ubot.params import DEFAULT_PARAMETERS
 
 SNAP = 1e-4
@@ -32,10 +25,11 @@ STABILIZER_ROUNDS = 5
 """Times a stabilizer may measure its ZMP afresh when knuckles that slid while it converged left
 the COM less than ``minimum_margin`` inside its stance's support polygon."""
 
-SIDE_NAME = {LEFT: "left", RIGHT: "right"}
-STANCE_NAME = {QUADRUPED: "quadruped", LEFT_TRIPOD: "left_tripod", RIGHT_TRIPOD: "right_tripod"}
-SIDE_OF = {RAISE_LEFT: LEFT, PLACE_LEFT: LEFT, RAISE_RIGHT: RIGHT, PLACE_RIGHT: RIGHT}
-SUPPORT_OF = {QUADRUPED: (LEFT, RIGHT), LEFT_TRIPOD: (LEFT,), RIGHT_TRIPOD: (RIGHT,)}
+SUPPORT_OF: Mapping[int, tuple[int, ...]] = MappingProxyType(
+    {k: tuple(SIDE_SIGN[s] for s in STANCE_SIDES[stance]) for k, stance in STANCE_OF.items()}
+)
+"""Per stabilizer id, the signs of the knuckles that support its stance (the geometry's sides,
+:data:`dexmo.knuckle.vocabulary.SIDE_SIGN`), derived from the vocabulary."""
 
 Point = tuple[float, float]
 

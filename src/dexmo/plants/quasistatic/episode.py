@@ -27,7 +27,6 @@ from dexmo.controllers import (
     remaining_support_margin,
     stance_stabilizer,
 )
-from dexmo.controllers.parameters import LEFT, RIGHT
 from dexmo.knuckle.exceptions import PlantFault
 from dexmo.knuckle.tables import (
     CONTROLLERS,
@@ -38,10 +37,9 @@ from dexmo.knuckle.tables import (
     RAISE_RIGHT,
     RIGHT_TRIPOD,
 )
+from dexmo.knuckle.vocabulary import LEFT, RIGHT, SIDE_OF_SIGN, STANCE_OF
 from dexmo.plants.quasistatic.config import (
-    SIDE_NAME,
     STABILIZER_ROUNDS,
-    STANCE_NAME,
     SUPPORT_OF,
     Configuration,
     Point,
@@ -224,7 +222,7 @@ class Episode:
     def _converge(self, stance: int) -> None:
         """Run the stance's stabilizer (Sec. III-B, J3) to its registered ZMP."""
         controller = stance_stabilizer(
-            STANCE_NAME[stance], self.cfg.stabilizer_tolerance, self.cfg.stabilizer_gain
+            STANCE_OF[stance], self.cfg.stabilizer_tolerance, self.cfg.stabilizer_gain
         )
         # An endpoint outside the stance's support set is being unloaded by this very
         # controller: its arm holds it in the base frame and it slides with the base.
@@ -274,7 +272,7 @@ class Episode:
         if side not in self.down:
             raise self.fault(f"{name}: the endpoint is already raised")
         self._check_remaining_support(side, name)
-        _run_height(name, SIDE_NAME[side], self.cfg.raised_height, self.cfg.max_iterations)
+        _run_height(name, SIDE_OF_SIGN[side], self.cfg.raised_height, self.cfg.max_iterations)
         del self.down[side]
         self.placed[side] = False
         self.contacts_changed(side)

@@ -73,7 +73,6 @@ from typing import ClassVar
 
 import numpy as np
 
-from dexmo.controllers.parameters import LEFT, RIGHT
 from dexmo.knuckle.actions import Action, State
 from dexmo.knuckle.exceptions import PlantFault
 from dexmo.knuckle.plant import StepResult
@@ -87,8 +86,8 @@ from dexmo.knuckle.tables import (
     RAISE_RIGHT,
     STABILITY,
 )
+from dexmo.knuckle.vocabulary import LEFT, RIGHT, SIDE_OF, SIDE_SIGN
 from dexmo.plants.quasistatic.config import (
-    SIDE_OF,
     SNAP,
     Configuration,
     QuasiStaticConfig,
@@ -180,13 +179,13 @@ class QuasiStaticPlant:
                 ep.stabilize(c)
         for c in ids:
             if c in (RAISE_LEFT, RAISE_RIGHT):
-                ep.raise_endpoint(SIDE_OF[c])
+                ep.raise_endpoint(SIDE_SIGN[SIDE_OF[c]])
         motions = tuple(c for c in ids if c in MOTION)
         if motions:
             ep.move(motions)
         for c in ids:
             if c in (PLACE_LEFT, PLACE_RIGHT):
-                ep.place_endpoint(SIDE_OF[c])
+                ep.place_endpoint(SIDE_SIGN[SIDE_OF[c]])
         result = (ep.configuration(), np.round(ep.pose / SNAP) * SNAP)
         self._cache[key] = result
         return result
