@@ -25,16 +25,32 @@ def test_base_frame_axes_x_right_y_forward():
 
 
 def test_both_plants_read_the_one_definition():
-    config = QuasiStaticConfig()
-    assert config.allowable_distance == DEFAULT_CONTROL.allowable_distance
-    assert config.raised_height == DEFAULT_CONTROL.raised_height
-    assert config.stabilizer_tolerance == DEFAULT_CONTROL.geometric_stabilizer_tolerance
-    assert config.zmp_margin == DEFAULT_CONTROL.zmp_margin
-    assert config.minimum_margin == DEFAULT_CONTROL.minimum_margin
+    from dexmo.plants.mujoco import MuJoCoConfig
+
+    for config in (QuasiStaticConfig(), MuJoCoConfig()):
+        assert config.allowable_distance == DEFAULT_CONTROL.allowable_distance
+        assert config.raised_height == DEFAULT_CONTROL.raised_height
+    assert MuJoCoConfig().stance_tilt == DEFAULT_CONTROL.stance_tilt
+
+
+def test_the_shared_parameters_hold_no_plant_setting():
+    from dataclasses import fields
+
+    from dexmo.plants.mujoco import MuJoCoConfig
+
+    shared = {f.name for f in fields(ControlParameters)}
+    assert shared == {"allowable_distance", "stance_tilt", "raised_height"}
+    # a plant setting lives in one plant's config; a shared one is named the same in each
+    assert shared <= {f.name for f in fields(MuJoCoConfig)}
+    assert not any(name.startswith(("mujoco_", "geometric_")) for name in shared)
 
 
 def test_bad_parameters_are_named():
+    from dexmo.plants.mujoco import MuJoCoConfig
+
     with pytest.raises(ValueError, match="ControlParameters.raised_height must be positive"):
         ControlParameters(raised_height=0.0)
     with pytest.raises(ValueError, match="stabilizer_tolerance must be below"):
-        replace(DEFAULT_CONTROL, stabilizer_tolerance=0.05)
+        MuJoCoConfig(stabilizer_tolerance=0.05)
+    with pytest.raises(ValueError, match="MuJoCoConfig.control_period_steps must be at least 1"):
+        replace(MuJoCoConfig(), control_period_steps=0)

@@ -8,7 +8,7 @@ import pytest
 from dexmo.controllers import DEFAULT_CONTROL
 from dexmo.knuckle import KnuckleMDP
 from dexmo.knuckle.tables import MOTION, PLACE_LEFT, PLACE_RIGHT, RAISE_LEFT, RAISE_RIGHT
-from dexmo.plants.quasistatic import QuasiStaticPlant
+from dexmo.plants.quasistatic import QuasiStaticConfig, QuasiStaticPlant
 from dexmo.plants.quasistatic.config import SNAP
 from dexmo.plants.quasistatic.episode import Episode as _Episode
 
@@ -53,7 +53,7 @@ def test_stabilizers_put_the_com_on_the_stance_zmp(plant, mdp, seed):
         after, _ = plant.transition(config, action)
         ep = _Episode(plant, after)
         assert after.stance == action.controllers[0]
-        assert ep.com_error() <= DEFAULT_CONTROL.geometric_stabilizer_tolerance + 2 * SNAP
+        assert ep.com_error() <= QuasiStaticConfig().stabilizer_tolerance + 2 * SNAP
         assert plant.bits(after)[action.controllers[0] - 1] == 1
 
 

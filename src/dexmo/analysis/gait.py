@@ -31,11 +31,11 @@ import numpy as np
 
 from dexmo.analysis.thermal import ThermalResult, simulate_cycles
 from dexmo.analysis.torques import static_torques
-from dexmo.controllers import DEFAULT_CONTROL
 from dexmo.knuckle.actions import Action
 from dexmo.knuckle.tables import MOTION, PLACE_LEFT, PLACE_RIGHT, RAISE_LEFT, RAISE_RIGHT
 from dexmo.knuckle.vocabulary import STANCE_OF
 from dexmo.learn.experiment import learn
+from dexmo.plants.mujoco.config import DEFAULT_MUJOCO
 from dexmo.plants.mujoco.endpoints import raise_endpoint
 from dexmo.plants.mujoco.stance import stabilize, stance_zmp
 from dexmo.plants.mujoco.tracker import StanceTracker
@@ -199,7 +199,7 @@ def pose_configuration(
     reel = float(physics.model.body_gravcomp[lower])
     physics.model.body_gravcomp[lower] = 0.0
     pose(physics, "quadruped")
-    tracker = StanceTracker(physics, DEFAULT_CONTROL.stance_tilt)
+    tracker = StanceTracker(physics, DEFAULT_MUJOCO.stance_tilt)
     geometry = StanceGeometry.from_parameters(params)
     axle = physics.axle_position()[:2]
     raised = []
@@ -225,7 +225,7 @@ def pose_configuration(
         # a posed left tripod with the right endpoint up fell forward to tilt 0.82). So the
         # stance is stabilized in physics, as the MuJoCo plant does, and the endpoint raised.
         stance = STANCE_OF[config.stance]
-        zmp = stance_zmp(physics, stance, DEFAULT_CONTROL.mujoco_zmp_margin)
+        zmp = stance_zmp(physics, stance, DEFAULT_MUJOCO.zmp_margin)
         for phase in (
             stabilize(physics, stance, zmp=zmp),
             *(raise_endpoint(physics, side, hold=RAISED_HOLD_S) for side in raised),

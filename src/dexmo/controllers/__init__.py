@@ -17,7 +17,6 @@ from dexmo.controllers.raise_endpoint import (
     remaining_support_margin,
 )
 from dexmo.controllers.stabilizer import (
-    STABILIZER_GAIN,
     STABILIZER_RESOURCE,
     limited_base_step,
     registered_zmp,
@@ -29,7 +28,6 @@ __all__ = [
     "DEFAULT_CONTROL",
     "DIRECTION",
     "MOTIONS",
-    "STABILIZER_GAIN",
     "STABILIZER_RESOURCE",
     "ArmContext",
     "ControlParameters",

@@ -2,8 +2,9 @@
 
 The paper's place controller puts a raised endpoint on the floor "such that the resulting tripod
 satisfies COM = ZMP". With the load shared equally by the tripod's three contacts (the two wheels
-and this knuckle), its ZMP is their centroid; :func:`place_target` puts the knuckle
-:attr:`~dexmo.controllers.parameters.ControlParameters.place_lateral` from the mid-plane, where
+and this knuckle), its ZMP is their centroid; :func:`place_target` puts the knuckle a plant's
+``place_lateral`` (:class:`~dexmo.plants.mujoco.MuJoCoConfig`,
+:class:`~dexmo.plants.quasistatic.QuasiStaticConfig`) from the mid-plane, where
 that centroid has the COM's forward coordinate (the quasi-static plant clamps it to the arm's
 floor workspace). Both plants aim there: the quasi-static plant moves the knuckle there exactly, the
 MuJoCo plant carries the raised knuckle above it and sets it down.

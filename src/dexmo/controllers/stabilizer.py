@@ -31,10 +31,6 @@ from dexmo.ubot.support import nearest_safe_point
 STABILIZER_RESOURCE = ControlResource("base", ("y_z", "alpha"))
 """tau = [y_z alpha] of Sec. III-B."""
 
-STABILIZER_GAIN = {"quasistatic": 1.0, "mujoco": 0.5}
-"""Descent gain per plant: geometry takes whole Newton steps; in physics half a step per control
-period keeps the wheels and arms (which track the commanded base) in step."""
-
 
 def zmp_sensitivity(zmp: np.ndarray) -> np.ndarray:
     """J_3 of Sec. III-B at the ZMP's base-frame position ``zmp``."""

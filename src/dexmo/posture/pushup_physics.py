@@ -30,8 +30,6 @@ MAX_JOINT_RATE = 0.8
 """Largest arm reference rate (rad/s); the update is scaled down uniformly to respect it."""
 
 
-
-
 @dataclass
 class PushupRun:
     theta1_ref: float

@@ -16,8 +16,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from dexmo.controllers import DEFAULT_CONTROL, ControlParameters
 from dexmo.knuckle.vocabulary import STANCE_SIDES
+from dexmo.plants.mujoco.config import DEFAULT_MUJOCO, MuJoCoConfig
 from dexmo.ubot.physics import UBotPhysics
 from dexmo.ubot.support import stability_margin
 
@@ -38,26 +38,26 @@ WHEEL_LIFT_PERSIST_S = 1.0
 """A wheel that stays lifted this long (s) means the stance has failed."""
 
 
-def near_fall(physics: UBotPhysics, params: ControlParameters = DEFAULT_CONTROL) -> str | None:
+def near_fall(physics: UBotPhysics, config: MuJoCoConfig = DEFAULT_MUJOCO) -> str | None:
     """Why the robot, standing on its knuckles with the LQR off, is falling or about to, judged
     on this instant (None if it is not): part of the body on the floor, a wheel lifted more than
     :data:`WHEEL_LIFT`, or the body tilting toward upright."""
     lifted = [w for w in ("left_wheel", "right_wheel") if wheel_lift(physics, w) > WHEEL_LIFT]
     if lifted and not physics.body_on_floor():
         return f"near-fall: {' and '.join(lifted)} off the floor"
-    return _body_down_or_tipping(physics, params)
+    return _body_down_or_tipping(physics, config)
 
 
-def _body_down_or_tipping(physics: UBotPhysics, params: ControlParameters) -> str | None:
+def _body_down_or_tipping(physics: UBotPhysics, config: MuJoCoConfig) -> str | None:
     """The near-falls that end a phase at once: part of the body on the floor, or the body
     tipping toward upright."""
     if physics.body_on_floor():
         return "near-fall: the trunk, head or an arm link touches the floor"
     tilt = physics.body_tilt()
-    if tilt < params.stance_tilt - NEAR_UPRIGHT:
+    if tilt < config.stance_tilt - NEAR_UPRIGHT:
         return (
             f"near-fall: body tilt {tilt:.2f} rad, tipping toward upright with the LQR off "
-            f"(stance tilt {params.stance_tilt:.2f})"
+            f"(stance tilt {config.stance_tilt:.2f})"
         )
     return None
 
@@ -69,9 +69,9 @@ class NearFallWatch:
     happen: re-stabilizing the quadruped after a tripod excursion lifts a wheel by up to 19 mm
     for up to 0.7 s (seeds 100-102) and the stance recovers; they are counted and reported."""
 
-    def __init__(self, physics: UBotPhysics, params: ControlParameters = DEFAULT_CONTROL) -> None:
+    def __init__(self, physics: UBotPhysics, config: MuJoCoConfig = DEFAULT_MUJOCO) -> None:
         self.physics = physics
-        self.params = params
+        self.config = config
         self.lifted_since: float | None = None
         self.worst_lift = 0.0
         self.lifted_s = 0.0
@@ -93,7 +93,7 @@ class NearFallWatch:
             return f"near-fall: a wheel {lift * 1000:.0f} mm off the floor (tipping over)"
         if self.lifted_since is not None and now - self.lifted_since > WHEEL_LIFT_PERSIST_S:
             return f"near-fall: a wheel off the floor for {now - self.lifted_since:.1f} s"
-        return _body_down_or_tipping(p, self.params)
+        return _body_down_or_tipping(p, self.config)
 
     @property
     def summary(self) -> str:
@@ -108,33 +108,33 @@ def stance_failures(
     physics: UBotPhysics,
     stance: str,
     zmp: np.ndarray | None,
-    params: ControlParameters = DEFAULT_CONTROL,
+    config: MuJoCoConfig = DEFAULT_MUJOCO,
 ) -> list[str]:
     """Each way in which ``stance`` does not hold now (empty: it holds). ``zmp`` is the stance's
     registered ZMP (world floor point); ``None`` skips the COM checks."""
     failures = []
-    fall = near_fall(physics, params)
+    fall = near_fall(physics, config)
     if fall is not None:
         failures.append(fall)
     forces = physics.support_forces()
     knuckles = STANCE_SIDES[stance]
     parts = ("left_wheel", "right_wheel", *(f"{s}_knuckle" for s in knuckles))
-    unloaded = [p for p in parts if forces.get(p, 0.0) <= params.support_load]
+    unloaded = [p for p in parts if forces.get(p, 0.0) <= config.support_load]
     if unloaded:
         failures.append(f"{stance}: {', '.join(unloaded)} not loaded")
     tilt = physics.body_tilt()
-    if abs(tilt - params.stance_tilt) > params.stance_tilt_bound:
+    if abs(tilt - config.stance_tilt) > config.stance_tilt_bound:
         failures.append(
-            f"{stance}: body tilt {tilt:.3f} rad is more than {params.stance_tilt_bound} rad "
-            f"from {params.stance_tilt:.3f}"
+            f"{stance}: body tilt {tilt:.3f} rad is more than {config.stance_tilt_bound} rad "
+            f"from {config.stance_tilt:.3f}"
         )
     if zmp is not None:
         com = physics.com_ground()
         distance = float(np.linalg.norm(com - zmp))
-        if distance > params.allowable_distance:
+        if distance > config.allowable_distance:
             failures.append(
                 f"{stance}: COM {distance * 100:.1f} cm from its ZMP "
-                f"(allowed {params.allowable_distance * 100:.0f} cm)"
+                f"(allowed {config.allowable_distance * 100:.0f} cm)"
             )
         if stance != "quadruped":
             polygon = _support_points(physics, parts)

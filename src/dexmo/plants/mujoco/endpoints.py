@@ -17,8 +17,6 @@ import math
 import numpy as np
 
 from dexmo.controllers import (
-    DEFAULT_CONTROL,
-    ControlParameters,
     place_target,
     remaining_support_margin,
     to_base,
@@ -26,6 +24,7 @@ from dexmo.controllers import (
 )
 from dexmo.knuckle.vocabulary import SIDE_SIGN, SIDES
 from dexmo.plants.mujoco.checks import NearFallWatch, near_fall, slip_failure
+from dexmo.plants.mujoco.config import DEFAULT_MUJOCO, MuJoCoConfig
 from dexmo.plants.mujoco.phase import Phase, PhaseMonitor
 from dexmo.plants.mujoco.stance import contact_points, loaded_knuckles
 from dexmo.plants.mujoco.tracker import StanceTracker
@@ -60,7 +59,7 @@ def _move_knuckle(
     path: list[np.ndarray],
     hold: float,
     name: str,
-    params: ControlParameters,
+    config: MuJoCoConfig,
     manipulability: bool = False,
     until_loaded: bool = False,
 ) -> tuple[PhaseMonitor, str | None]:
@@ -69,7 +68,7 @@ def _move_knuckle(
     stay put. Stops at a near-fall and returns its description."""
     if len(path) < 2:
         raise ValueError(f"{name}: a knuckle path needs at least two points")
-    tracker = StanceTracker(physics, params.stance_tilt)
+    tracker = StanceTracker(physics, config.stance_tilt)
     if manipulability:
         tracker.maximize_manipulability = {side: MANIPULABILITY_GAIN}
     tracker.moving = {side}
@@ -77,9 +76,9 @@ def _move_knuckle(
     monitor = PhaseMonitor(physics, held=held)
     move = int(MOVE_S / physics.timestep)
     steps = move * (len(path) - 1) + int(hold / physics.timestep)
-    period = params.control_period_steps
+    period = config.control_period_steps
     touched: np.ndarray | None = None
-    watch = NearFallWatch(physics, params)
+    watch = NearFallWatch(physics, config)
     for k in range(0, steps, period):  # one control period at a time
         load = physics.support_forces().get(f"{side}_knuckle", 0.0)
         if until_loaded and touched is None and load > TOUCH_LOAD:
@@ -99,14 +98,14 @@ def _move_knuckle(
             return monitor, fall
         tracker.advance(monitor, min(period, steps - k))
     monitor.sample_slip()
-    return monitor, near_fall(physics, params)
+    return monitor, near_fall(physics, config)
 
 
 def raise_endpoint(
     physics: UBotPhysics,
     side: str,
     hold: float = HOLD_S,
-    params: ControlParameters = DEFAULT_CONTROL,
+    config: MuJoCoConfig = DEFAULT_MUJOCO,
 ) -> Phase:
     """Lift the ``side`` knuckle off the floor, guarded by the remaining support polygon."""
     name = f"raise {side} endpoint"
@@ -117,18 +116,18 @@ def raise_endpoint(
         why = f"refused: COM {-margin * 100:.1f} cm outside the remaining support"
         return Phase(name, False, 0.0, note=why, failures=[why])
     start = physics.knuckle_position(side)
-    top = start + np.array([0.0, 0.0, params.raised_height])
-    monitor, fall = _move_knuckle(physics, side, [start, top], hold, name, params, True)
+    top = start + np.array([0.0, 0.0, config.raised_height])
+    monitor, fall = _move_knuckle(physics, side, [start, top], hold, name, config, True)
     height = float(physics.knuckle_position(side)[2])
     failures = [] if fall is None else [fall]
-    if height < physics.params.knuckle_radius + params.raised_height / 2:
+    if height < physics.params.knuckle_radius + config.raised_height / 2:
         failures.append(f"{name}: knuckle centre only {height:.3f} m up")
     note = f"support margin {margin * 100:.1f} cm; knuckle centre {height:.3f} m up"
     return _endpoint_phase(physics, name, monitor, failures, note)
 
 
 def place_target_world(
-    physics: UBotPhysics, side: str, params: ControlParameters = DEFAULT_CONTROL
+    physics: UBotPhysics, side: str, config: MuJoCoConfig = DEFAULT_MUJOCO
 ) -> np.ndarray:
     """World floor point where the ``side`` knuckle's tripod has COM = ZMP (module docstring)."""
     origin, forward = physics.base_frame()
@@ -136,14 +135,14 @@ def place_target_world(
     wheels = [
         to_base(w, origin, forward) for w in contact_points(physics, ("left_wheel", "right_wheel"))
     ]
-    target = place_target(SIDE_SIGN[side], com, wheels, params.place_lateral)
+    target = place_target(SIDE_SIGN[side], com, wheels, config.place_lateral)
     return to_world(target, origin, forward)
 
 
 def place_endpoint(
     physics: UBotPhysics,
     side: str,
-    params: ControlParameters = DEFAULT_CONTROL,
+    config: MuJoCoConfig = DEFAULT_MUJOCO,
     target: np.ndarray | None = None,
 ) -> Phase:
     """Carry the raised ``side`` knuckle above its place target and set it down. ``target``
@@ -151,14 +150,14 @@ def place_endpoint(
     postural tour replaces a raised endpoint where it was lifted (Fig. 2's tripod excursion)."""
     name = f"place {side} endpoint"
     start = physics.knuckle_position(side)
-    ground = place_target_world(physics, side, params) if target is None else np.asarray(target)[:2]
+    ground = place_target_world(physics, side, config) if target is None else np.asarray(target)[:2]
     above = np.array([ground[0], ground[1], start[2]])
     down = np.array([ground[0], ground[1], physics.params.knuckle_radius - PRESS])
     carry = float(np.linalg.norm(above[:2] - start[:2])) > CARRY_MIN
     path = [start, above, down] if carry else [start, down]
-    monitor, fall = _move_knuckle(physics, side, path, 0.3, name, params, until_loaded=True)
+    monitor, fall = _move_knuckle(physics, side, path, 0.3, name, config, until_loaded=True)
     failures = [] if fall is None else [fall]
-    if side not in loaded_knuckles(physics, params):
+    if side not in loaded_knuckles(physics, config):
         failures.append(f"{name}: the knuckle does not take load")
     miss = float(np.linalg.norm(physics.knuckle_position(side)[:2] - ground))
     note = f"placed {miss * 100:.1f} cm from its target"

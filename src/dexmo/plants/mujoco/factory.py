@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from dexmo.controllers import DEFAULT_CONTROL, ControlParameters
 from dexmo.knuckle.transitions import DEFAULT_RULES, TransitionRules
+from dexmo.plants.mujoco.config import DEFAULT_MUJOCO, MuJoCoConfig
 from dexmo.plants.mujoco.plant import MuJoCoPlant
 from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
 
@@ -19,11 +19,11 @@ class MuJoCoFactory:
     reel_kg: float = 0.0
     rules: TransitionRules = DEFAULT_RULES
     params: UBotParameters = field(default=DEFAULT_PARAMETERS, repr=False)
-    control: ControlParameters = field(default=DEFAULT_CONTROL, repr=False)
+    config: MuJoCoConfig = field(default=DEFAULT_MUJOCO, repr=False)
     name: str = "mujoco"
 
     def __post_init__(self) -> None:
         self.params.check_standing_reel(self.reel_kg)
 
     def __call__(self, seed: int) -> MuJoCoPlant:
-        return MuJoCoPlant(seed, self.params, self.control, self.rules, self.reel_kg)
+        return MuJoCoPlant(seed, self.params, self.config, self.rules, self.reel_kg)

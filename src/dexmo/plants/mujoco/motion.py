@@ -5,7 +5,7 @@ a :class:`~dexmo.plants.mujoco.tracker.StanceTracker` keeps every loaded knuckle
 which is how a motion runs subject to its stance. It stops when its predicate converges (the
 COM has strayed ``allowable_distance`` from the active stance's registered ZMP), or earlier when
 an arm can no longer hold its knuckle (a joint within :data:`REACH_MARGIN` of its range), when
-the COM comes within ``mujoco_minimum_margin`` of the edge of the stance's support polygon, or after
+the COM comes within ``minimum_margin`` of the edge of the stance's support polygon, or after
 :data:`MAX_MOTION_S`; all of these are its stopping condition, as in the quasi-static plant.
 """
 
@@ -13,13 +13,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from dexmo.controllers import (
-    DEFAULT_CONTROL,
-    ControlParameters,
-    MotionPredicate,
-    motion_direction,
-)
+from dexmo.controllers import MotionPredicate, motion_direction
 from dexmo.plants.mujoco.checks import NearFallWatch, slip_failure
+from dexmo.plants.mujoco.config import DEFAULT_MUJOCO, MuJoCoConfig
 from dexmo.plants.mujoco.phase import Phase, PhaseMonitor
 from dexmo.plants.mujoco.stance import contact_points, control_period, stance_parts
 from dexmo.plants.mujoco.tracker import StanceTracker
@@ -49,17 +45,17 @@ def run_motion(
     motions: tuple[str, ...],
     stance: str,
     zmp: np.ndarray,
-    params: ControlParameters = DEFAULT_CONTROL,
+    config: MuJoCoConfig = DEFAULT_MUJOCO,
 ) -> tuple[Phase, MotionPredicate]:
     """Run the concurrent ``motions`` subject to ``stance`` (whose registered world ZMP is
     ``zmp``) until their stopping condition; the phase and the motions' predicate."""
     sign_forward, sign_turn = motion_direction(motions)
-    dt = params.control_period_steps * physics.timestep
+    dt = config.control_period_steps * physics.timestep
     step_forward, step_turn = sign_forward * MOTION_SPEED * dt, sign_turn * MOTION_TURN_RATE * dt
-    predicate = MotionPredicate(params.allowable_distance)
-    tracker = StanceTracker(physics, params.stance_tilt)
+    predicate = MotionPredicate(config.allowable_distance)
+    tracker = StanceTracker(physics, config.stance_tilt)
     monitor = PhaseMonitor(physics, held=tuple(tracker.targets))
-    watch = NearFallWatch(physics, params)
+    watch = NearFallWatch(physics, config)
     parts = stance_parts(stance)
     stop, fall = "", None
     last = float(np.linalg.norm(physics.com_ground() - zmp))
@@ -80,11 +76,11 @@ def run_motion(
             stop = "an arm reached the edge of its workspace"
             break
         margin = stability_margin(physics.com_ground(), contact_points(physics, parts))
-        if margin < params.mujoco_minimum_margin:
+        if margin < config.minimum_margin:
             stop = f"COM {margin * 100:.1f} cm from the edge of the {stance} support polygon"
             break
         tracker.move_base(step_forward, step_turn)
-        fall = control_period(tracker, monitor, watch, params.control_period_steps)
+        fall = control_period(tracker, monitor, watch, config.control_period_steps)
         if fall is not None:
             break
     failures = ([] if fall is None else [fall]) + slip_failure(monitor.slip)

@@ -8,11 +8,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from dexmo.controllers import DEFAULT_CONTROL
 from dexmo.knuckle.vocabulary import SIDES
+from dexmo.plants.mujoco.config import DEFAULT_MUJOCO
 from dexmo.ubot.physics import UBotPhysics
 
-SUPPORT_LOAD = DEFAULT_CONTROL.support_load
+SUPPORT_LOAD = DEFAULT_MUJOCO.support_load
 
 LIFT_OFF_S = 0.1
 """A knuckle off the floor for longer than this (s) has lifted off: it lands at a new anchor."""

@@ -28,7 +28,7 @@ plant (issue 12's closing note has the numbers). What made the difference: a tra
 the servo references of the one before it (:class:`~dexmo.plants.mujoco.tracker.StanceTracker`),
 the arm IK holds the trunk at its reference, a tripod's single stance arm gets sag compensation,
 places aim ``place_lateral`` (0.08 m) from the mid-plane, inside the wheel track, and a motion
-stops ``mujoco_minimum_margin`` (2.5 cm) from its tripod's edge.
+stops ``MuJoCoConfig.minimum_margin`` (2.5 cm) from its tripod's edge.
 
 **Falls** (the trunk, head or an arm link on the floor, a near-fall of
 :mod:`~dexmo.plants.mujoco.checks`, or a non-finite state) raise
@@ -44,7 +44,7 @@ import math
 import mujoco
 import numpy as np
 
-from dexmo.controllers import DEFAULT_CONTROL, ControlParameters, forward_axis, to_base
+from dexmo.controllers import forward_axis, to_base
 from dexmo.knuckle.actions import Action, State
 from dexmo.knuckle.exceptions import PlantFault
 from dexmo.knuckle.plant import PEAK_TORQUE_KEY, StepResult
@@ -68,6 +68,7 @@ from dexmo.knuckle.vocabulary import (
     STANCE_OF,
     TRIPOD_OF,
 )
+from dexmo.plants.mujoco.config import DEFAULT_MUJOCO, MuJoCoConfig
 from dexmo.plants.mujoco.endpoints import place_endpoint, raise_endpoint
 from dexmo.plants.mujoco.motion import run_motion
 from dexmo.plants.mujoco.phase import Phase
@@ -100,7 +101,7 @@ class MuJoCoPlant:
         self,
         seed: int = 0,
         params: UBotParameters = DEFAULT_PARAMETERS,
-        control: ControlParameters = DEFAULT_CONTROL,
+        config: MuJoCoConfig = DEFAULT_MUJOCO,
         rules: TransitionRules = DEFAULT_RULES,
         reel_kg: float = 0.0,
     ) -> None:
@@ -108,9 +109,9 @@ class MuJoCoPlant:
             raise ValueError(f"MuJoCoPlant: seed must be >= 0, got {seed}")
         params.check_standing_reel(reel_kg)
         self.physics = UBotPhysics(params, reel_kg=reel_kg)
-        self.control = control
+        self.config = config
         self.rules = rules
-        self.zmp_margin = control.mujoco_zmp_margin
+        self.zmp_margin = config.zmp_margin
         self.phases: list[Phase] = []
         """Every phase run since the last reset, in order."""
         self._start_quadruped(np.random.default_rng(seed))
@@ -141,7 +142,7 @@ class MuJoCoPlant:
             self.zmp = stance_zmp(p, "quadruped", self.zmp_margin)
         except ValueError as exc:  # fewer than three loaded supports: no polygon, no ZMP
             raise PlantFault(f"MuJoCoPlant: the initial quadruped does not stand: {exc}") from None
-        phase = stabilize(p, "quadruped", params=self.control, zmp=self.zmp)
+        phase = stabilize(p, "quadruped", config=self.config, zmp=self.zmp)
         if not phase.success:
             raise PlantFault(f"MuJoCoPlant: the initial quadruped does not hold: {phase.note}")
 
@@ -186,19 +187,19 @@ class MuJoCoPlant:
                     # registered, and held world-fixed while it stays inside the stance
                     self.zmp = self._register(stance)
                 self.stance = stance
-                self._run(stabilize(self.physics, stance, params=self.control, zmp=self.zmp))
+                self._run(stabilize(self.physics, stance, config=self.config, zmp=self.zmp))
                 if self.rules.stabilizers_reset_motion:
                     self.motions = set()
                 self._base_moved()
         for c in ids:
             if c in (RAISE_LEFT, RAISE_RIGHT):
                 side = SIDE_OF[c]
-                self._run(raise_endpoint(self.physics, side, hold=0.0, params=self.control))
+                self._run(raise_endpoint(self.physics, side, hold=0.0, config=self.config))
                 self.placed[side] = False
         motions = tuple(c for c in ids if c in MOTION)
         if motions:
             names = tuple(CONTROLLERS[c - 1] for c in motions)
-            phase, predicate = run_motion(self.physics, names, self.stance, self.zmp, self.control)
+            phase, predicate = run_motion(self.physics, names, self.stance, self.zmp, self.config)
             self._run(phase)
             if predicate.converged or "stopped" in phase.note:
                 self.motions = set(motions)
@@ -209,8 +210,8 @@ class MuJoCoPlant:
                 if self._knuckle_down(side) and self.rules.place_requires_raised:
                     continue  # a loaded knuckle is held by friction: placing it does nothing
                 if self._knuckle_down(side):
-                    self._run(raise_endpoint(self.physics, side, hold=0.0, params=self.control))
-                self._run(place_endpoint(self.physics, side, params=self.control))
+                    self._run(raise_endpoint(self.physics, side, hold=0.0, config=self.config))
+                self._run(place_endpoint(self.physics, side, config=self.config))
                 self.placed[side] = True
                 if self.rules.place_makes_stance:
                     # the resulting tripod has COM = ZMP: the converged stance, its ZMP afresh
@@ -275,12 +276,12 @@ class MuJoCoPlant:
         return len(points) >= 3 and stability_margin(self.zmp, points) > 0.0
 
     def _knuckle_down(self, side: str) -> bool:
-        return side in loaded_knuckles(self.physics, self.control)
+        return side in loaded_knuckles(self.physics, self.config)
 
     @property
     def state(self) -> State:
         """Every controller's predicate, measured now (module docstring)."""
-        p, c = self.physics, self.control
+        p, c = self.physics, self.config
         bits = [0] * N_CONTROLLERS
         loads = p.support_forces()
         parts = stance_parts(self.stance)

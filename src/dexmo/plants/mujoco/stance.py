@@ -10,7 +10,7 @@ paper's assumption), the COM measured. Its output moves a desired base pose that
 quasi-static plant uses, on the measured contact points. The postural tour takes it with equal
 load shares over the stance's contacts (their centroid, ``margin`` None); the knuckle-walking
 :class:`~dexmo.plants.mujoco.plant.MuJoCoPlant` takes the point nearest the COM
-``mujoco_zmp_margin`` (4 cm) inside the stance's polygon. Using the measured-force
+``MuJoCoConfig.zmp_margin`` (4 cm) inside the stance's polygon. Using the measured-force
 ZMP of the tripod's contacts as the reference instead (re-measured every control step) was tried:
 with MuJoCo's rigid contacts the load split of a four-point stance is erratic and no tour
 succeeded (0 of 10 seeds). The measured-force ZMP is still what the tour reports
@@ -22,9 +22,6 @@ from __future__ import annotations
 import numpy as np
 
 from dexmo.controllers import (
-    DEFAULT_CONTROL,
-    STABILIZER_GAIN,
-    ControlParameters,
     limited_base_step,
     registered_zmp,
     stance_stabilizer,
@@ -36,6 +33,7 @@ from dexmo.plants.mujoco.checks import (
     slip_failure,
     stance_failures,
 )
+from dexmo.plants.mujoco.config import DEFAULT_MUJOCO, MuJoCoConfig
 from dexmo.plants.mujoco.phase import Phase, PhaseMonitor
 from dexmo.plants.mujoco.tracker import StanceTracker
 from dexmo.ubot.physics import PARTS, UBotPhysics
@@ -80,11 +78,9 @@ def stance_zmp(physics: UBotPhysics, stance: str, margin: float | None = None) -
     return registered_zmp(physics.com_ground(), points, margin)
 
 
-def loaded_knuckles(
-    physics: UBotPhysics, params: ControlParameters = DEFAULT_CONTROL
-) -> tuple[str, ...]:
+def loaded_knuckles(physics: UBotPhysics, config: MuJoCoConfig = DEFAULT_MUJOCO) -> tuple[str, ...]:
     forces = physics.support_forces()
-    return tuple(s for s in SIDES if forces.get(f"{s}_knuckle", 0.0) > params.support_load)
+    return tuple(s for s in SIDES if forces.get(f"{s}_knuckle", 0.0) > config.support_load)
 
 
 class PhysicsStance:
@@ -117,29 +113,29 @@ def stabilize(
     physics: UBotPhysics,
     stance: str,
     max_time: float = 12.0,
-    params: ControlParameters = DEFAULT_CONTROL,
+    config: MuJoCoConfig = DEFAULT_MUJOCO,
     zmp: np.ndarray | None = None,
 ) -> Phase:
-    """Run the stance's stabilizer until |COM - ZMP| < ``params.stabilizer_tolerance`` (or
+    """Run the stance's stabilizer until |COM - ZMP| < ``config.stabilizer_tolerance`` (or
     ``max_time`` passes), hold it :data:`SETTLE_S`, and check that the stance holds. ``zmp`` is
     the stance's registered world ZMP; by default it is registered now (:func:`stance_zmp`)."""
     zmp = stance_zmp(physics, stance) if zmp is None else np.asarray(zmp, dtype=float)
     context = PhysicsStance(physics, zmp)
-    controller = stance_stabilizer(stance, params.stabilizer_tolerance, STABILIZER_GAIN["mujoco"])
-    tracker = StanceTracker(physics, params.stance_tilt)
+    controller = stance_stabilizer(stance, config.stabilizer_tolerance, config.stabilizer_gain)
+    tracker = StanceTracker(physics, config.stance_tilt)
     monitor = PhaseMonitor(physics, held=tuple(tracker.targets))
-    dt = params.control_period_steps * physics.timestep
-    watch = NearFallWatch(physics, params)
+    dt = config.control_period_steps * physics.timestep
+    watch = NearFallWatch(physics, config)
     fall = None
     while monitor.elapsed < max_time:
         out = controller.step(context)
         if controller.predicate.converged:
             break
         forward, turn = limited_base_step(
-            out.delta_tau, params.max_base_speed * dt, params.max_turn_rate * dt
+            out.delta_tau, config.max_base_speed * dt, config.max_turn_rate * dt
         )
         tracker.move_base(forward, turn)
-        fall = control_period(tracker, monitor, watch, params.control_period_steps)
+        fall = control_period(tracker, monitor, watch, config.control_period_steps)
         if fall is not None:
             break
     if fall is None:
@@ -153,13 +149,13 @@ def stabilize(
     )
     if fall is not None:
         failures.append(fall)
-    failures += stance_failures(physics, stance, zmp, params) + slip_failure(monitor.slip)
+    failures += stance_failures(physics, stance, zmp, config) + slip_failure(monitor.slip)
     failures = list(dict.fromkeys(failures))
     return Phase(
         f"stabilize {stance.replace('_', ' ')}",
         not failures,
         monitor.elapsed,
-        theta1_error_rad=abs(physics.body_tilt() - params.stance_tilt),
+        theta1_error_rad=abs(physics.body_tilt() - config.stance_tilt),
         com_zmp_distance_m=float(np.linalg.norm(physics.com_ground() - zmp)),
         peak_torques_nm=monitor.peak_dict(),
         fell=physics.body_on_floor(),

@@ -17,8 +17,9 @@ from functools import partial
 import mujoco
 import numpy as np
 
-from dexmo.controllers import DEFAULT_CONTROL, manipulability_gradient
+from dexmo.controllers import manipulability_gradient
 from dexmo.knuckle.vocabulary import SIDES
+from dexmo.plants.mujoco.config import DEFAULT_MUJOCO
 from dexmo.plants.mujoco.phase import PhaseMonitor
 from dexmo.plants.mujoco.wheels import WheelServo
 from dexmo.ubot.mjcf import ARM_JOINTS
@@ -175,7 +176,7 @@ class StanceTracker:
     floor, the heading 0.08 rad off) at the start of every place. After anything else has
     stepped the robot, a tracker starts from the measurement."""
 
-    def __init__(self, physics: UBotPhysics, tilt: float = DEFAULT_CONTROL.stance_tilt) -> None:
+    def __init__(self, physics: UBotPhysics, tilt: float = DEFAULT_MUJOCO.stance_tilt) -> None:
         self.physics = physics
         self.tilt = tilt
         layout = _arm_layout(physics)
@@ -200,7 +201,7 @@ class StanceTracker:
         self.targets = {
             s: physics.knuckle_position(s)
             for s in SIDES
-            if physics.support_forces().get(f"{s}_knuckle", 0) > DEFAULT_CONTROL.support_load
+            if physics.support_forces().get(f"{s}_knuckle", 0) > DEFAULT_MUJOCO.support_load
         }
         # axle-midpoint position of the free joint's origin, and heading
         self.desired = np.array([physics.data.qpos[0], physics.data.qpos[1], physics.heading()])

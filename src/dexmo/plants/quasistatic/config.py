@@ -12,7 +12,6 @@ import numpy as np
 from dexmo.controllers import (
     DEFAULT_CONTROL,
 )
-from dexmo.controllers.stabilizer import STABILIZER_GAIN
 from dexmo.knuckle.transitions import DEFAULT_RULES, TransitionRules
 from dexmo.knuckle.vocabulary import LEFT, SIDE_SIGN, STANCE_OF, STANCE_SIDES
 from dexmo.ubot.params import DEFAULT_PARAMETERS
@@ -40,33 +39,37 @@ class QuasiStaticConfig:
 
     allowable_distance: float = DEFAULT_CONTROL.allowable_distance
     """Sec. IV-B: motions stop when the COM projection is this far from the ZMP (3 cm)."""
-    stabilizer_tolerance: float = DEFAULT_CONTROL.geometric_stabilizer_tolerance
-    """A stabilizer has converged when |COM - ZMP| is below this (m)."""
+    stabilizer_tolerance: float = 1e-3
+    """A stabilizer has converged when |COM - ZMP| is below this (m): exact geometry converges
+    exactly, so ten times the snap grid (the MuJoCo plant, measuring a compliant body, takes
+    1.5 cm)."""
     wheel_step: float = 0.002
     """Forward/reverse reference velocity times the control period (m per control step)."""
     turn_step: float = 0.01
     """Rotation reference velocity times the control period (rad per control step)."""
-    stabilizer_gain: float = STABILIZER_GAIN["quasistatic"]
+    stabilizer_gain: float = 1.0
+    """Descent gain of the stabilizers: geometry takes whole Newton steps (the MuJoCo plant half
+    a step per control period, so that its wheels and arms keep in step)."""
     max_base_step: float = 0.02
     """Largest base translation per stabilizer iteration (m)."""
     max_turn_step: float = 0.05
     """Largest base rotation per stabilizer iteration (rad)."""
     raised_height: float = DEFAULT_CONTROL.raised_height
     """Height of a raised endpoint above the floor (m)."""
-    minimum_margin: float = DEFAULT_CONTROL.minimum_margin
+    minimum_margin: float = 0.01
     """Motions also stop before the COM comes this close to the edge of the active stance's
     support polygon (m), so that the stance's free endpoint can always be lifted."""
     place_lateral: float = DEFAULT_PARAMETERS.shoulder_offset
     """Lateral distance of a placed knuckle from the mid-plane (m): on the shoulder line, where
     the quadruped's knuckles are. The MuJoCo plant places them
-    :attr:`~dexmo.controllers.parameters.ControlParameters.place_lateral` (0.08 m) out, inside
+    :attr:`~dexmo.plants.mujoco.MuJoCoConfig.place_lateral` (0.08 m) out, inside
     the wheel track, because a real body tips from the thin tripods the shoulder line makes.
     Here, on exact geometry, 0.08 m left the paper's Q-learning as it was (forward 10/10, rotate
     9/10 converged policies succeed on seeds 0-9, rotating 2.2 rad instead of 1.1) but made the
     model-based learners fix arcing gaits (Dyna: forward 6/10, rotate 2/10, against 10/10), so
     this plant keeps the shoulder line and its recorded numbers."""
     max_iterations: int = 2000
-    zmp_margin: float | None = DEFAULT_CONTROL.zmp_margin
+    zmp_margin: float | None = 0.02
     """A stance's ZMP is the nearest point to the COM this far inside its support polygon (m);
     twice :attr:`minimum_margin`, so a stabilized stance leaves its motions room. 1.5 cm and 3 cm
     give the same outcome (every converged policy of seeds 0-9 succeeds, in all four learning

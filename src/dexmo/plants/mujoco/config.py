@@ -1,0 +1,88 @@
+"""The MuJoCo plant's settings: the shared controller numbers
+(:class:`~dexmo.controllers.parameters.ControlParameters`) and what measured physics needs of
+its own, each with the reason it has the value it has."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from dexmo.controllers import DEFAULT_CONTROL
+
+
+@dataclass(frozen=True)
+class MuJoCoConfig:
+    """Named parameters of the Table I controllers on the simulated uBot-5 (and of the postural
+    tour's stances, which run the same controllers)."""
+
+    allowable_distance: float = DEFAULT_CONTROL.allowable_distance
+    """Sec. IV-B: a motion converges when the COM strays this far from the stance's ZMP (3 cm)."""
+    stance_tilt: float = DEFAULT_CONTROL.stance_tilt
+    """Body tilt theta_1 of the quadruped and tripods (Sec. III-C)."""
+    raised_height: float = DEFAULT_CONTROL.raised_height
+    """How high (m) a raised endpoint's knuckle is lifted above its floor contact."""
+    stance_tilt_bound: float = 0.1
+    """A stance holds only while its body tilt is within this (rad) of :attr:`stance_tilt`."""
+    stabilizer_tolerance: float = 0.015
+    """A stabilizer has converged when the measured |COM - ZMP| is below this (m). Contact
+    forces and servo compliance keep the measured COM moving by about 5 mm (the quasi-static
+    plant, on exact geometry, takes 1 mm)."""
+    stabilizer_gain: float = 0.5
+    """Descent gain of the stabilizers: half a Newton step per control period keeps the wheels
+    and arms (which track the commanded base) in step (the quasi-static plant takes whole
+    steps)."""
+    minimum_margin: float = 0.025
+    """A motion also stops before the COM comes this close (m) to the edge of the active stance's
+    own support polygon, so that its free endpoint can still be lifted. A tripod whose COM a
+    rotation had brought 1.2 cm from its edge tipped when its free knuckle was raised (the
+    stance's margin fell to 0.3 cm and the COM left its allowance; seed 0, the quasi-static
+    plant's rotate gait); from 2 cm it holds. 2.5 cm leaves room for the raise's few
+    millimetres (the quasi-static plant: 1 cm)."""
+    zmp_margin: float = 0.04
+    """A stance's registered ZMP is the point nearest the COM this far (m) inside its support
+    polygon (the quasi-static plant's rule, deeper, for the compliance of a real body): with
+    the ZMP 2 cm inside a tripod the stabilizer converges (within its 1.5 cm tolerance) with the
+    COM only 1.4 cm inside, and raising the free knuckle from there tipped the robot (seed 0).
+    4 cm was chosen from 2, 3 and 4 cm on seed 0's forward gait. (It was 8 cm, nearly the
+    tripod's 9.6 cm incircle, before the trunk drive was stiffened and the arm IK stopped
+    following the trunk's measured twist; the stabilizer then turned the base 0.3 rad, which
+    stretched the stance arm to its singularity.)"""
+    place_lateral: float = 0.08
+    """Lateral distance (m) from the body mid-plane at which a place controller puts its
+    knuckle (:func:`~dexmo.controllers.place_endpoint.place_target`). The quadruped's knuckles
+    sit under the shoulders, 0.19 m out, outside the 0.15 m wheel contacts: a tripod over one of
+    them holds the COM only 1.5-2 cm inside its support polygon, and raising the other knuckle
+    from there tipped the robot. Placed 0.08 m out, inside the wheel track, the tripod a place
+    forms holds the COM 6-7 cm inside (seed 0) and the learned forward gait walks in physics.
+    Chosen from 0.08 and 0.10 on seed 0; the knuckles stay 0.16 m apart. The quasi-static plant
+    keeps the shoulder line
+    (:attr:`dexmo.plants.quasistatic.QuasiStaticConfig.place_lateral` says why)."""
+    support_load: float = 1.0
+    """A contact supports the robot when it carries more than this normal force (N)."""
+    control_period_steps: int = 10
+    """Physics steps per control update (20 ms at the model's 2 ms timestep)."""
+    max_base_speed: float = 0.05
+    """Largest commanded base speed (m/s) of a stabilizer or motion."""
+    max_turn_rate: float = 0.25
+    """Largest commanded turning rate (rad/s) of a stabilizer or motion."""
+
+    def __post_init__(self) -> None:
+        for name in (
+            "allowable_distance",
+            "stabilizer_tolerance",
+            "stabilizer_gain",
+            "raised_height",
+            "max_base_speed",
+            "max_turn_rate",
+        ):
+            if not getattr(self, name) > 0.0:
+                raise ValueError(f"MuJoCoConfig.{name} must be positive")
+        if self.control_period_steps < 1:
+            raise ValueError("MuJoCoConfig.control_period_steps must be at least 1")
+        if self.stabilizer_tolerance >= self.allowable_distance:
+            raise ValueError(
+                "MuJoCoConfig: stabilizer_tolerance must be below allowable_distance, or a "
+                "converged stance would already count as moved"
+            )
+
+
+DEFAULT_MUJOCO = MuJoCoConfig()
