@@ -75,6 +75,6 @@ def test_tripod_stabilizer_then_raise_then_set_down(plants, seed, side):
     assert raised[2] > plant.physics.params.knuckle_radius + DEFAULT_CONTROL.raised_height / 2
     assert plant.phases[-1].slip_m <= SLIP_LIMIT
     # the tour's set-down: straight back down where the raised knuckle is
-    phase = place_endpoint(plant.physics, other, target=raised)
+    phase = place_endpoint(plant.hold, other, target=raised)
     assert phase.success, phase.note
     assert np.linalg.norm(plant.physics.knuckle_position(other)[:2] - raised[:2]) < 0.03

@@ -6,7 +6,7 @@ import pytest
 
 from dexmo.plants.mujoco.phase import PhaseMonitor
 from dexmo.plants.mujoco.stance import contact_points
-from dexmo.plants.mujoco.tracker import StanceTracker
+from dexmo.plants.mujoco.tracker import StanceHold
 from dexmo.ubot.mjcf import ARM_JOINTS
 from dexmo.ubot.physics import PARTS, UBotPhysics
 from dexmo.ubot.posing import pose
@@ -25,16 +25,50 @@ def physics() -> UBotPhysics:
 
 
 def test_trackers_of_one_robot_share_a_scratch_and_another_robot_has_its_own(physics):
-    first, second = StanceTracker(physics), StanceTracker(physics)
+    hold = StanceHold(physics)
+    first, second = hold.tracker(), hold.tracker()
     assert first.scratch is second.scratch
     other = _quadruped()
-    assert StanceTracker(other).scratch is not first.scratch
+    assert StanceHold(other).tracker().scratch is not first.scratch
+
+
+def test_a_tracker_takes_over_the_references_of_the_one_before_it_and_only_then():
+    physics = _quadruped()
+    hold = StanceHold(physics)
+    first = hold.tracker()
+    first.move_base(0.01, 0.0)
+    first.run(0.02)
+    second = hold.tracker()  # nothing else stepped the robot: it continues the first
+    assert second.desired.tobytes() == first.desired.tobytes()
+    assert second.wheels.ref == first.wheels.ref
+    physics.step()  # something else stepped it: the next starts from the measurement
+    third = hold.tracker()
+    assert third.desired[0] == physics.data.qpos[0]
+    # another hold of the same robot knows nothing of these references
+    assert StanceHold(physics).references is None
+
+
+def test_plants_keep_no_module_level_mutable_state():
+    import importlib
+    import pkgutil
+    import weakref
+
+    import dexmo.plants
+
+    mutable = (dict, list, set, bytearray, weakref.WeakKeyDictionary, weakref.WeakValueDictionary)
+    found = []
+    for info in pkgutil.walk_packages(dexmo.plants.__path__, "dexmo.plants."):
+        module = importlib.import_module(info.name)
+        for name, value in vars(module).items():
+            if isinstance(value, mutable) and not name.startswith("__"):
+                found.append(f"{info.name}.{name}")
+    assert found == []
 
 
 def test_the_ik_does_not_depend_on_what_the_shared_scratch_held():
     fresh, dirtied = _quadruped(), _quadruped()
-    a = StanceTracker(fresh)
-    b = StanceTracker(dirtied)
+    a = StanceHold(fresh).tracker()
+    b = StanceHold(dirtied).tracker()
     assert set(a.targets) == {"left", "right"}  # both knuckles loaded: both arms solved
     scratch = b.scratch
     rng = np.random.default_rng(0)
@@ -50,7 +84,7 @@ def test_the_ik_does_not_depend_on_what_the_shared_scratch_held():
 
 
 def test_joint_limit_distance_is_the_closest_held_joint_to_its_range(physics):
-    tracker = StanceTracker(physics)
+    tracker = StanceHold(physics).tracker()
     tracker.arm_q["left"] = np.array([0.1, -0.2, 0.3, -0.4])
     expected = float("inf")
     for side in tracker.targets:

@@ -226,14 +226,13 @@ def test_placing_an_endpoint_makes_its_tripod_satisfy_com_equals_zmp(plant):
         assert margin >= plant.config.zmp_margin  # the tripod's ZMP is the COM itself
 
 
-def test_the_memoised_stability_margin_is_the_margin_and_stays_bounded(monkeypatch):
+def test_the_memoised_stability_margin_is_the_margin_and_stays_bounded():
     import numpy as np
 
     from dexmo.plants.quasistatic import geometry
     from dexmo.ubot import support
 
-    monkeypatch.setattr(geometry, "MARGIN_MEMO_SIZE", 8)
-    monkeypatch.setattr(geometry, "_MARGINS", {})
+    geometry._margin.cache_clear()
     rng = np.random.default_rng(5)
     for _ in range(40):
         polygon = [rng.normal(size=2) for _ in range(int(rng.integers(2, 6)))]
@@ -241,7 +240,8 @@ def test_the_memoised_stability_margin_is_the_margin_and_stays_bounded(monkeypat
         want = support.stability_margin(point, polygon)
         assert geometry.stability_margin(point, polygon) == want
         assert geometry.stability_margin(point.copy(), [p.copy() for p in polygon]) == want
-        assert len(geometry._MARGINS) <= 8
+        assert geometry._margin.cache_info().currsize <= geometry.MARGIN_MEMO_SIZE
+    assert geometry._margin.cache_info().hits >= 40  # the copies were answered from the memo
     # a polygon with one more vertex is another key, even if its coordinates begin alike
     square = [np.array(p, dtype=float) for p in ((0, 0), (1, 0), (1, 1), (0, 1))]
     centre = np.array([0.5, 0.5])

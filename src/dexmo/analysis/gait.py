@@ -38,7 +38,7 @@ from dexmo.learn.experiment import learn
 from dexmo.plants.mujoco.config import DEFAULT_MUJOCO
 from dexmo.plants.mujoco.endpoints import raise_endpoint
 from dexmo.plants.mujoco.stance import stabilize, stance_zmp
-from dexmo.plants.mujoco.tracker import StanceTracker
+from dexmo.plants.mujoco.tracker import StanceHold
 from dexmo.plants.mujoco.wheels import WheelServo
 from dexmo.plants.quasistatic import QuasiStaticPlant, StanceGeometry
 from dexmo.plants.quasistatic.config import Configuration
@@ -199,7 +199,8 @@ def pose_configuration(
     reel = float(physics.model.body_gravcomp[lower])
     physics.model.body_gravcomp[lower] = 0.0
     pose(physics, "quadruped")
-    tracker = StanceTracker(physics, DEFAULT_MUJOCO.stance_tilt)
+    hold = StanceHold(physics)
+    tracker = hold.tracker(DEFAULT_MUJOCO.stance_tilt)
     geometry = StanceGeometry.from_parameters(params)
     axle = physics.axle_position()[:2]
     raised = []
@@ -227,8 +228,8 @@ def pose_configuration(
         stance = STANCE_OF[config.stance]
         zmp = stance_zmp(physics, stance, DEFAULT_MUJOCO.zmp_margin)
         for phase in (
-            stabilize(physics, stance, zmp=zmp),
-            *(raise_endpoint(physics, side, hold=RAISED_HOLD_S) for side in raised),
+            stabilize(hold, stance, zmp=zmp),
+            *(raise_endpoint(hold, side, hold_s=RAISED_HOLD_S) for side in raised),
         ):
             if not phase.success:
                 problems.append(f"{phase.name}: {phase.note}")

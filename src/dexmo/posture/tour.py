@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from dexmo.plants.mujoco import Phase, place_endpoint, raise_endpoint, stabilize
+from dexmo.plants.mujoco.tracker import StanceHold
 from dexmo.posture.balance import DOCUMENTED_PUSH_N
 from dexmo.posture.phases import (
     arms_to_prone_phase,
@@ -28,6 +29,11 @@ from dexmo.ubot.physics import UBotPhysics
 from dexmo.ubot.posing import pose
 from dexmo.ubot.statics import static_torques
 
+EdgeRunner = Callable[[StanceHold, np.random.Generator], list[Phase]]
+"""What performs an edge: the robot (its :class:`~dexmo.plants.mujoco.tracker.StanceHold`, which
+hands the servo references of one stance controller on to the next, across edges too) and the
+tour's random generator, to the phases it ran."""
+
 INITIAL_TILT_NOISE = 0.01
 """Std of the random perturbation of the initial body tilt and arm angles (rad) per seed."""
 
@@ -35,7 +41,8 @@ N_PHASES = 17  # len(TOUR_PHASES)
 """Phases of the full tour: two per edge of TOUR_ROUTE, and three for quadruped -> balancing."""
 
 
-def _prone_to_quadruped(physics: UBotPhysics, rng: np.random.Generator) -> list[Phase]:
+def _prone_to_quadruped(hold: StanceHold, rng: np.random.Generator) -> list[Phase]:
+    physics = hold.physics
     t0 = physics.time
     noise = rng.normal(0.0, INITIAL_TILT_NOISE, size=2)
     peaks = arms_to_pushup(physics, offsets=(float(noise[0]), float(noise[1])))
@@ -53,27 +60,26 @@ def _prone_to_quadruped(physics: UBotPhysics, rng: np.random.Generator) -> list[
     ]
 
 
-def _to_tripod(stance: str, free: str) -> Callable[[UBotPhysics, np.random.Generator], list[Phase]]:
-    def run(physics: UBotPhysics, _rng: np.random.Generator) -> list[Phase]:
-        first = stabilize(physics, stance)
-        return [first] if not first.success else [first, raise_endpoint(physics, free)]
+def _to_tripod(stance: str, free: str) -> EdgeRunner:
+    def run(hold: StanceHold, _rng: np.random.Generator) -> list[Phase]:
+        first = stabilize(hold, stance)
+        return [first] if not first.success else [first, raise_endpoint(hold, free)]
 
     return run
 
 
-def _from_tripod_to_quadruped(
-    free: str,
-) -> Callable[[UBotPhysics, np.random.Generator], list[Phase]]:
-    def run(physics: UBotPhysics, _rng: np.random.Generator) -> list[Phase]:
+def _from_tripod_to_quadruped(free: str) -> EdgeRunner:
+    def run(hold: StanceHold, _rng: np.random.Generator) -> list[Phase]:
         # Fig. 2's tripod excursion raises the free endpoint and sets it straight back down; the
         # knuckle-walking place controller's COM = ZMP target is for stepping (the MuJoCo plant)
-        first = place_endpoint(physics, free, target=physics.knuckle_position(free))
-        return [first] if not first.success else [first, stabilize(physics, "quadruped")]
+        first = place_endpoint(hold, free, target=hold.physics.knuckle_position(free))
+        return [first] if not first.success else [first, stabilize(hold, "quadruped")]
 
     return run
 
 
-def _quadruped_to_balancing(physics: UBotPhysics, push_newton: float) -> list[Phase]:
+def _quadruped_to_balancing(hold: StanceHold, push_newton: float) -> list[Phase]:
+    physics = hold.physics
     square = pushup_phase("square the quadruped (theta1_ref = pi/6)", physics, QUADRUPED_TILT)
     if not square.success:
         return [square]
@@ -81,19 +87,19 @@ def _quadruped_to_balancing(physics: UBotPhysics, push_newton: float) -> list[Ph
     return [square, up] if not up.success else [square, up, balance_phase(physics, push_newton)]
 
 
-def _balancing_to_quadruped(physics: UBotPhysics, _rng: np.random.Generator) -> list[Phase]:
+def _balancing_to_quadruped(hold: StanceHold, _rng: np.random.Generator) -> list[Phase]:
+    physics = hold.physics
     brace = brace_phase(physics)
     if not brace.success:
         return [brace]
     return [brace, pushup_phase("down to quadruped (theta1_ref = pi/6)", physics, QUADRUPED_TILT)]
 
 
-def _quadruped_to_prone(physics: UBotPhysics, _rng: np.random.Generator) -> list[Phase]:
+def _quadruped_to_prone(hold: StanceHold, _rng: np.random.Generator) -> list[Phase]:
+    physics = hold.physics
     down = pushup_phase("set-down (theta1_ref = pi/2)", physics, SET_DOWN_TILT)
     return [down] if not down.success else [down, arms_to_prone_phase(physics)]
 
-
-EdgeRunner = Callable[[UBotPhysics, np.random.Generator], list[Phase]]
 
 TOUR_ROUTE = (
     "prone",
@@ -132,11 +138,12 @@ def run_route(
 ) -> list[Phase]:
     """Execute consecutive edges of the transition graph; stop at the first failed phase."""
     runners = edge_runners(push_newton)
+    hold = StanceHold(physics)
     phases: list[Phase] = []
     for edge in zip(route, route[1:], strict=False):
         if edge not in runners:
             raise ValueError(f"the transition graph has no edge {edge[0]} -> {edge[1]}")
-        done = runners[edge](physics, rng)
+        done = runners[edge](hold, rng)
         # the configuration each edge ends in, held statically (Sec. IV's analysis)
         done[-1].static_torques_nm = static_torques(physics)
         phases.extend(done)

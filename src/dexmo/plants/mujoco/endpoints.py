@@ -27,7 +27,7 @@ from dexmo.plants.mujoco.checks import NearFallWatch, near_fall, slip_failure
 from dexmo.plants.mujoco.config import DEFAULT_MUJOCO, MuJoCoConfig
 from dexmo.plants.mujoco.phase import Phase, PhaseMonitor
 from dexmo.plants.mujoco.stance import contact_points, loaded_knuckles
-from dexmo.plants.mujoco.tracker import StanceTracker
+from dexmo.plants.mujoco.tracker import StanceHold
 from dexmo.ubot.physics import UBotPhysics
 
 HOLD_S = 1.0
@@ -54,28 +54,29 @@ controller's nullspace objective."""
 
 
 def _move_knuckle(
-    physics: UBotPhysics,
+    hold: StanceHold,
     side: str,
     path: list[np.ndarray],
-    hold: float,
+    hold_s: float,
     name: str,
     config: MuJoCoConfig,
     manipulability: bool = False,
     until_loaded: bool = False,
 ) -> tuple[PhaseMonitor, str | None]:
     """Carry the ``side`` knuckle along the straight segments of ``path`` (world points), each
-    over :data:`MOVE_S` with a cosine profile, then hold ``hold`` s; the other loaded knuckles
+    over :data:`MOVE_S` with a cosine profile, then hold ``hold_s`` s; the other loaded knuckles
     stay put. Stops at a near-fall and returns its description."""
     if len(path) < 2:
         raise ValueError(f"{name}: a knuckle path needs at least two points")
-    tracker = StanceTracker(physics, config.stance_tilt)
+    physics = hold.physics
+    tracker = hold.tracker(config.stance_tilt)
     if manipulability:
         tracker.maximize_manipulability = {side: MANIPULABILITY_GAIN}
     tracker.moving = {side}
     held = tuple(s for s in tracker.targets if s != side)
     monitor = PhaseMonitor(physics, held=held)
     move = int(MOVE_S / physics.timestep)
-    steps = move * (len(path) - 1) + int(hold / physics.timestep)
+    steps = move * (len(path) - 1) + int(hold_s / physics.timestep)
     period = config.control_period_steps
     touched: np.ndarray | None = None
     watch = NearFallWatch(physics, config)
@@ -102,12 +103,15 @@ def _move_knuckle(
 
 
 def raise_endpoint(
-    physics: UBotPhysics,
+    hold: StanceHold,
     side: str,
-    hold: float = HOLD_S,
+    hold_s: float = HOLD_S,
     config: MuJoCoConfig = DEFAULT_MUJOCO,
 ) -> Phase:
-    """Lift the ``side`` knuckle off the floor, guarded by the remaining support polygon."""
+    """Lift the ``side`` knuckle off the floor, guarded by the remaining support polygon, and
+    hold it up ``hold_s``. ``hold`` is the robot's
+    :class:`~dexmo.plants.mujoco.tracker.StanceHold`."""
+    physics = hold.physics
     name = f"raise {side} endpoint"
     others = [f"{s}_knuckle" for s in SIDES if s != side]
     remaining = contact_points(physics, ("left_wheel", "right_wheel", *others))
@@ -117,7 +121,7 @@ def raise_endpoint(
         return Phase(name, False, 0.0, note=why, failures=[why])
     start = physics.knuckle_position(side)
     top = start + np.array([0.0, 0.0, config.raised_height])
-    monitor, fall = _move_knuckle(physics, side, [start, top], hold, name, config, True)
+    monitor, fall = _move_knuckle(hold, side, [start, top], hold_s, name, config, True)
     height = float(physics.knuckle_position(side)[2])
     failures = [] if fall is None else [fall]
     if height < physics.params.knuckle_radius + config.raised_height / 2:
@@ -140,14 +144,16 @@ def place_target_world(
 
 
 def place_endpoint(
-    physics: UBotPhysics,
+    hold: StanceHold,
     side: str,
     config: MuJoCoConfig = DEFAULT_MUJOCO,
     target: np.ndarray | None = None,
 ) -> Phase:
     """Carry the raised ``side`` knuckle above its place target and set it down. ``target``
     (world floor point) overrides the COM = ZMP target of Table I's place controller: the
-    postural tour replaces a raised endpoint where it was lifted (Fig. 2's tripod excursion)."""
+    postural tour replaces a raised endpoint where it was lifted (Fig. 2's tripod excursion).
+    ``hold`` is the robot's :class:`~dexmo.plants.mujoco.tracker.StanceHold`."""
+    physics = hold.physics
     name = f"place {side} endpoint"
     start = physics.knuckle_position(side)
     ground = place_target_world(physics, side, config) if target is None else np.asarray(target)[:2]
@@ -155,7 +161,7 @@ def place_endpoint(
     down = np.array([ground[0], ground[1], physics.params.knuckle_radius - PRESS])
     carry = float(np.linalg.norm(above[:2] - start[:2])) > CARRY_MIN
     path = [start, above, down] if carry else [start, down]
-    monitor, fall = _move_knuckle(physics, side, path, 0.3, name, config, until_loaded=True)
+    monitor, fall = _move_knuckle(hold, side, path, 0.3, name, config, until_loaded=True)
     failures = [] if fall is None else [fall]
     if side not in loaded_knuckles(physics, config):
         failures.append(f"{name}: the knuckle does not take load")

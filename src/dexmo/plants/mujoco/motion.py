@@ -18,8 +18,7 @@ from dexmo.plants.mujoco.checks import NearFallWatch, slip_failure
 from dexmo.plants.mujoco.config import DEFAULT_MUJOCO, MuJoCoConfig
 from dexmo.plants.mujoco.phase import Phase, PhaseMonitor
 from dexmo.plants.mujoco.stance import contact_points, control_period, stance_parts
-from dexmo.plants.mujoco.tracker import StanceTracker
-from dexmo.ubot.physics import UBotPhysics
+from dexmo.plants.mujoco.tracker import StanceHold
 from dexmo.ubot.support import stability_margin
 
 MOTION_SPEED = 0.03
@@ -41,19 +40,21 @@ MAX_MOTION_S = 6.0
 
 
 def run_motion(
-    physics: UBotPhysics,
+    hold: StanceHold,
     motions: tuple[str, ...],
     stance: str,
     zmp: np.ndarray,
     config: MuJoCoConfig = DEFAULT_MUJOCO,
 ) -> tuple[Phase, MotionPredicate]:
     """Run the concurrent ``motions`` subject to ``stance`` (whose registered world ZMP is
-    ``zmp``) until their stopping condition; the phase and the motions' predicate."""
+    ``zmp``) until their stopping condition; the phase and the motions' predicate. ``hold`` is
+    the robot's :class:`~dexmo.plants.mujoco.tracker.StanceHold`."""
+    physics = hold.physics
     sign_forward, sign_turn = motion_direction(motions)
     dt = config.control_period_steps * physics.timestep
     step_forward, step_turn = sign_forward * MOTION_SPEED * dt, sign_turn * MOTION_TURN_RATE * dt
     predicate = MotionPredicate(config.allowable_distance)
-    tracker = StanceTracker(physics, config.stance_tilt)
+    tracker = hold.tracker(config.stance_tilt)
     monitor = PhaseMonitor(physics, held=tuple(tracker.targets))
     watch = NearFallWatch(physics, config)
     parts = stance_parts(stance)

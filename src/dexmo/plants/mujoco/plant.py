@@ -79,7 +79,7 @@ from dexmo.plants.mujoco.stance import (
     stance_parts,
     stance_zmp,
 )
-from dexmo.plants.mujoco.tracker import restore_references, save_references
+from dexmo.plants.mujoco.tracker import StanceHold
 from dexmo.plants.mujoco.wheels import WheelServo
 from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
 from dexmo.ubot.physics import UBotPhysics
@@ -109,6 +109,8 @@ class MuJoCoPlant:
             raise ValueError(f"MuJoCoPlant: seed must be >= 0, got {seed}")
         params.check_standing_reel(reel_kg)
         self.physics = UBotPhysics(params, reel_kg=reel_kg)
+        self.hold = StanceHold(self.physics)
+        """The servo references each controller's tracker hands on to the next."""
         self.config = config
         self.rules = rules
         self.zmp_margin = config.zmp_margin
@@ -121,7 +123,7 @@ class MuJoCoPlant:
         self._snapshot = np.zeros(mujoco.mj_stateSize(m, spec))
         mujoco.mj_getState(m, self.physics.data, self._snapshot, spec)
         self._snapshot_bookkeeping = self._bookkeeping()
-        self._snapshot_references = save_references(self.physics)
+        self._snapshot_references = self.hold.save()
         self._origin = self._planar_pose()
 
     # --- set-up ----------------------------------------------------------------------------
@@ -142,7 +144,7 @@ class MuJoCoPlant:
             self.zmp = stance_zmp(p, "quadruped", self.zmp_margin)
         except ValueError as exc:  # fewer than three loaded supports: no polygon, no ZMP
             raise PlantFault(f"MuJoCoPlant: the initial quadruped does not stand: {exc}") from None
-        phase = stabilize(p, "quadruped", config=self.config, zmp=self.zmp)
+        phase = stabilize(self.hold, "quadruped", config=self.config, zmp=self.zmp)
         if not phase.success:
             raise PlantFault(f"MuJoCoPlant: the initial quadruped does not hold: {phase.note}")
 
@@ -169,7 +171,7 @@ class MuJoCoPlant:
             m, self.physics.data, self._snapshot, mujoco.mjtState.mjSTATE_INTEGRATION
         )
         self.physics.forward()  # recompute, and invalidate the accessors cached at this time
-        restore_references(self.physics, self._snapshot_references)  # servo references too
+        self.hold.restore(self._snapshot_references)  # servo references too
         stance, zmp, motions, placed = self._snapshot_bookkeeping
         self.stance, self.zmp, self.motions = stance, zmp.copy(), set(motions)
         self.placed = {"left": placed[0], "right": placed[1]}
@@ -187,19 +189,19 @@ class MuJoCoPlant:
                     # registered, and held world-fixed while it stays inside the stance
                     self.zmp = self._register(stance)
                 self.stance = stance
-                self._run(stabilize(self.physics, stance, config=self.config, zmp=self.zmp))
+                self._run(stabilize(self.hold, stance, config=self.config, zmp=self.zmp))
                 if self.rules.stabilizers_reset_motion:
                     self.motions = set()
                 self._base_moved()
         for c in ids:
             if c in (RAISE_LEFT, RAISE_RIGHT):
                 side = SIDE_OF[c]
-                self._run(raise_endpoint(self.physics, side, hold=0.0, config=self.config))
+                self._run(raise_endpoint(self.hold, side, hold_s=0.0, config=self.config))
                 self.placed[side] = False
         motions = tuple(c for c in ids if c in MOTION)
         if motions:
             names = tuple(CONTROLLERS[c - 1] for c in motions)
-            phase, predicate = run_motion(self.physics, names, self.stance, self.zmp, self.config)
+            phase, predicate = run_motion(self.hold, names, self.stance, self.zmp, self.config)
             self._run(phase)
             if predicate.converged or "stopped" in phase.note:
                 self.motions = set(motions)
@@ -210,8 +212,8 @@ class MuJoCoPlant:
                 if self._knuckle_down(side) and self.rules.place_requires_raised:
                     continue  # a loaded knuckle is held by friction: placing it does nothing
                 if self._knuckle_down(side):
-                    self._run(raise_endpoint(self.physics, side, hold=0.0, config=self.config))
-                self._run(place_endpoint(self.physics, side, config=self.config))
+                    self._run(raise_endpoint(self.hold, side, hold_s=0.0, config=self.config))
+                self._run(place_endpoint(self.hold, side, config=self.config))
                 self.placed[side] = True
                 if self.rules.place_makes_stance:
                     # the resulting tripod has COM = ZMP: the converged stance, its ZMP afresh

@@ -35,7 +35,7 @@ from dexmo.plants.mujoco.checks import (
 )
 from dexmo.plants.mujoco.config import DEFAULT_MUJOCO, MuJoCoConfig
 from dexmo.plants.mujoco.phase import Phase, PhaseMonitor
-from dexmo.plants.mujoco.tracker import StanceTracker
+from dexmo.plants.mujoco.tracker import StanceHold, StanceTracker
 from dexmo.ubot.physics import PARTS, UBotPhysics
 
 SETTLE_S = 0.3
@@ -110,7 +110,7 @@ def control_period(
 
 
 def stabilize(
-    physics: UBotPhysics,
+    hold: StanceHold,
     stance: str,
     max_time: float = 12.0,
     config: MuJoCoConfig = DEFAULT_MUJOCO,
@@ -118,11 +118,13 @@ def stabilize(
 ) -> Phase:
     """Run the stance's stabilizer until |COM - ZMP| < ``config.stabilizer_tolerance`` (or
     ``max_time`` passes), hold it :data:`SETTLE_S`, and check that the stance holds. ``zmp`` is
-    the stance's registered world ZMP; by default it is registered now (:func:`stance_zmp`)."""
+    the stance's registered world ZMP; by default it is registered now (:func:`stance_zmp`).
+    ``hold`` is the robot's :class:`~dexmo.plants.mujoco.tracker.StanceHold`."""
+    physics = hold.physics
     zmp = stance_zmp(physics, stance) if zmp is None else np.asarray(zmp, dtype=float)
     context = PhysicsStance(physics, zmp)
     controller = stance_stabilizer(stance, config.stabilizer_tolerance, config.stabilizer_gain)
-    tracker = StanceTracker(physics, config.stance_tilt)
+    tracker = hold.tracker(config.stance_tilt)
     monitor = PhaseMonitor(physics, held=tuple(tracker.targets))
     dt = config.control_period_steps * physics.timestep
     watch = NearFallWatch(physics, config)

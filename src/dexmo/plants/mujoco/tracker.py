@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import math
 import operator
-import weakref
 from dataclasses import dataclass
 from functools import partial
 
@@ -73,26 +72,6 @@ class _References:
         )
 
 
-_LAST: weakref.WeakKeyDictionary[UBotPhysics, _References] = weakref.WeakKeyDictionary()
-"""Per simulated robot, the references of the tracker that stepped it last."""
-
-
-def save_references(physics: UBotPhysics) -> _References | None:
-    """A copy of the references the last tracker left on ``physics``, to be restored with a
-    MuJoCo state snapshot (:func:`restore_references`), so that a reset robot's next tracker
-    starts as it did the first time."""
-    last = _LAST.get(physics)
-    return None if last is None else last.copy()
-
-
-def restore_references(physics: UBotPhysics, saved: _References | None) -> None:
-    """Put back references saved by :func:`save_references` (after restoring the state)."""
-    if saved is None:
-        _LAST.pop(physics, None)
-    else:
-        _LAST[physics] = saved.copy()
-
-
 def _span(indices: list[int]) -> slice | np.ndarray:
     """``indices`` as a slice when they are consecutive (a view, cheaper to read and write than
     fancy indexing), else as an index array."""
@@ -147,15 +126,31 @@ class _ArmLayout:
         )
 
 
-_LAYOUTS: weakref.WeakKeyDictionary[UBotPhysics, _ArmLayout] = weakref.WeakKeyDictionary()
+class StanceHold:
+    """One simulated robot as its stance trackers see it: its arms' model layout, looked up
+    once, and the servo references the last tracker left, which the next one takes over
+    (:class:`StanceTracker`). Whoever runs the robot's controllers one after another (a plant,
+    the postural tour) owns one per robot; nothing is kept in module state."""
 
+    def __init__(self, physics: UBotPhysics) -> None:
+        self.physics = physics
+        self.layout = _ArmLayout.of(physics.model)
+        self.references: _References | None = None
+        """What the tracker that stepped the robot last commanded, and when."""
 
-def _arm_layout(physics: UBotPhysics) -> _ArmLayout:
-    """The :class:`_ArmLayout` of ``physics``, built at its first tracker."""
-    layout = _LAYOUTS.get(physics)
-    if layout is None or layout.model is not physics.model:
-        layout = _LAYOUTS[physics] = _ArmLayout.of(physics.model)
-    return layout
+    def tracker(self, tilt: float = DEFAULT_MUJOCO.stance_tilt) -> StanceTracker:
+        """A tracker of this robot's stance at body tilt ``tilt``."""
+        return StanceTracker(self, tilt)
+
+    def save(self) -> _References | None:
+        """A copy of the last tracker's references, to be restored with a MuJoCo state snapshot
+        (:meth:`restore`), so that a reset robot's next tracker starts as it did the first
+        time."""
+        return None if self.references is None else self.references.copy()
+
+    def restore(self, saved: _References | None) -> None:
+        """Put back references saved by :meth:`save` (after restoring the state)."""
+        self.references = None if saved is None else saved.copy()
 
 
 class StanceTracker:
@@ -176,10 +171,10 @@ class StanceTracker:
     floor, the heading 0.08 rad off) at the start of every place. After anything else has
     stepped the robot, a tracker starts from the measurement."""
 
-    def __init__(self, physics: UBotPhysics, tilt: float = DEFAULT_MUJOCO.stance_tilt) -> None:
-        self.physics = physics
+    def __init__(self, hold: StanceHold, tilt: float = DEFAULT_MUJOCO.stance_tilt) -> None:
+        physics = self.physics = hold.physics
         self.tilt = tilt
-        layout = _arm_layout(physics)
+        layout = hold.layout
         self.scratch = layout.scratch
         self.r = physics.params.wheel_radius
         self.track = physics.params.track_width
@@ -205,7 +200,7 @@ class StanceTracker:
         }
         # axle-midpoint position of the free joint's origin, and heading
         self.desired = np.array([physics.data.qpos[0], physics.data.qpos[1], physics.heading()])
-        last = _LAST.get(physics)
+        last = hold.references
         if last is not None and last.time == physics.data.time:
             self.wheels.ref = dict(last.wheels)
             self.desired = last.desired.copy()
@@ -219,7 +214,7 @@ class StanceTracker:
         self._references = _References(
             now, self.wheels.ref, self.desired, self.arm_q, self.targets, self.sag
         )
-        _LAST[physics] = self._references
+        hold.references = self._references
 
     def move_base(self, forward: float, turn: float) -> None:
         """Roll the desired base ``forward`` metres and turn it ``turn`` rad (ccw)."""

@@ -31,8 +31,6 @@ REACH_MARGIN = 1.0
 MARGIN_MEMO_SIZE = 1 << 16
 """Most stability margins :func:`stability_margin` remembers (then it starts afresh)."""
 
-_MARGINS: dict[tuple[tuple[float, ...], ...], float] = {}
-
 
 def stability_margin(point: np.ndarray, support: list[np.ndarray]) -> float:
     """:func:`dexmo.ubot.support.stability_margin`, memoised on the exact coordinates.
@@ -40,13 +38,13 @@ def stability_margin(point: np.ndarray, support: list[np.ndarray]) -> float:
     A quasi-static episode asks for the same polygon and point again and again (learning the
     forward task: 9,602 margins, 3,128 distinct), and the margin is a pure function of the
     floats it reads, so a remembered one is the same number."""
-    key = (tuple(point.tolist()), *[tuple(p.tolist()) for p in support])
-    margin = _MARGINS.get(key)
-    if margin is None:
-        if len(_MARGINS) >= MARGIN_MEMO_SIZE:
-            _MARGINS.clear()
-        margin = _MARGINS[key] = _support.stability_margin(point, support)
-    return margin
+    return _margin((tuple(point.tolist()), *[tuple(p.tolist()) for p in support]))
+
+
+@functools.lru_cache(maxsize=MARGIN_MEMO_SIZE)
+def _margin(key: tuple[tuple[float, ...], ...]) -> float:
+    point, *support = key
+    return _support.stability_margin(np.array(point), [np.array(p) for p in support])
 
 
 LATERAL_RANGE = 0.10
