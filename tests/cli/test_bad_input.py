@@ -185,11 +185,18 @@ def test_reproduce_replaces_the_earlier_run_whole(tmp_path, monkeypatch):
     monkeypatch.setattr(cmd, "run_reproduction", finished)
     result = runner.invoke(app, ["reproduce", "--out", str(out)])
     assert result.exit_code == 0, result.output
-    assert sorted(p.name for p in out.iterdir()) == ["notes.txt", "report.html", "results.json"]
-    assert json.loads((out / "results.json").read_text())["files"] == [
+    assert sorted(p.name for p in out.iterdir()) == [
+        "notes.txt",
         "report.html",
         "results.json",
+        "results.md",
     ]
+    assert json.loads((out / "results.json").read_text())["files"] == [
+        "report.html",
+        "results.md",
+        "results.json",
+    ]
+    assert (out / "results.md").read_text().startswith("# Reproduction results")
 
 
 def test_reproduce_out_a_file(tmp_path):

@@ -380,7 +380,12 @@ def test_builds_that_killed_runs_left_are_removed_at_the_next_start(tmp_path, mo
     result = runner.invoke(app, ["reproduce", "--out", str(out)])
     assert result.exit_code == 0, result.output
     assert "removed 2 unfinished build(s)" in result.output
-    assert sorted(p.name for p in out.iterdir()) == [".user-notes", "report.html", "results.json"]
+    assert sorted(p.name for p in out.iterdir()) == [
+        ".user-notes",
+        "report.html",
+        "results.json",
+        "results.md",
+    ]
 
 
 # --- F8: two runs into one directory --------------------------------------------------------

@@ -110,3 +110,29 @@ def test_the_page_script_would_see_a_broken_number_and_small_figure_text(tmp_pat
     check = inspect_page(page, tmp_path / "bad.png", width=420, height=400)
     assert 'data-broken-numbers="1"' in check.dom
     assert 'data-figure-text-px="2.0"' in check.dom
+
+
+def test_the_results_page_is_made_from_results_json_alone(quick_report):
+    from dexmo.report.comparison import comparison_rows
+    from dexmo.report.results_page import results_markdown
+
+    _, results = quick_report
+    page = results_markdown(results)
+    # what results.json holds gives the same page: nothing else goes into it
+    assert results_markdown(json.loads(json.dumps(results, indent=2))) == page
+    rows = comparison_rows(results)
+    for row in rows:
+        assert f"| {row.quantity.replace('|', chr(92) + '|')} |" in page
+    assert page.count("\n| ") >= len(rows) + 4 + len(results["tour"]["phases"])
+    assert "(`--quick`, seed 0" in page and "## The postural tour in physics" in page
+
+
+def test_docs_results_is_the_page_of_docs_results_json():
+    from pathlib import Path
+
+    from dexmo.report.results_page import results_markdown
+
+    docs = Path(__file__).resolve().parents[2] / "docs"
+    results = json.loads((docs / "results.json").read_text())
+    assert not results["quick"]  # the committed page is a full reproduction's
+    assert (docs / "results.md").read_text() == results_markdown(results)

@@ -60,26 +60,39 @@ def publish(build: Path, out: Path, results: dict[str, Any]) -> None:
         (out / stale).unlink(missing_ok=True)
     for name in names:
         os.replace(build / name, out / name)
-    atomic.write_text(out / "results.json", json.dumps(results, indent=2, sort_keys=True) + "\n")
+    # in the order the report and the results page read them (a fixed order, run after run)
+    atomic.write_text(out / "results.json", json.dumps(results, indent=2) + "\n")
 
 
 def reproduce(
     out: Path = typer.Option(Path("reproduction"), help="Output directory."),
     quick: bool = typer.Option(False, help="Fewer runs, for a first look (minutes, not ten)."),
     seed: int = typer.Option(0, min=0, help="Seed of every random choice."),
+    docs: Path | None = typer.Option(
+        None, help="Also copy results.json and results.md here (the repository's docs/)."
+    ),
 ) -> None:
-    """Reproduce the paper's results and write DIR/results.json and DIR/report.html."""
+    """Reproduce the paper's results and write DIR/results.json, DIR/results.md and
+    DIR/report.html."""
     check_output_dir(out, "--out")
+    if docs is not None:
+        check_output_dir(docs, "--docs")
     with output_lock(out):
         removed = remove_stale_builds(out)
         if removed:
             typer.echo(f"removed {removed} unfinished build(s) of killed runs from {out}", err=True)
         _reproduce_into(out, quick, seed)
-    typer.echo(f"wrote {out / 'results.json'} and {out / 'report.html'}")
+    typer.echo(f"wrote {out / 'results.json'}, {out / 'results.md'} and {out / 'report.html'}")
+    if docs is not None:
+        for name in ("results.json", "results.md"):
+            atomic.write_text(docs / name, (out / name).read_text())
+        typer.echo(f"copied results.json and results.md into {docs}")
 
 
 def _reproduce_into(out: Path, quick: bool, seed: int) -> None:
     from rich.progress import BarColumn, Progress, SpinnerColumn, TimeElapsedColumn
+
+    from dexmo.report.results_page import results_markdown
 
     build = Path(tempfile.mkdtemp(prefix=f"{BUILD_PREFIX}{out.name or 'reproduction'}.", dir=out))
     try:
@@ -97,6 +110,7 @@ def _reproduce_into(out: Path, quick: bool, seed: int) -> None:
                 bar.update(task, description=label, advance=1)
 
             results = run_reproduction(build, quick=quick, seed=seed, progress=advance)
+        atomic.write_text(build / "results.md", results_markdown(results))
         publish(build, out, results)
     except BaseException as exc:  # Ctrl-C, or SIGTERM / SIGHUP (guarded)
         stop = interruption(exc)

@@ -18,6 +18,7 @@ import networkx as nx  # noqa: E402
 
 from dexmo import __version__  # noqa: E402
 from dexmo.posture.graph import transition_graph  # noqa: E402
+from dexmo.report.comparison import ComparisonRow, comparison_rows  # noqa: E402
 from dexmo.report.style import (  # noqa: E402
     READABLE_TEXT_PX,
     min_text_px,
@@ -137,124 +138,12 @@ def _yes_no(ok: bool) -> str:
     return '<span class="ok">yes</span>' if ok else '<span class="no">no</span>'
 
 
-def _row(quantity: str, paper: str, ours: str, reproduced: bool | None, note: str = "") -> str:
-    mark = (
-        ""
-        if reproduced is None
-        else ('<span class="ok">yes</span>' if reproduced else '<span class="no">no</span>')
-    )
+def _row(row: ComparisonRow) -> str:
+    mark = "" if row.reproduced is None else _yes_no(row.reproduced)
     return (
-        f"<tr><td>{html.escape(quantity)}</td><td>{html.escape(paper)}</td>"
-        f"<td>{html.escape(ours)}</td><td>{mark}</td><td>{html.escape(note)}</td></tr>"
+        f"<tr><td>{html.escape(row.quantity)}</td><td>{html.escape(row.paper)}</td>"
+        f"<td>{html.escape(row.ours)}</td><td>{mark}</td><td>{html.escape(row.note)}</td></tr>"
     )
-
-
-def _strictly_decreasing(values: list[float]) -> bool:
-    return all(a > b for a, b in zip(values, values[1:], strict=False))
-
-
-def _successes(d: dict[str, Any]) -> str:
-    return f"{sum(d['succeeded'])}/{len(d['succeeded'])}"
-
-
-def _continuing_rows(results: dict[str, Any]) -> list[str]:
-    """The other reading of the protocol: one continuing episode (dexmo.learn.experiment)."""
-    continuing = results.get("knuckle_learning_continuing")
-    if not continuing:
-        return []
-    rows = []
-    for task in ("forward", "rotate"):
-        conc, single = continuing[f"{task}_concurrent"], continuing[f"{task}_single"]
-        rows.append(
-            _row(
-                f"{task}: the same in one continuing episode",
-                "",
-                f"{conc['mean']:.1f} ± {conc['std']:.1f} steps",
-                None,
-                f"the other reading of the paper's 'single trial': the robot is never put back "
-                f"in the quadruped; policies that succeed: concurrent {_successes(conc)}, "
-                f"single {_successes(single)}",
-            )
-        )
-    return rows
-
-
-def _learning_rows(results: dict[str, Any]) -> list[str]:
-    rows = []
-    for key in ("forward_concurrent", "rotate_concurrent"):
-        d = results["knuckle_learning"][key]
-        single = results["knuckle_learning"][key.replace("concurrent", "single")]
-        n = len(d["succeeded"])
-        if key.startswith("forward"):
-            verb, mean = "walk", f"{sum(d['greedy_translation_m']) / n:+.2f} m"
-        else:
-            verb, mean = "turn in place", f"{sum(d['greedy_rotation_rad']) / n:+.2f} rad"
-        ratio = d["mean"] / d["paper_mean"]
-        rows.append(
-            _row(
-                f"{d['task']}: steps to a fixed greedy policy (Sec. IV-C, {d['protocol']})",
-                f"{d['paper_mean']}",
-                f"{d['mean']:.1f} ± {d['std']:.1f} ({n} runs)",
-                0.5 <= ratio <= 2.0,
-                f"{ratio:.1f} times the paper's (within a factor of 2 counts as reproduced); "
-                f"single controllers only: "
-                f"{single['mean']:.0f} steps",
-            )
-        )
-        figure = "Fig. 6" if key.startswith("forward") else "Fig. 7"
-        rows.append(
-            _row(
-                f"{d['task']}: the converged greedy policy does the task ({figure})",
-                "yes",
-                f"{_successes(d)} {verb}, {mean} in 50 actions",
-                sum(d["succeeded"]) == n,
-                f"success = {d['success_criterion']}; single controllers only: "
-                f"{_successes(single)}",
-            )
-        )
-    return rows
-
-
-def _learner_rows(results: dict[str, Any]) -> list[str]:
-    """Learners beyond the paper (dexmo.learn.model_based): steps against the paper's."""
-    learners = results.get("knuckle_learners")
-    if not learners:
-        return []
-    rows = []
-    for task in ("forward", "rotate"):
-        runs = {k.removesuffix(f"_{task}"): d for k, d in learners.items() if d["task"] == task}
-        best = min(runs, key=lambda k: runs[k]["mean"])
-        d = runs[best]
-        ratio = d["mean"] / d["paper_mean"]
-        others = ", ".join(
-            f"{name} {r['mean']:.0f} ({_successes(r)})" for name, r in runs.items() if name != best
-        )
-        rows.append(
-            _row(
-                f"{task}: steps to a fixed policy, best model-based learner ({best})",
-                f"{d['paper_mean']} (Q-learning)",
-                f"{d['mean']:.1f} ± {d['std']:.1f}, {_successes(d)} succeed",
-                None,
-                f"{ratio:.2f} times the paper's steps, learning its model on-line in the same "
-                f"single trial (target 0.5); others: {others}",
-            )
-        )
-    rmax = results.get("fig8_rmax_end_values")
-    if rmax:
-        gaits = {"forward": "4+8, 10, 4+9, 11", "rotate": "8, 10, 6+9, 11"}
-        for task, unit in (("forward", "m"), ("rotate", "rad")):
-            conc, single = rmax[f"{task}_concurrent"], rmax[f"{task}_single"]
-            rows.append(
-                _row(
-                    f"Fig. 8 with R-max: {task}, concurrent vs single after 50 actions",
-                    "concurrent > single",
-                    f"{conc:+.2f} / {single:+.2f} {unit}",
-                    conc > single,
-                    "R-max tries every pair it can reach before it settles, and finds the "
-                    f"concurrent gait ({gaits[task]}) that Q-learning misses",
-                )
-            )
-    return rows
 
 
 def _torques_section(results: dict[str, Any], media: dict[str, Path]) -> str:
@@ -375,42 +264,7 @@ def _physics_section(results: dict[str, Any], media: dict[str, Path]) -> str:
 
 def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> Path:
     """Write ``out/report.html`` from ``results`` (the results.json dictionary) and media files."""
-    states = results["knuckle_states"]
-    fig8 = results["figures"]["fig8_end_values"]
-    table = [
-        _row(
-            "allowable actions (Sec. IV-B)",
-            str(states["paper_allowable_actions"]),
-            str(states["allowable_actions"]),
-            states["allowable_actions"] == states["paper_allowable_actions"],
-        ),
-        _row(
-            "reachable states",
-            str(states["paper_reachable_states"]),
-            str(states["reachable_states"]),
-            states["reachable_states"] == states["paper_reachable_states"],
-            "dexmo's default rules, under which a gait walks (dexmo.knuckle.transitions); "
-            f"{states.get('reachable_states_base_relative_rules', '?')} under dexmo's earlier "
-            "base-relative rules",
-        ),
-        _row("valid state-action pairs", "not given", str(states["transitions"]), None),
-        *_learning_rows(results),
-        *_learner_rows(results),
-        *_continuing_rows(results),
-        *(
-            _row(
-                f"Fig. 8{panel}: {what} after 50 actions, concurrent vs single vs random",
-                "concurrent > single > random",
-                " / ".join(f"{v:+.2f} {unit}" for v in fig8[key].values()),
-                _strictly_decreasing(list(fig8[key].values())),
-                ", ".join(fig8[key]),
-            )
-            for panel, what, key, unit in (
-                ("a", "forward", "forward_m", "m"),
-                ("b", "rotation", "rotation_rad", "rad"),
-            )
-        ),
-    ]
+    table = [_row(row) for row in comparison_rows(results)]
     quick_html = (
         '<p class="quick" id="quick-mode">Quick mode (<code>--quick</code>): 3 runs per '
         "configuration and 3 tour seeds instead of 10, 1 physics learning run per configuration "
