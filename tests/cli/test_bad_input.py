@@ -4,13 +4,9 @@ import pytest
 from typer.testing import CliRunner
 
 from dexmo.cli import app
+from tests.cli.helpers import finished_reproduction, flat
 
 runner = CliRunner()
-
-
-def flat(output: str) -> str:
-    """The output with rich's box drawing and line wrapping removed."""
-    return " ".join(output.replace("│", " ").replace("╭", " ").replace("╰", " ").split())
 
 
 @pytest.mark.parametrize(
@@ -178,11 +174,7 @@ def test_reproduce_replaces_the_earlier_run_whole(tmp_path, monkeypatch):
     (out / "tour.mp4").write_bytes(b"old video")
     (out / "notes.txt").write_text("the user's own file")
 
-    def finished(build, **_kwargs):
-        (build / "report.html").write_text("new report")
-        return {"seed": 0}
-
-    monkeypatch.setattr(cmd, "run_reproduction", finished)
+    monkeypatch.setattr(cmd, "run_reproduction", finished_reproduction)
     result = runner.invoke(app, ["reproduce", "--out", str(out)])
     assert result.exit_code == 0, result.output
     assert sorted(p.name for p in out.iterdir()) == [

@@ -16,16 +16,12 @@ from typer.testing import CliRunner
 
 from dexmo.cli import app
 from dexmo.ubot.params import DEFAULT_PARAMETERS
+from tests.cli.helpers import finished_reproduction, flat
 
 runner = CliRunner()
 LIMIT = DEFAULT_PARAMETERS.max_standing_reel
 DEXMO = [str(Path(sys.executable).with_name("dexmo"))]
 """The console script a user runs (its ``main`` sets up the output streams)."""
-
-
-def flat(output: str) -> str:
-    """The output with rich's box drawing and line wrapping removed."""
-    return " ".join(output.replace("│", " ").replace("╭", " ").replace("╰", " ").split())
 
 
 def refused(result, code=2):
@@ -372,11 +368,7 @@ def test_builds_that_killed_runs_left_are_removed_at_the_next_start(tmp_path, mo
         (out / stale / "tour.mp4").write_bytes(b"partial")
     (out / ".user-notes").mkdir()  # hidden, but not a build: kept
 
-    def finished(build, **_kwargs):
-        (build / "report.html").write_text("new report")
-        return {"seed": 0}
-
-    monkeypatch.setattr(cmd, "run_reproduction", finished)
+    monkeypatch.setattr(cmd, "run_reproduction", finished_reproduction)
     result = runner.invoke(app, ["reproduce", "--out", str(out)])
     assert result.exit_code == 0, result.output
     assert "removed 2 unfinished build(s)" in result.output

@@ -1,25 +1,83 @@
 """``dexmo/KnuckleWalk-v0``: the knuckle-walking MDP of Sec. IV as a Gymnasium environment.
 
-* observation: the 11 controller-convergence bits (``MultiBinary(11)``);
-* action: an index into the 25 allowable actions (``Discrete(25)``; 11 without concurrency),
-  whose Table I labels are in ``env.action_labels``;
-* ``info["action_mask"]`` and :meth:`KnuckleWalkEnv.action_masks` (sb3-contrib's convention):
-  the actions valid in the current state (Table III). An invalid
-  action raises :class:`~dexmo.knuckle.exceptions.InvalidActionError` naming the table entries
-  that forbid it: it is never silently ignored;
-* reward: the task's (``forward``, ``rotate``, ``reverse``, ``ccw``; :mod:`dexmo.learn.tasks`);
-* an episode terminates only when the robot falls (the physics plant;
-  :data:`~dexmo.learn.experiment.FALL_REWARD`, the fall's message in ``info["fault"]``, the
-  observation :data:`~dexmo.knuckle.plant.FALLEN` with no valid action); ``gymnasium.make``
-  truncates it every 25 steps, as dexmo's learning protocol puts the robot back in the stable
-  quadruped (:data:`~dexmo.learn.experiment.EPISODE_LENGTH`); ``gymnasium.make(...,
-  max_episode_steps=-1)`` gives one continuing episode (``None`` means "the registered
-  default" to Gymnasium 1.x).
+## Description
 
-The plant is a constructor option: ``plant="quasistatic"`` (default), ``plant="mujoco"`` (the
-simulated uBot-5, :class:`~dexmo.plants.mujoco.plant.MuJoCoPlant`, with ``reel_kg`` on the
-inertial reel of Fig. 9 and its initial quadruped randomized by ``reset(seed=...)``), or any
-zero-argument callable returning a :class:`~dexmo.knuckle.plant.Plant`.
+The uBot-5 stands on its wheels and both knuckles (the stable quadruped of Fig. 2) and walks by
+running the closed-loop controllers of Table I: stance stabilizers, base motions, raising and
+placing an endpoint, alone or up to three at a time (Table II). Each step runs one such action
+to convergence (Sec. IV-A: "running the tripod stability controller until convergence is
+represented as a single discrete action"), on the fast quasi-static plant or on the simulated
+robot in MuJoCo. The task is a reward: walk forward, in reverse, or turn in place.
+
+## Action Space
+
+``Discrete(25)``: an index into the 25 allowable actions (11 with ``concurrency=False``); the
+labels are in ``env.action_labels`` (Table I ids joined by ``+``).
+
+| index | label | controllers |
+|---|---|---|
+| 0-10 | ``1`` ... ``11`` | one Table I controller: stabilize quadruped, left tripod, right tripod; forward, reverse, rotate cw, rotate ccw; raise left, raise right; place left, place right |
+| 11-24 | ``4+6`` ... ``5+7+8`` | the valid pairs and triples of Table II, e.g. ``4+9`` forward while raising the right endpoint |
+
+Only some actions are valid in a state (Table III and the stability rule): ``info["action_mask"]``
+and :meth:`KnuckleWalkEnv.action_masks` (sb3-contrib's convention) give them. An invalid action
+raises :class:`~dexmo.knuckle.exceptions.InvalidActionError` naming the table entries that forbid
+it; it is never silently ignored. ``action_space.sample()`` draws among the valid ones.
+
+## Observation Space
+
+``MultiBinary(11)``: bit ``i`` is 1 iff Table I controller ``i + 1`` is converged (Sec. IV-B).
+
+| bit | controller | 1 when |
+|---|---|---|
+| 0-2 | stabilize quadruped / left tripod / right tripod | the stance is supported and its COM within 3 cm of its ZMP |
+| 3-6 | forward / reverse / rotate cw / rotate ccw | the motion reached its stopping condition |
+| 7-8 | raise left / right | the endpoint is up |
+| 9-10 | place left / right | the endpoint was placed and carries load |
+
+``info`` also holds ``state`` (the bits as a tuple), ``pose`` (the axle's ``(x, y, heading)``
+from its start), ``action`` (the label run), ``forward`` and ``rotation_cw`` (the step's motion).
+
+## Rewards
+
+The task's (:mod:`dexmo.learn.tasks`): ``-ACTION_COST`` (0.05) per action, plus
+``TRANSLATION_GAIN`` (10) per metre forward (``forward``) or back (``reverse``), or
+``ROTATION_GAIN`` (5) per radian clockwise (``rotate``) or counter-clockwise (``ccw``) less
+``FOOTPRINT_GAIN`` (20) per metre of translation. A fall gives
+:data:`~dexmo.learn.experiment.FALL_REWARD` (-1).
+
+## Starting State
+
+The stable quadruped: on the quasi-static plant always the same configuration; on the MuJoCo
+plant the seed's quadruped (arm set-points perturbed, settled, stabilized), built anew when
+``reset(seed=...)`` names another seed.
+
+## Episode End
+
+* terminated: only when the robot falls (the MuJoCo plant): the fall's message is in
+  ``info["fault"]`` and the observation is :data:`~dexmo.knuckle.plant.FALLEN`, with no valid
+  action;
+* truncated: every 25 steps by ``gymnasium.make``, as dexmo's learning protocol puts the robot
+  back in the stable quadruped (:data:`~dexmo.learn.experiment.EPISODE_LENGTH`);
+  ``gymnasium.make(..., max_episode_steps=-1)`` gives one continuing episode (``None`` means
+  "the registered default" to Gymnasium 1.x).
+
+## Arguments
+
+| argument | default | meaning |
+|---|---|---|
+| ``task`` | ``"forward"`` | ``forward``, ``reverse``, ``rotate`` or ``ccw`` (also ``reset(options={"task": ...})``) |
+| ``concurrency`` | ``True`` | allow the pairs and triples of Table II (``False``: the 11 single controllers) |
+| ``plant`` | ``"quasistatic"`` | ``"quasistatic"``, ``"mujoco"`` (:class:`~dexmo.plants.mujoco.plant.MuJoCoPlant`), or a zero-argument callable returning a :class:`~dexmo.knuckle.plant.Plant` |
+| ``render_mode`` | ``None`` | ``"rgb_array"``: the ground plane of Fig. 4 (quasi-static), the tracking camera (MuJoCo) |
+| ``reel_kg`` | ``0.0`` | the inertial reel of Fig. 9 (MuJoCo plant), 0 to 10 kg |
+
+Each argument is checked by type and value: a wrong one is a :class:`TypeError` or
+:class:`ValueError` naming it.
+
+## Version History
+
+* v0: the MDP of Sec. IV-B on both plants, action masks, ``rgb_array`` rendering.
 """
 
 from __future__ import annotations
