@@ -1,8 +1,8 @@
 """The MuJoCo knuckle-walking plant: Table I actions run to convergence on the simulated uBot-5.
 
 :class:`MuJoCoPlant` implements :class:`dexmo.knuckle.plant.Plant`. An action's controllers run
-in the quasi-static plant's order: its stabilizer, its raise, its motions (concurrently, subject
-to the active stance), its place. Each runs in physics until its predicate converges or its
+in the order :mod:`dexmo.controllers.actions` writes once for both plants: its stabilizer, its
+raise, its motions (concurrently, subject to the active stance), its place. Each runs in physics until its predicate converges or its
 documented stopping condition or timeout (:mod:`~dexmo.plants.mujoco.stance`,
 :mod:`~dexmo.plants.mujoco.motion`, :mod:`~dexmo.plants.mujoco.endpoints`).
 
@@ -45,17 +45,12 @@ import mujoco
 import numpy as np
 
 from dexmo.controllers import forward_axis, to_base
+from dexmo.controllers.actions import Stage, action_plan
 from dexmo.knuckle.actions import Action, State
 from dexmo.knuckle.exceptions import PlantFault
 from dexmo.knuckle.plant import PEAK_TORQUE_KEY, StepResult
 from dexmo.knuckle.tables import (
-    CONTROLLERS,
-    MOTION,
     N_CONTROLLERS,
-    PLACE_LEFT,
-    PLACE_RIGHT,
-    RAISE_LEFT,
-    RAISE_RIGHT,
     STABILITY,
 )
 from dexmo.knuckle.transitions import DEFAULT_RULES, TransitionRules
@@ -181,45 +176,13 @@ class MuJoCoPlant:
     def execute(self, action: Action) -> StepResult:
         start = self._planar_pose()
         first = len(self.phases)
-        ids = action.controllers
-        for c in ids:
-            if c in STABILITY:
-                stance = STANCE_OF[c]
-                if stance != self.stance or not self._zmp_valid():
-                    # registered, and held world-fixed while it stays inside the stance
-                    self.zmp = self._register(stance)
-                self.stance = stance
-                self._run(stabilize(self.hold, stance, config=self.config, zmp=self.zmp))
-                if self.rules.stabilizers_reset_motion:
-                    self.motions = set()
-                self._base_moved()
-        for c in ids:
-            if c in (RAISE_LEFT, RAISE_RIGHT):
-                side = SIDE_OF[c]
-                self._run(raise_endpoint(self.hold, side, hold_s=0.0, config=self.config))
-                self.placed[side] = False
-        motions = tuple(c for c in ids if c in MOTION)
-        if motions:
-            names = tuple(CONTROLLERS[c - 1] for c in motions)
-            phase, predicate = run_motion(self.hold, names, self.stance, self.zmp, self.config)
-            self._run(phase)
-            if predicate.converged or "stopped" in phase.note:
-                self.motions = set(motions)
-            self._base_moved()
-        for c in ids:
-            if c in (PLACE_LEFT, PLACE_RIGHT):
-                side = SIDE_OF[c]
-                if self._knuckle_down(side) and self.rules.place_requires_raised:
-                    continue  # a loaded knuckle is held by friction: placing it does nothing
-                if self._knuckle_down(side):
-                    self._run(raise_endpoint(self.hold, side, hold_s=0.0, config=self.config))
-                self._run(place_endpoint(self.hold, side, config=self.config))
-                self.placed[side] = True
-                if self.rules.place_makes_stance:
-                    # the resulting tripod has COM = ZMP: the converged stance, its ZMP afresh
-                    self.stance = TRIPOD_OF[side]
-                    self.zmp = self._register(self.stance)
-                    self.motions = set()
+        for stage in action_plan(action).stages:  # the order both plants run (one place)
+            {
+                "stabilize": self._stabilize,
+                "raise": self._raise,
+                "move": self._move,
+                "place": self._place,
+            }[stage.kind](stage)
         state = self.state
         if not any(state[k - 1] for k in STABILITY):
             raise PlantFault(
@@ -235,6 +198,44 @@ class MuJoCoPlant:
             rotation_cw=float(-(h - h0)),
             info=self._action_info(self.phases[first:]),
         )
+
+    # --- the stages of an action (dexmo.controllers.actions) ---------------------------------
+    def _stabilize(self, stage: Stage) -> None:
+        stance = STANCE_OF[stage.controllers[0]]
+        if stance != self.stance or not self._zmp_valid():
+            # registered, and held world-fixed while it stays inside the stance
+            self.zmp = self._register(stance)
+        self.stance = stance
+        self._run(stabilize(self.hold, stance, config=self.config, zmp=self.zmp))
+        if self.rules.stabilizers_reset_motion:
+            self.motions = set()
+        self._base_moved()
+
+    def _raise(self, stage: Stage) -> None:
+        side = SIDE_OF[stage.controllers[0]]
+        self._run(raise_endpoint(self.hold, side, hold_s=0.0, config=self.config))
+        self.placed[side] = False
+
+    def _move(self, stage: Stage) -> None:
+        phase, predicate = run_motion(self.hold, stage.names, self.stance, self.zmp, self.config)
+        self._run(phase)
+        if predicate.converged or "stopped" in phase.note:
+            self.motions = set(stage.controllers)
+        self._base_moved()
+
+    def _place(self, stage: Stage) -> None:
+        side = SIDE_OF[stage.controllers[0]]
+        if self._knuckle_down(side) and self.rules.place_requires_raised:
+            return  # a loaded knuckle is held by friction: placing it does nothing
+        if self._knuckle_down(side):
+            self._run(raise_endpoint(self.hold, side, hold_s=0.0, config=self.config))
+        self._run(place_endpoint(self.hold, side, config=self.config))
+        self.placed[side] = True
+        if self.rules.place_makes_stance:
+            # the resulting tripod has COM = ZMP: the converged stance, its ZMP afresh
+            self.stance = TRIPOD_OF[side]
+            self.zmp = self._register(self.stance)
+            self.motions = set()
 
     def _action_info(self, phases: list[Phase]) -> dict[str, float]:
         """An action's simulated duration (s) and, per actuator, its peak |torque| (N m) under

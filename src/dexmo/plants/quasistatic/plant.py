@@ -73,11 +73,11 @@ from typing import ClassVar
 
 import numpy as np
 
+from dexmo.controllers.actions import action_plan
 from dexmo.knuckle.actions import Action, State
 from dexmo.knuckle.exceptions import PlantFault
 from dexmo.knuckle.plant import StepResult
 from dexmo.knuckle.tables import (
-    MOTION,
     N_CONTROLLERS,
     PLACE_LEFT,
     PLACE_RIGHT,
@@ -173,19 +173,16 @@ class QuasiStaticPlant:
         if hit is not None:
             return hit
         ep = Episode(self, config)
-        ids = action.controllers
-        for c in ids:
-            if c in STABILITY:
-                ep.stabilize(c)
-        for c in ids:
-            if c in (RAISE_LEFT, RAISE_RIGHT):
-                ep.raise_endpoint(SIDE_SIGN[SIDE_OF[c]])
-        motions = tuple(c for c in ids if c in MOTION)
-        if motions:
-            ep.move(motions)
-        for c in ids:
-            if c in (PLACE_LEFT, PLACE_RIGHT):
-                ep.place_endpoint(SIDE_SIGN[SIDE_OF[c]])
+        for stage in action_plan(action).stages:  # the order both plants run (one place)
+            first = stage.controllers[0]
+            if stage.kind == "stabilize":
+                ep.stabilize(first)
+            elif stage.kind == "raise":
+                ep.raise_endpoint(SIDE_SIGN[SIDE_OF[first]])
+            elif stage.kind == "move":
+                ep.move(stage.controllers)
+            else:
+                ep.place_endpoint(SIDE_SIGN[SIDE_OF[first]])
         result = (ep.configuration(), np.round(ep.pose / SNAP) * SNAP)
         self._cache[key] = result
         return result

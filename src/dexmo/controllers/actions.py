@@ -1,0 +1,92 @@
+r"""An action's controllers in the order a plant runs them, written once for both plants.
+
+An action of Sec. IV-B is a set of up to three Table I controllers (Table II). Every plant runs
+it the same way:
+
+1. its stance stabilizer (there is at most one), which registers and converges the stance;
+2. its raise controllers, subject to the active stance (the remaining support must hold);
+3. its base motions, concurrently and subject to the active stance: the stance's knuckles stay
+   where they are while the base rolls or turns, until the motions' stopping condition;
+4. its place controllers, subject to the active stance; under the default rules a place forms
+   its side's tripod, which becomes the active stance.
+
+:func:`action_plan` builds that order once per action (:class:`ActionPlan`), and the
+quasi-static plant (:meth:`dexmo.plants.quasistatic.QuasiStaticPlant.transition`) and the MuJoCo
+plant (:meth:`dexmo.plants.mujoco.plant.MuJoCoPlant.execute`) both iterate its stages; neither
+writes the order again. ``str(plan)`` prints it with the paper's operator, e.g.
+``"stabilize_left_tripod; (forward, rotate_clockwise) ◁ stance; place_right ◁ stance"``.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+from typing import Literal
+
+from dexmo.basis.composition import SUBJECT_TO
+from dexmo.knuckle.actions import Action
+from dexmo.knuckle.tables import (
+    CONTROLLERS,
+    MOTION,
+    PLACE_LEFT,
+    PLACE_RIGHT,
+    RAISE_LEFT,
+    RAISE_RIGHT,
+)
+from dexmo.knuckle.tables import STABILITY as STABILIZERS
+
+StageKind = Literal["stabilize", "raise", "move", "place"]
+
+STAGE_ORDER: tuple[tuple[StageKind, tuple[int, ...]], ...] = (
+    ("stabilize", STABILIZERS),
+    ("raise", (RAISE_LEFT, RAISE_RIGHT)),
+    ("move", MOTION),
+    ("place", (PLACE_LEFT, PLACE_RIGHT)),
+)
+"""The kinds of stage, in the order they run, and the Table I controllers of each kind."""
+
+
+@dataclass(frozen=True)
+class Stage:
+    """Controllers of one kind that run together: one stabilizer, raise or place, or every
+    motion of the action (concurrently)."""
+
+    kind: StageKind
+    controllers: tuple[int, ...]
+    """Table I ids, ascending."""
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(CONTROLLERS[c - 1] for c in self.controllers)
+
+    def __str__(self) -> str:
+        if self.kind == "stabilize":
+            return self.names[0]
+        what = self.names[0] if len(self.names) == 1 else f"({', '.join(self.names)})"
+        return f"{what} {SUBJECT_TO} stance"
+
+
+@dataclass(frozen=True)
+class ActionPlan:
+    """An action's stages in the order a plant runs them (module docstring)."""
+
+    action: Action
+    stages: tuple[Stage, ...]
+
+    def __str__(self) -> str:
+        return "; ".join(str(stage) for stage in self.stages)
+
+
+@functools.cache
+def action_plan(action: Action) -> ActionPlan:
+    """The :class:`ActionPlan` of ``action`` (built once per action: actions are values)."""
+    stages: list[Stage] = []
+    for kind, ids in STAGE_ORDER:
+        chosen = tuple(c for c in action.controllers if c in ids)
+        if not chosen:
+            continue
+        if kind == "move":
+            stages.append(Stage(kind, chosen))  # the motions run concurrently
+        else:
+            stages.extend(Stage(kind, (c,)) for c in chosen)
+    return ActionPlan(action, tuple(stages))

@@ -1,0 +1,57 @@
+"""An action's order, written once (dexmo.controllers.actions), and both plants follow it."""
+
+import pytest
+
+from dexmo.controllers.actions import STAGE_ORDER, action_plan
+from dexmo.knuckle import KnuckleMDP
+from dexmo.knuckle.actions import Action
+
+KINDS = [kind for kind, _ in STAGE_ORDER]
+
+
+@pytest.mark.parametrize("action", KnuckleMDP().actions, ids=lambda a: a.label)
+def test_every_allowable_action_runs_each_of_its_controllers_once_in_stage_order(action):
+    plan = action_plan(action)
+    ran = [c for stage in plan.stages for c in stage.controllers]
+    assert sorted(ran) == list(action.controllers)
+    kinds = [stage.kind for stage in plan.stages]
+    assert kinds == sorted(kinds, key=KINDS.index)  # stabilize, raise, move, place
+    assert kinds.count("move") <= 1  # the motions of an action run together
+    assert all(len(s.controllers) == 1 for s in plan.stages if s.kind != "move")
+
+
+@pytest.mark.parametrize(
+    ("ids", "printed"),
+    [
+        ((2,), "stabilize_left_tripod"),
+        ((4, 9), "raise_right ◁ stance; forward ◁ stance"),
+        ((4, 6, 9), "raise_right ◁ stance; (forward, rotate_clockwise) ◁ stance"),
+        ((11,), "place_right ◁ stance"),
+    ],
+)
+def test_a_plan_prints_as_the_paper_writes_composition(ids, printed):
+    assert str(action_plan(Action(ids))) == printed
+
+
+def test_a_plan_is_built_once_per_action():
+    assert action_plan(Action((4, 9))) is action_plan(Action((9, 4)))
+
+
+@pytest.mark.parametrize("plant_module", ["quasistatic.plant", "mujoco.plant"])
+def test_both_plants_run_an_action_by_its_plan(plant_module, monkeypatch):
+    import importlib
+
+    module = importlib.import_module(f"dexmo.plants.{plant_module}")
+    asked = []
+
+    def spy(action):
+        asked.append(action)
+        return action_plan(action)
+
+    monkeypatch.setattr(module, "action_plan", spy)
+    if plant_module == "quasistatic.plant":
+        plant = module.QuasiStaticPlant()
+    else:
+        plant = module.MuJoCoPlant(0)
+    plant.execute(Action((3,)))
+    assert asked == [Action((3,))]
