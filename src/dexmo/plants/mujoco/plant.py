@@ -2,9 +2,10 @@
 
 :class:`MuJoCoPlant` implements :class:`dexmo.knuckle.plant.Plant`. An action's controllers run
 in the order :mod:`dexmo.controllers.actions` writes once for both plants: its stabilizer, its
-raise, its motions (concurrently, subject to the active stance), its place. Each runs in physics until its predicate converges or its
-documented stopping condition or timeout (:mod:`~dexmo.plants.mujoco.stance`,
-:mod:`~dexmo.plants.mujoco.motion`, :mod:`~dexmo.plants.mujoco.endpoints`).
+raise, its motions (concurrently, subject to the active stance), its place. Each runs in
+physics until its predicate converges or its documented stopping condition or timeout
+(:mod:`~dexmo.plants.mujoco.stance`, :mod:`~dexmo.plants.mujoco.motion`,
+:mod:`~dexmo.plants.mujoco.endpoints`).
 
 **State bits** are read from the controllers' predicates measured in physics, not copied from
 the transition rules:
