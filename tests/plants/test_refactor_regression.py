@@ -1,6 +1,8 @@
-"""Moving the controllers into :mod:`dexmo.controllers` and the plant into
-:mod:`dexmo.plants.quasistatic` (issue 11) changed no transition: the reachable states and the
-learned numbers for seeds 0-9 equal those recorded before the move (``data/``)."""
+"""The quasi-static MDP and what the paper's Q-learning learns on it are pinned: the reachable
+states and, for seeds 0-9, the steps to a fixed policy and the greedy gaits' translation and
+rotation equal those recorded at commit 6a54bec (``data/``; every refactor since must keep them).
+Whether a gait *succeeds* is a criterion applied to these numbers (:mod:`dexmo.learn.success`,
+tested with the learners), not part of what is pinned: it changed in issue 27."""
 
 import json
 from pathlib import Path
@@ -20,10 +22,10 @@ def test_reachable_states_and_pairs_are_unchanged():
 
 
 @pytest.mark.parametrize("task", ["forward", "rotate"])
-def test_learned_numbers_for_seeds_0_to_9_are_unchanged(task):
+def test_seeds_0_to_9_learn_the_recorded_steps_and_gaits(task):
     summary = run_experiments(task, 10, seed=0).to_dict()
     recorded = RECORDED[task]
-    for key in ("seeds", "convergence_steps", "succeeded"):
+    for key in ("seeds", "convergence_steps"):
         assert summary[key] == recorded[key], key
     for key in ("greedy_translation_m", "greedy_rotation_rad"):
         assert summary[key] == pytest.approx(recorded[key], abs=1e-12), key

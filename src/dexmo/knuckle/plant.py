@@ -15,6 +15,10 @@ PEAK_TORQUE_KEY = "peak_nm."
 """Prefix of the :attr:`StepResult.info` keys in which a plant that measures torques reports an
 action's peak |torque| per actuator (N m): ``peak_nm.<actuator>``."""
 
+PLACE_MISS_KEY = "place_miss_m."
+"""Prefix of the :attr:`StepResult.info` keys in which a plant reports, for each place an action
+ran, how far (m) the placed knuckle ended from its place target: ``place_miss_m.<side>``."""
+
 FALLEN: State = (0,) * N_CONTROLLERS
 """The state a learner is shown after a fall: no controller converged, so no action is valid
 (a dead end, :func:`dexmo.knuckle.validity.is_stable`); the episode ends and the plant is reset."""

@@ -27,9 +27,10 @@ from typing import Protocol
 
 import numpy as np
 
+from dexmo.controllers.parameters import DEFAULT_CONTROL
 from dexmo.knuckle.actions import Action, State
 from dexmo.knuckle.exceptions import PlantFault
-from dexmo.knuckle.plant import FALLEN, Plant, StepResult, plant_name
+from dexmo.knuckle.plant import FALLEN, PLACE_MISS_KEY, Plant, StepResult, plant_name
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.learn.model_based import make_learner
 from dexmo.learn.qlearning import ALPHA, EPSILON, GAMMA, TabularLearner
@@ -98,6 +99,11 @@ class ExperimentResult:
     """Falls while learning (module docstring)."""
     plant: str = "quasistatic"
     """The name of the plant it learned on."""
+    place_misses: int = 0
+    """Places while learning that ended farther than ``place_tolerance`` from their target
+    (:data:`~dexmo.knuckle.plant.PLACE_MISS_KEY`; none on a plant that does not report them)."""
+    worst_place_miss_m: float = 0.0
+    """The largest such distance while learning (m)."""
 
     @property
     def greedy_translation_m(self) -> float:
@@ -179,6 +185,9 @@ class PlantSession:
         self.state: State = plant.reset()
         self.falls = 0
         """Actions that ended in a fall (module docstring)."""
+        self.place_misses = 0
+        """Places that ended farther than ``place_tolerance`` from their target."""
+        self.worst_place_miss_m = 0.0
         self.last_fault = ""
 
     def reset(self) -> tuple[State, tuple[int, ...]]:
@@ -195,6 +204,10 @@ class PlantSession:
             self.state = FALLEN
             return FALL_REWARD, FALLEN, ()
         self.state = result.state
+        for key, miss in result.info.items():
+            if key.startswith(PLACE_MISS_KEY):
+                self.worst_place_miss_m = max(self.worst_place_miss_m, miss)
+                self.place_misses += miss > DEFAULT_CONTROL.place_tolerance
         return self.reward_of(result), self.state, self.mdp.valid_action_indices(self.state)
 
 
@@ -296,4 +309,6 @@ def learn(
         learner,
         session.falls,
         plant_name(plant),
+        session.place_misses,
+        session.worst_place_miss_m,
     )

@@ -70,6 +70,8 @@ class Summary:
             "success_criterion": criterion(self.task) + ", without a fall",
             "falls": [r.falls for r in self.results],
             "greedy_falls": [r.greedy_trace.falls for r in self.results],
+            "place_misses": [r.place_misses for r in self.results],
+            "worst_place_miss_m": [r.worst_place_miss_m for r in self.results],
         }
 
 

@@ -16,8 +16,11 @@ WALK_MIN_FORWARD_M = 0.3
 """A forward (reverse) policy walks if its 50 greedy actions make at least this much net
 progress along (against) the heading ..."""
 
-WALK_MAX_TURN_RAD = 1.0
-"""... turning no more than this either way (a shuffle-turn is not a gait)."""
+WALK_MAX_TURN_RAD = 0.3
+"""... turning no more than this either way over those 50 actions: a gait that turns is not a
+forward gait. It was 1.0 rad until issue 27 measured, on held-out seeds 8353 and 9011, a
+"forward" policy in physics that turned 0.80 rad (46 degrees) over 0.42 m and counted as a
+success. The same criterion on both plants."""
 
 TURN_MIN_RAD = 0.5
 """A rotate (ccw) policy turns if its 50 greedy actions rotate at least this much clockwise

@@ -13,7 +13,7 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from dexmo.knuckle.actions import Action, State, state_bits
-from dexmo.knuckle.plant import PEAK_TORQUE_KEY, Plant, StepResult, plant_name
+from dexmo.knuckle.plant import PEAK_TORQUE_KEY, PLACE_MISS_KEY, Plant, StepResult, plant_name
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.learn.experiment import Trace, run_policy
 
@@ -35,6 +35,8 @@ class WalkStep:
     fell: bool = False
     fault: str = ""
     peak_torques_nm: dict[str, float] = field(default_factory=dict)
+    place_miss_m: dict[str, float] = field(default_factory=dict)
+    """Per place the action ran, how far (m) its knuckle ended from the place target."""
 
 
 @dataclass
@@ -110,6 +112,11 @@ def walk(
                 for k, v in info.items()
                 if k.startswith(PEAK_TORQUE_KEY)
             }
+            misses = {
+                k[len(PLACE_MISS_KEY) :]: round(v, 4)
+                for k, v in info.items()
+                if k.startswith(PLACE_MISS_KEY)
+            }
             step = WalkStep(
                 action.label,
                 float(info.get("simulated_s", 0.0)),
@@ -118,6 +125,7 @@ def walk(
                 result.rotation_cw,
                 state_bits(result.state),
                 peak_torques_nm=peaks,
+                place_miss_m=misses,
             )
         steps.append(step)
         if on_step is not None:

@@ -167,7 +167,9 @@ def place_endpoint(
         failures.append(f"{name}: the knuckle does not take load")
     miss = float(np.linalg.norm(physics.knuckle_position(side)[:2] - ground))
     note = f"placed {miss * 100:.1f} cm from its target"
-    return _endpoint_phase(physics, name, monitor, failures, note)
+    phase = _endpoint_phase(physics, name, monitor, failures, note)
+    phase.miss_m = miss
+    return phase
 
 
 def _endpoint_phase(

@@ -37,6 +37,8 @@ class Phase:
     (:class:`KnuckleSlip`; stances, endpoint moves, push-ups, the brace)."""
     failures: list[str] = field(default_factory=list)
     """Each end-of-phase check that failed, in words (:mod:`dexmo.plants.mujoco.checks`)."""
+    miss_m: float | None = None
+    """A place: how far (m) its knuckle ended from the place target."""
     static_torques_nm: dict[str, float] = field(default_factory=dict)
     """The torques that hold the configuration the phase ended in
     (:func:`dexmo.ubot.statics.static_torques`), where the route records them."""

@@ -49,7 +49,7 @@ from dexmo.controllers import forward_axis, to_base
 from dexmo.controllers.actions import Stage, action_plan
 from dexmo.knuckle.actions import Action, State
 from dexmo.knuckle.exceptions import PlantFault
-from dexmo.knuckle.plant import PEAK_TORQUE_KEY, StepResult
+from dexmo.knuckle.plant import PEAK_TORQUE_KEY, PLACE_MISS_KEY, StepResult
 from dexmo.knuckle.tables import (
     N_CONTROLLERS,
     STABILITY,
@@ -112,6 +112,8 @@ class MuJoCoPlant:
         self.zmp_margin = config.zmp_margin
         self.phases: list[Phase] = []
         """Every phase run since the last reset, in order."""
+        self._misses: dict[str, float] = {}
+        """Per place of the current action, its miss (m)."""
         self._start_quadruped(np.random.default_rng(seed))
         self.physics.forward()  # sensors of this state, as reset() will compute them
         m = self.physics.model
@@ -177,6 +179,7 @@ class MuJoCoPlant:
     def execute(self, action: Action) -> StepResult:
         start = self._planar_pose()
         first = len(self.phases)
+        self._misses = {}
         for stage in action_plan(action).stages:  # the order both plants run (one place)
             {
                 "stabilize": self._stabilize,
@@ -230,7 +233,10 @@ class MuJoCoPlant:
             return  # a loaded knuckle is held by friction: placing it does nothing
         if self._knuckle_down(side):
             self._run(raise_endpoint(self.hold, side, hold_s=0.0, config=self.config))
-        self._run(place_endpoint(self.hold, side, config=self.config))
+        phase = place_endpoint(self.hold, side, config=self.config)
+        self._run(phase)
+        if phase.miss_m is not None:
+            self._misses[side] = phase.miss_m
         self.placed[side] = True
         if self.rules.place_makes_stance:
             # the resulting tripod has COM = ZMP: the converged stance, its ZMP afresh
@@ -239,9 +245,12 @@ class MuJoCoPlant:
             self.motions = set()
 
     def _action_info(self, phases: list[Phase]) -> dict[str, float]:
-        """An action's simulated duration (s) and, per actuator, its peak |torque| (N m) under
-        ``peak_nm.<actuator>``."""
+        """An action's simulated duration (s), per actuator its peak |torque| (N m) under
+        ``peak_nm.<actuator>``, and per place it ran the miss (m) under
+        ``place_miss_m.<side>``."""
         info = {"simulated_s": sum(ph.duration_s for ph in phases)}
+        for side, miss in self._misses.items():
+            info[PLACE_MISS_KEY + side] = miss
         for ph in phases:
             for name, value in (ph.peak_torques_nm or {}).items():
                 key = PEAK_TORQUE_KEY + name
