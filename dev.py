@@ -59,7 +59,7 @@ def main(argv: list[str]) -> int:
         checks = [
             [str(BIN / "ruff"), "check", "src", "tests", "benchmarks", "examples", "dev.py"],
             [str(BIN / "mypy")],
-            [str(BIN / "python"), "-m", "pytest", "-n", "auto", "-q", *rest],
+            [str(BIN / "python"), "-m", "pytest", "-n", "auto", "-q", "--durations=20", *rest],
         ]
         for check in checks:
             code = _run(check, env=env)
