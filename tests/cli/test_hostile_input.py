@@ -322,6 +322,7 @@ def test_a_signal_ends_a_reproduction_like_ctrl_c_and_leaves_nothing(tmp_path, s
     stdout, stderr = proc.communicate(timeout=60)
     assert proc.returncode == 128 + sig, stdout + stderr
     assert f"interrupted by {sig.name}" in stdout and "earlier results are kept" in stdout
+    assert "interrupted" not in stderr  # said once, by the command that handled it
     assert sorted(p.name for p in out.iterdir()) == ["results.json"]
 
 
@@ -480,3 +481,27 @@ def test_a_signal_that_lands_in_an_import_is_still_an_interruption():
         stop = interruption(wrapped)
     assert isinstance(stop, Terminated) and interrupted_exit_code(stop) == 143
     assert interruption(ValueError("no signal")) is None
+
+
+def test_a_handled_interruption_is_reported_once_and_an_unhandled_one_by_name(tmp_path):
+    from dexmo.cli.paths import interruption
+
+    try:
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt:
+            raise RuntimeError("handled") from None
+    except RuntimeError as handled:
+        assert interruption(handled) is None
+    # a walk has no interrupt handling of its own: SIGTERM ends it with 143 and one message
+    proc = subprocess.Popen(
+        [*DEXMO, "walk", "--actions", "10000", "--json"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    time.sleep(4.0)
+    proc.send_signal(signal.SIGTERM)
+    _, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 143, stderr
+    assert stderr.count("interrupted by SIGTERM") == 1 and "Traceback" not in stderr

@@ -74,7 +74,9 @@ def guarded(command: Callable[..., None]) -> Callable[..., None]:
                 command(*args, **kwargs)
             except WriteError as exc:
                 raise fail(str(exc), code=1) from None
-            except Exception as exc:
+            except (typer.Exit, typer.Abort, typer.TyperException):
+                raise  # the command's own ending (it may have handled an interruption itself)
+            except BaseException as exc:  # an interruption no command handled: say so
                 stop = interruption(exc)
                 if stop is None:
                     raise
@@ -96,12 +98,13 @@ class Terminated(KeyboardInterrupt):
 def interruption(exc: BaseException) -> KeyboardInterrupt | None:
     """The Ctrl-C or :class:`Terminated` behind ``exc``, if any: itself, or the cause or context
     it was raised from. A signal that lands while a C extension initializes (a NumPy import)
-    reaches the caller as an ``ImportError`` raised from it."""
+    reaches the caller as an ``ImportError`` raised from it. A context suppressed with
+    ``raise ... from None`` is not followed: whoever did that has handled it."""
     seen: BaseException | None = exc
     while seen is not None:
         if isinstance(seen, KeyboardInterrupt):
             return seen
-        seen = seen.__cause__ or seen.__context__
+        seen = seen.__cause__ or (None if seen.__suppress_context__ else seen.__context__)
     return None
 
 
