@@ -505,3 +505,14 @@ def test_a_handled_interruption_is_reported_once_and_an_unhandled_one_by_name(tm
     _, stderr = proc.communicate(timeout=60)
     assert proc.returncode == 143, stderr
     assert stderr.count("interrupted by SIGTERM") == 1 and "Traceback" not in stderr
+
+
+def test_torques_print_their_numbers_before_the_files_fail(small_disk, fills_during):
+    import dexmo.analysis.gait as gait
+
+    disk = small_disk(8)
+    fills_during(gait, "analyze_gait", small_disk)
+    result = runner.invoke(app, ["torques", "--cycles", "2", "--json", "--out", str(disk / "t")])
+    assert result.exit_code == 1, result.output
+    assert json.loads(result.stdout)["cycles"] == 2
+    assert f"error: {disk / 't' / 'torques.json'}: No space left on device" in result.stderr

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import typer
 
@@ -39,15 +40,22 @@ def torques(
 
     analysis = analyze_gait(task, seed=seed, reel_kg=reel_kg, cycles=cycles)
     result = analysis.to_dict()
+    # the numbers first: files that cannot be written (a full disk) lose none of them
+    if as_json:
+        typer.echo(json.dumps(result))
+    else:
+        _print_analysis(result, task, seed, reel_kg, cycles)
     if out is not None:
         from dexmo.atomic import write_text
         from dexmo.report.torque_figure import torque_figure
 
         write_text(out / "torques.json", json.dumps(result, indent=1))
         torque_figure([analysis], out / "torques.png")
-    if as_json:
-        typer.echo(json.dumps(result))
-        return
+
+
+def _print_analysis(
+    result: dict[str, Any], task: str, seed: int, reel_kg: float, cycles: int
+) -> None:
     typer.echo(
         f"{task} gait {' '.join(result['cycle'])} (seed {seed}), reel {reel_kg:g} kg, "
         f"{cycles} cycles; winding limit {result['winding_limit_c']:.0f} C"
