@@ -4,8 +4,11 @@ model, a learned gait walking in physics, and the plant factory."""
 import numpy as np
 import pytest
 
+from dexmo.controllers import DEFAULT_CONTROL
 from dexmo.knuckle.exceptions import PlantFault
+from dexmo.knuckle.plant import PLACE_MISS_KEY
 from dexmo.knuckle.reachability import KnuckleMDP
+from dexmo.knuckle.tables import PLACE_LEFT, PLACE_RIGHT
 from dexmo.knuckle.transitions import DEFAULT_RULES
 from dexmo.learn.experiment import learn
 from dexmo.learn.policy_file import PolicyFile
@@ -14,11 +17,13 @@ from dexmo.plants.mujoco import MuJoCoFactory
 from dexmo.plants.quasistatic import QuasiStaticPlant
 
 EPISODE = 25
+TOLERANCE = DEFAULT_CONTROL.place_tolerance
 
 
 def random_walk(seed: int, n: int):
     """``n`` random valid actions in episodes of 25 from the stable quadruped; every measured
-    next state beside the transition model's prediction, and the falls."""
+    next state beside the transition model's prediction and the action's place misses, and the
+    falls."""
     mdp = KnuckleMDP()
     rng = np.random.default_rng(seed)
     plant = MuJoCoFactory()(seed)
@@ -30,25 +35,70 @@ def random_walk(seed: int, n: int):
         action = mdp.actions[int(rng.choice(mdp.valid_action_indices(state)))]
         predicted = DEFAULT_RULES.next_state(state, action)
         try:
-            measured = plant.execute(action).state
+            result = plant.execute(action)
         except PlantFault as exc:
             falls.append(str(exc))
             state = plant.reset()
             continue
-        pairs.append((state, action.label, measured, predicted))
-        state = measured
+        misses = {
+            k.removeprefix(PLACE_MISS_KEY): v
+            for k, v in result.info.items()
+            if k.startswith(PLACE_MISS_KEY)
+        }
+        pairs.append((state, action.label, result.state, predicted, misses))
+        state = result.state
     return pairs, falls
 
 
+def missed_places_only(measured, predicted, misses) -> bool:
+    """Does ``measured`` differ from ``predicted`` only in place bits that read 0 because their
+    place ended beyond the tolerance (the model's places always land)?"""
+    for k, (m, p) in enumerate(zip(measured, predicted, strict=True)):
+        if m == p:
+            continue
+        side = {PLACE_LEFT - 1: "left", PLACE_RIGHT - 1: "right"}.get(k)
+        if side is None or (m, p) != (0, 1) or misses.get(side, 0.0) <= TOLERANCE:
+            return False
+    return True
+
+
 @pytest.mark.parametrize("seed", [0, 1])
-def test_measured_bits_equal_the_transition_models_over_150_random_actions(seed):
+def test_measured_bits_are_the_transition_models_but_for_missed_places(seed):
     """2 x 150 = 300 random valid actions: every next state read from the controllers'
-    predicates in physics is the one the transition rules predict (measured: 300 of 300)."""
+    predicates in physics is the one the transition rules predict, except a place that ended
+    more than ``place_tolerance`` from its target, whose bit reads 0 (measured: 299 of 300
+    equal; the other, seed 0, a place that missed)."""
     pairs, falls = random_walk(seed, 150)
-    wrong = [(s, a, m, p) for s, a, m, p in pairs if m != p]
+    wrong = [(s, a, m, p, x) for s, a, m, p, x in pairs if m != p]
     assert not falls, falls
     assert len(pairs) == 150
-    assert not wrong, f"{len(wrong)} of {len(pairs)} disagree, e.g. {wrong[:3]}"
+    unexplained = [w for w in wrong if not missed_places_only(w[2], w[3], w[4])]
+    assert not unexplained, f"{len(unexplained)} of {len(pairs)} disagree: {unexplained[:3]}"
+    assert len(wrong) <= 3  # a miss is rare: places end 0.6-1.9 cm off, typically
+
+
+def test_a_place_that_misses_its_target_leaves_its_bit_unconverged(monkeypatch):
+    import dexmo.plants.mujoco.plant as plant_module
+    from dexmo.knuckle.actions import Action
+
+    real = plant_module.place_endpoint
+
+    def off_target(*args, **kwargs):
+        phase = real(*args, **kwargs)
+        phase.miss_m = TOLERANCE + 0.01  # as if it had landed 4 cm off
+        return phase
+
+    plant = MuJoCoFactory()(0)
+    for ids in ((3,), (8,)):
+        plant.execute(Action(ids))
+    landed = plant.execute(Action((10,))).state
+    assert landed[PLACE_LEFT - 1] == 1  # on target: converged
+    plant.reset()
+    monkeypatch.setattr(plant_module, "place_endpoint", off_target)
+    for ids in ((3,), (8,)):
+        plant.execute(Action(ids))
+    missed = plant.execute(Action((10,))).state
+    assert missed[PLACE_LEFT - 1] == 0  # loaded, but not where its controller aimed
 
 
 def test_the_quasistatic_forward_gait_walks_in_physics():

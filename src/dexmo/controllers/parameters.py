@@ -27,10 +27,10 @@ class ControlParameters:
     raised_height: float = 0.08
     """How high (m) a raised endpoint's knuckle is lifted above its floor contact."""
     place_tolerance: float = 0.03
-    """A place that leaves its knuckle farther than this (m) from its COM = ZMP target has
-    missed: it is counted (``place_misses`` of a learning run). Places typically end 0.6-1.9 cm
-    off in physics; issue 27's fall followed one 9.9 cm off. The place bit does not read it
-    yet (issue 27); the quasi-static plant's places land on target."""
+    """A place that leaves its knuckle farther than this (m) from its COM = ZMP target has not
+    converged: its bit reads 0, and it is counted (``place_misses`` of a learning run). Places
+    typically end 0.6-1.9 cm off in physics; issue 27's fall followed one 9.9 cm off. The
+    quasi-static plant's places land on target."""
 
     def __post_init__(self) -> None:
         for name in ("allowable_distance", "raised_height", "place_tolerance"):

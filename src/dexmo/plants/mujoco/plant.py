@@ -16,7 +16,9 @@ the transition rules:
 * a motion: 1 once it stopped at its stopping condition, held until the active stance's ZMP is
   registered afresh (a place forms a new tripod), since its allowance is measured from it;
 * raise: 1 while the knuckle is above the floor by half the raised height or more;
-* place: 1 while the knuckle, put down by its place controller, carries load.
+* place: 1 while the knuckle, put down by its place controller, carries load, if the place
+  left it within ``ControlParameters.place_tolerance`` (3 cm) of its COM = ZMP target (judged
+  when the place ends; a later base motion does not yet clear it, issue 27);
 
 **Rules.** ``rules`` (:mod:`dexmo.knuckle.transitions`) are implemented as the quasi-static
 plant implements them: whether a stabilizer clears the motions, whether a base motion clears the
@@ -45,7 +47,7 @@ import math
 import mujoco
 import numpy as np
 
-from dexmo.controllers import forward_axis, to_base
+from dexmo.controllers import DEFAULT_CONTROL, forward_axis, to_base
 from dexmo.controllers.actions import Stage, action_plan
 from dexmo.knuckle.actions import Action, State
 from dexmo.knuckle.exceptions import PlantFault
@@ -237,7 +239,9 @@ class MuJoCoPlant:
         self._run(phase)
         if phase.miss_m is not None:
             self._misses[side] = phase.miss_m
-        self.placed[side] = True
+        # the place controller converged only if it put its knuckle on its target
+        tolerance = DEFAULT_CONTROL.place_tolerance
+        self.placed[side] = phase.miss_m is None or phase.miss_m <= tolerance
         if self.rules.place_makes_stance:
             # the resulting tripod has COM = ZMP: the converged stance, its ZMP afresh
             self.stance = TRIPOD_OF[side]
