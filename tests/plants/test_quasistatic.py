@@ -240,8 +240,10 @@ def test_the_memoised_stability_margin_is_the_margin_and_stays_bounded():
         want = support.stability_margin(point, polygon)
         assert geometry.stability_margin(point, polygon) == want
         assert geometry.stability_margin(point.copy(), [p.copy() for p in polygon]) == want
-        assert geometry._margin.cache_info().currsize <= geometry.MARGIN_MEMO_SIZE
-    assert geometry._margin.cache_info().hits >= 40  # the copies were answered from the memo
+    info = geometry._margin.cache_info()
+    assert info.maxsize == geometry.MARGIN_MEMO_SIZE  # bounded: least recently used goes first
+    assert info.currsize <= info.maxsize
+    assert info.hits >= 40  # the copies were answered from the memo
     # a polygon with one more vertex is another key, even if its coordinates begin alike
     square = [np.array(p, dtype=float) for p in ((0, 0), (1, 0), (1, 1), (0, 1))]
     centre = np.array([0.5, 0.5])
