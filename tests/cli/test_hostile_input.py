@@ -279,6 +279,13 @@ def test_simulations_run_under_any_mujoco_gl_and_rendering_names_the_valid_value
     assert "egl, osmesa, glx, glfw" in render.stderr and "Traceback" not in render.stderr
 
 
+def start_dexmo(*args):
+    """``dexmo ARGS`` started in the background, its output piped as text."""
+    return subprocess.Popen(
+        [*DEXMO, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
+
+
 # --- F7: SIGTERM and SIGHUP -----------------------------------------------------------------
 def children(pid):
     found = []
@@ -310,12 +317,7 @@ def test_a_signal_ends_a_reproduction_like_ctrl_c_and_leaves_nothing(tmp_path, s
     out = tmp_path / "repro"
     out.mkdir()
     (out / "results.json").write_text('{"files": ["results.json"]}')
-    proc = subprocess.Popen(
-        [*DEXMO, "reproduce", "--quick", "--out", str(out)],
-        text=True,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-    )
+    proc = start_dexmo("reproduce", "--quick", "--out", str(out))
     assert wait_for(lambda: any(p.name.startswith(".dexmo-build.") for p in out.iterdir()))
     time.sleep(1.0)
     proc.send_signal(sig)
@@ -328,12 +330,7 @@ def test_a_signal_ends_a_reproduction_like_ctrl_c_and_leaves_nothing(tmp_path, s
 
 def test_sigterm_ends_a_sweep_and_its_workers_keeping_finished_rows(tmp_path):
     out = tmp_path / "s.csv"
-    proc = subprocess.Popen(
-        [*DEXMO, "sweep", "--runs", "3", "--steps", "1000000", "--out", str(out)],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
+    proc = start_dexmo("sweep", "--runs", "3", "--steps", "1000000", "--out", str(out))
     assert wait_for(lambda: len(children(proc.pid)) >= 2)
     time.sleep(1.0)  # both workers and the resource tracker started, the runs under way
     workers = children(proc.pid)
@@ -346,12 +343,7 @@ def test_sigterm_ends_a_sweep_and_its_workers_keeping_finished_rows(tmp_path):
 
 
 def test_sigterm_ends_learning_with_a_message(tmp_path):
-    proc = subprocess.Popen(
-        [*DEXMO, "learn", "--runs", "1", "--steps", "1000000", "--json"],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
+    proc = start_dexmo("learn", "--runs", "1", "--steps", "1000000", "--json")
     time.sleep(3.0)
     proc.send_signal(signal.SIGTERM)
     stdout, stderr = proc.communicate(timeout=60)
@@ -494,12 +486,7 @@ def test_a_handled_interruption_is_reported_once_and_an_unhandled_one_by_name(tm
     except RuntimeError as handled:
         assert interruption(handled) is None
     # a walk has no interrupt handling of its own: SIGTERM ends it with 143 and one message
-    proc = subprocess.Popen(
-        [*DEXMO, "walk", "--actions", "10000", "--json"],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
+    proc = start_dexmo("walk", "--actions", "10000", "--json")
     time.sleep(4.0)
     proc.send_signal(signal.SIGTERM)
     _, stderr = proc.communicate(timeout=60)

@@ -40,8 +40,8 @@ def test_the_shared_parameters_hold_no_plant_setting():
 
     shared = {f.name for f in fields(ControlParameters)}
     assert shared == {"allowable_distance", "stance_tilt", "raised_height", "place_tolerance"}
-    # a plant setting lives in one plant's config; what a plant overrides is named the same
-    assert shared - {"place_tolerance"} <= {f.name for f in fields(MuJoCoConfig)}
+    # a plant setting lives in one plant's config; a shared one is named the same in each
+    assert shared <= {f.name for f in fields(MuJoCoConfig)}
     assert not any(name.startswith(("mujoco_", "geometric_")) for name in shared)
 
 

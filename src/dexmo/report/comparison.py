@@ -165,3 +165,54 @@ def comparison_rows(results: dict[str, Any]) -> list[ComparisonRow]:
             )
         ),
     ]
+
+
+PLANT_COLUMNS = (
+    "task, actions",
+    "paper steps",
+    "quasi-static: steps",
+    "succeed",
+    "greedy, 50 actions",
+    "MuJoCo: steps",
+    "succeed",
+    "greedy, 50 actions",
+    "MuJoCo falls: learning / greedy",
+)
+"""The columns of :func:`plant_rows`."""
+
+
+def plant_rows(results: dict[str, Any]) -> list[tuple[str, ...]]:
+    """Sec. IV on both plants, one row per learning configuration (:data:`PLANT_COLUMNS`):
+    steps to a fixed policy, successes and the greedy gait on each plant, and the falls in
+    physics; ``–`` where the quasi-static plant has no such configuration."""
+    rows = []
+    for key, mj in results["knuckle_physics"]["learning"].items():
+        qs = results["knuckle_learning"].get(key)
+        unit, values = (
+            ("m", "greedy_translation_m")
+            if mj["task"] == "forward"
+            else ("rad", "greedy_rotation_rad")
+        )
+        cells = [key.replace("_", ", "), str(mj["paper_mean"] or "–")]
+        for d in (qs, mj):
+            if d is None:
+                cells += ["–", "–", "–"]
+                continue
+            mean_value = sum(d[values]) / len(d[values])
+            cells += [
+                f"{d['mean']:.1f} ± {d['std']:.1f} ({len(d['seeds'])} runs)",
+                successes(d),
+                f"{mean_value:+.2f} {unit}",
+            ]
+        cells.append(f"{sum(mj['falls'])} / {sum(mj['greedy_falls'])}")
+        rows.append(tuple(cells))
+    return rows
+
+
+def physics_fig8_text(results: dict[str, Any]) -> str:
+    """Fig. 8 in physics in words: concurrent / single / random after 50 actions, per task."""
+    ends = results["knuckle_physics"]["fig8"]["fig8_end_values"]
+    return "; ".join(
+        " / ".join(f"{v:+.2f}" for v in ends[k].values()) + f" {unit}"
+        for k, unit in (("forward_m", "m"), ("rotation_rad", "rad"))
+    )

@@ -18,7 +18,13 @@ import networkx as nx  # noqa: E402
 
 from dexmo import __version__  # noqa: E402
 from dexmo.posture.graph import transition_graph  # noqa: E402
-from dexmo.report.comparison import ComparisonRow, comparison_rows  # noqa: E402
+from dexmo.report.comparison import (  # noqa: E402
+    PLANT_COLUMNS,
+    ComparisonRow,
+    comparison_rows,
+    physics_fig8_text,
+    plant_rows,
+)
 from dexmo.report.style import (  # noqa: E402
     READABLE_TEXT_PX,
     min_text_px,
@@ -208,40 +214,17 @@ def _physics_section(results: dict[str, Any], media: dict[str, Path]) -> str:
     physics = results.get("knuckle_physics")
     if not physics:
         return ""
-    rows = []
-    for key, mj in physics["learning"].items():
-        qs = results["knuckle_learning"].get(key)
-        task = mj["task"]
-        unit, values = (
-            ("m", "greedy_translation_m") if task == "forward" else ("rad", "greedy_rotation_rad")
-        )
-        paper = mj["paper_mean"]
-        cells = []
-        for d in (qs, mj):
-            if d is None:
-                cells.append("<td>–</td><td>–</td><td>–</td>")
-                continue
-            mean_value = sum(d[values]) / len(d[values])
-            cells.append(
-                f"<td>{d['mean']:.1f} ± {d['std']:.1f} ({len(d['seeds'])} runs)</td>"
-                f"<td>{sum(d['succeeded'])}/{len(d['succeeded'])}</td>"
-                f"<td>{mean_value:+.2f} {unit}</td>"
-            )
-        rows.append(
-            f"<tr><td>{html.escape(key.replace('_', ', '))}</td><td>{paper or '–'}</td>"
-            f"{''.join(cells)}<td>{sum(mj['falls'])} / {sum(mj['greedy_falls'])}</td></tr>"
-        )
+    rows = [
+        "<tr>" + "".join(f"<td>{html.escape(cell)}</td>" for cell in row) + "</tr>"
+        for row in plant_rows(results)
+    ]
     steps_note = (
         f" Each physics run learned exactly {physics['steps']} steps (a test-sized run), so "
         "its policies are not converged."
         if physics.get("steps")
         else ""
     )
-    ends = physics["fig8"]["fig8_end_values"]
-    fig8_text = "; ".join(
-        " / ".join(f"{v:+.2f}" for v in ends[k].values()) + f" {unit}"
-        for k, unit in (("forward_m", "m"), ("rotation_rad", "rad"))
-    )
+    fig8_text = physics_fig8_text(results)
     videos = "".join(
         _video(
             media.get(f"walk_{task}"),
@@ -255,7 +238,7 @@ def _physics_section(results: dict[str, Any], media: dict[str, Path]) -> str:
     )
     return f"""<h2>Knuckle walking in physics: both plants (Sec. IV)</h2>
 <p>The paper's Q-learning (α 0.1, γ 0.9, ε 0.1, fixed when the greedy policy is unchanged for 50 steps) on the quasi-static plant and on the simulated uBot-5 in MuJoCo, where every action runs its controllers to convergence and the state bits are read from their predicates measured in physics. A fall is penalized, ends the episode and resets the robot to the stable quadruped.{steps_note}</p>
-<table id="plants"><thead><tr><th>task, actions</th><th>paper steps</th><th>quasi-static: steps</th><th>succeed</th><th>greedy, 50 actions</th><th>MuJoCo: steps</th><th>succeed</th><th>greedy, 50 actions</th><th>MuJoCo falls: learning / greedy</th></tr></thead>
+<table id="plants"><thead><tr>{"".join(f"<th>{html.escape(c)}</th>" for c in PLANT_COLUMNS)}</tr></thead>
 <tbody>{"".join(rows)}</tbody></table>
 {_figure(media["fig8_mujoco"], f"Fig. 8 in physics: the policies learned on the MuJoCo plant and a random policy ({physics['random_trials']} trials) run there; concurrent / single / random after 50 actions: {fig8_text}.", "fig8-mujoco") if "fig8_mujoco" in media else ""}
 <div class="grid">{videos}</div>

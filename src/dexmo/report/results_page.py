@@ -8,7 +8,12 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-from dexmo.report.comparison import comparison_rows, successes
+from dexmo.report.comparison import (
+    PLANT_COLUMNS,
+    comparison_rows,
+    physics_fig8_text,
+    plant_rows,
+)
 
 
 def _cell(text: object) -> str:
@@ -65,22 +70,6 @@ def _physics(results: dict[str, Any]) -> list[str]:
     physics = results.get("knuckle_physics")
     if not physics:
         return []
-    rows: list[tuple[object, ...]] = []
-    for key, mj in physics["learning"].items():
-        qs = results["knuckle_learning"][key]
-        values = "greedy_translation_m" if mj["task"] == "forward" else "greedy_rotation_rad"
-        unit = "m" if mj["task"] == "forward" else "rad"
-        cells: list[object] = [key.replace("_", ", "), mj["paper_mean"]]
-        for d in (qs, mj):
-            mean = sum(d[values]) / len(d[values])
-            cells += [f"{d['mean']:.1f} ± {d['std']:.1f}", successes(d), f"{mean:+.2f} {unit}"]
-        cells.append(f"{sum(mj['falls'])} / {sum(mj['greedy_falls'])}")
-        rows.append(tuple(cells))
-    ends = physics["fig8"]["fig8_end_values"]
-    fig8 = "; ".join(
-        " / ".join(f"{v:+.2f}" for v in ends[k].values()) + f" {unit}"
-        for k, unit in (("forward_m", "m"), ("rotation_rad", "rad"))
-    )
     steps = (
         f" Each physics run learned exactly {physics['steps']} steps (not converged)."
         if physics.get("steps")
@@ -92,22 +81,9 @@ def _physics(results: dict[str, Any]) -> list[str]:
         "",
         f"The paper's Q-learning, {physics['runs']} run(s) per configuration on the MuJoCo "
         f"plant, beside the quasi-static plant's runs.{steps} Fig. 8 in physics, concurrent / "
-        f"single / random after 50 actions: {fig8}.",
+        f"single / random after 50 actions: {physics_fig8_text(results)}.",
         "",
-        *_table(
-            (
-                "task, actions",
-                "paper steps",
-                "quasi-static steps",
-                "succeed",
-                "greedy, 50 actions",
-                "MuJoCo steps",
-                "succeed",
-                "greedy, 50 actions",
-                "MuJoCo falls: learning / greedy",
-            ),
-            rows,
-        ),
+        *_table(PLANT_COLUMNS, plant_rows(results)),
     ]
 
 

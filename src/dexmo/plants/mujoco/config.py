@@ -20,6 +20,8 @@ class MuJoCoConfig:
     """Body tilt theta_1 of the quadruped and tripods (Sec. III-C)."""
     raised_height: float = DEFAULT_CONTROL.raised_height
     """How high (m) a raised endpoint's knuckle is lifted above its floor contact."""
+    place_tolerance: float = DEFAULT_CONTROL.place_tolerance
+    """A place has converged only if it left its knuckle within this (m) of its target."""
     stance_tilt_bound: float = 0.1
     """A stance holds only while its body tilt is within this (rad) of :attr:`stance_tilt`."""
     stabilizer_tolerance: float = 0.015
@@ -71,6 +73,7 @@ class MuJoCoConfig:
             "stabilizer_tolerance",
             "stabilizer_gain",
             "raised_height",
+            "place_tolerance",
             "max_base_speed",
             "max_turn_rate",
         ):

@@ -17,7 +17,7 @@ the transition rules:
   registered afresh (a place forms a new tripod), since its allowance is measured from it;
 * raise: 1 while the knuckle is above the floor by half the raised height or more;
 * place: 1 while the knuckle, put down by its place controller, carries load, if the place
-  left it within ``ControlParameters.place_tolerance`` (3 cm) of its COM = ZMP target (judged
+  left it within ``MuJoCoConfig.place_tolerance`` (3 cm) of its COM = ZMP target (judged
   when the place ends; a later base motion does not yet clear it, issue 27);
 
 **Rules.** ``rules`` (:mod:`dexmo.knuckle.transitions`) are implemented as the quasi-static
@@ -47,7 +47,7 @@ import math
 import mujoco
 import numpy as np
 
-from dexmo.controllers import DEFAULT_CONTROL, forward_axis, to_base
+from dexmo.controllers import forward_axis, to_base
 from dexmo.controllers.actions import Stage, action_plan
 from dexmo.knuckle.actions import Action, State
 from dexmo.knuckle.exceptions import PlantFault
@@ -111,7 +111,6 @@ class MuJoCoPlant:
         """The servo references each controller's tracker hands on to the next."""
         self.config = config
         self.rules = rules
-        self.zmp_margin = config.zmp_margin
         self.phases: list[Phase] = []
         """Every phase run since the last reset, in order."""
         self._misses: dict[str, float] = {}
@@ -141,7 +140,7 @@ class MuJoCoPlant:
         self.motions: set[int] = set()
         self.placed = {"left": False, "right": False}
         try:
-            self.zmp = stance_zmp(p, "quadruped", self.zmp_margin)
+            self.zmp = stance_zmp(p, "quadruped", self.config.zmp_margin)
         except ValueError as exc:  # fewer than three loaded supports: no polygon, no ZMP
             raise PlantFault(f"MuJoCoPlant: the initial quadruped does not stand: {exc}") from None
         phase = stabilize(self.hold, "quadruped", config=self.config, zmp=self.zmp)
@@ -182,13 +181,14 @@ class MuJoCoPlant:
         start = self._planar_pose()
         first = len(self.phases)
         self._misses = {}
+        run_stage = {
+            "stabilize": self._stabilize,
+            "raise": self._raise,
+            "move": self._move,
+            "place": self._place,
+        }
         for stage in action_plan(action).stages:  # the order both plants run (one place)
-            {
-                "stabilize": self._stabilize,
-                "raise": self._raise,
-                "move": self._move,
-                "place": self._place,
-            }[stage.kind](stage)
+            run_stage[stage.kind](stage)
         state = self.state
         if not any(state[k - 1] for k in STABILITY):
             raise PlantFault(
@@ -240,8 +240,7 @@ class MuJoCoPlant:
         if phase.miss_m is not None:
             self._misses[side] = phase.miss_m
         # the place controller converged only if it put its knuckle on its target
-        tolerance = DEFAULT_CONTROL.place_tolerance
-        self.placed[side] = phase.miss_m is None or phase.miss_m <= tolerance
+        self.placed[side] = phase.miss_m is None or phase.miss_m <= self.config.place_tolerance
         if self.rules.place_makes_stance:
             # the resulting tripod has COM = ZMP: the converged stance, its ZMP afresh
             self.stance = TRIPOD_OF[side]
@@ -264,7 +263,7 @@ class MuJoCoPlant:
     def _register(self, stance: str) -> np.ndarray:
         """Register ``stance``'s ZMP now; a stance without three loaded contacts has none."""
         try:
-            return stance_zmp(self.physics, stance, self.zmp_margin)
+            return stance_zmp(self.physics, stance, self.config.zmp_margin)
         except ValueError as exc:
             loads = {k: round(v) for k, v in self.physics.support_forces().items()}
             raise PlantFault(
