@@ -37,6 +37,7 @@ from dexmo.basis.potentials import (
 )
 from dexmo.basis.predicate import ConvergencePredicate, PredicateValue, state_bits
 from dexmo.basis.resources import ConstantResource, ControlResource, SensorResource
+from dexmo.basis.tasks import Task, solve_tasks
 
 __all__ = [
     "SUBJECT_TO",
@@ -60,9 +61,11 @@ __all__ = [
     "ResidualPotential",
     "SensorResource",
     "ShapeError",
+    "Task",
     "UnknownResourceError",
     "prioritized_update",
     "pseudoinverse",
+    "solve_tasks",
     "state_bits",
     "subject_to",
 ]

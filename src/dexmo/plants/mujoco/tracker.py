@@ -2,8 +2,15 @@
 
 A postural controller (a stabilizer, a motion) commands the base; :class:`StanceTracker` turns
 that into wheel position references (differential drive) and arm joint references that keep
-every loaded knuckle at its world contact, by damped least-squares inverse kinematics of the
-desired body pose with joint-limit avoidance in the arm's nullspace.
+every loaded knuckle at its world contact. The hold is a priority stack of tasks over the whole
+body, the base pose and both arms, solved by :func:`dexmo.basis.solve_tasks` once per Newton
+iteration (issue 30):
+
+    posture ◁ (base motion, carried knuckle) ◁ hold the loaded knuckles
+
+each task an error and a Jacobian, as mink writes one; the posture step is joint-limit avoidance
+and, during a raise, manipulability ascent. No nullspace step is written here: the basis does
+it.
 """
 
 from __future__ import annotations
@@ -16,6 +23,7 @@ from functools import partial
 import mujoco
 import numpy as np
 
+from dexmo.basis import Task, solve_tasks
 from dexmo.controllers import manipulability_gradient
 from dexmo.knuckle.vocabulary import SIDES
 from dexmo.plants.mujoco.config import DEFAULT_MUJOCO
@@ -45,7 +53,6 @@ SAG_LIMIT = 0.15
 SAG_DECAY = 0.05
 """Fraction of the sag compensation released per control period while it is not applied."""
 IK_ITERATIONS = 20
-IK_DAMPING = 1e-3
 IK_TOLERANCE = 1e-5
 """The arm IK stops when each held knuckle is this close (m) to its target."""
 
@@ -80,6 +87,15 @@ def _span(indices: list[int]) -> slice | np.ndarray:
     return np.array(indices)
 
 
+def _root_body(model: mujoco.MjModel) -> int:
+    """The body of the model's free joint, checked to own dofs 0-5 (the whole-body solve
+    reads the base's Jacobian columns there)."""
+    free = [j for j in range(model.njnt) if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE]
+    if len(free) != 1 or model.jnt_dofadr[free[0]] != 0:
+        raise ValueError("the stance hold needs one free joint, the base, at dofs 0-5")
+    return int(model.jnt_bodyid[free[0]])
+
+
 @dataclass(frozen=True)
 class _ArmLayout:
     """What every tracker of one simulated robot needs of its model, looked up once: the arms'
@@ -96,6 +112,8 @@ class _ArmLayout:
     site: dict[str, int]
     trunk_qpos: int
     trunk_ctrl: int
+    root_body: int
+    """The body of the free joint (the base), whose dofs 0-5 come first."""
     bounds: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]
     """Per arm: the joint ranges' lower and upper ends and the band's inner edges."""
     band: dict[str, tuple[list[float], list[float]]]
@@ -120,6 +138,7 @@ class _ArmLayout:
             {s: model.site(f"{s}_knuckle").id for s in SIDES},
             int(model.jnt_qposadr[model.joint("trunk_rotation").id]),
             int(model.actuator("trunk_rotation").id),
+            _root_body(model),
             bounds,
             {s: (b[2].tolist(), b[3].tolist()) for s, b in bounds.items()},
             {s: (b[0].tolist(), b[1].tolist()) for s, b in bounds.items()},
@@ -183,8 +202,6 @@ class StanceTracker:
         self.site = layout.site
         self._layout = layout
         self._jac = np.zeros((3, physics.model.nv))
-        self._damping = IK_DAMPING * np.eye(3)
-        self._y = np.empty(3)
         self._yaw = np.zeros(4)
         self._pitch = np.zeros(4)
         self._solved: dict[str, bytes] = {}
@@ -226,79 +243,138 @@ class StanceTracker:
         self._solve_arms()
 
     def _solve_arms(self) -> None:
-        """IK: the arm angles that keep each held knuckle at its world point with the body at
-        the desired pose (integrated from the commands, so measurement errors do not creep in)."""
+        """The whole-body hold, one prioritized solve per Newton iteration
+        (:func:`dexmo.basis.solve_tasks`) over the base pose (x, y, heading: the wheels) and
+        the arm joints of every knuckle with a target:
+
+        1. ``hold``: each loaded knuckle at its world contact (superior);
+        2. ``move``: the base at the desired pose, integrated from the commands (so measurement
+           errors do not creep in), and a knuckle that a raise or place carries at its target;
+        3. posture, in the nullspace of both (the first iteration only): joint-limit avoidance
+           (:data:`LIMIT_GAIN`) and the raise's manipulability ascent.
+
+        Where the arms can follow, the base ends at the desired pose and each arm at the
+        minimum-norm Newton solution; where a held arm cannot (its joints clipped at their
+        range), the hold wins and the base yields: the wheels are sent where the solve left the
+        base (:meth:`move_base`)."""
+        sides = list(self.targets)
+        if not sides:
+            return
+        key = self.desired.tobytes() + b"".join(self.targets[s].tobytes() for s in sides)
+        if not self.maximize_manipulability and self._solved.get("body") == key:
+            return  # nothing moved: keep the references, without nullspace drift
         p, m, d, layout = self.physics, self.physics.model, self.scratch, self._layout
         d.qpos[:] = p.data.qpos
-        d.qpos[0], d.qpos[1] = self.desired[0], self.desired[1]
         # the trunk at its reference, not its measured twist: following the twist that a
         # one-arm stance's yaw torque gives the trunk (0.17 rad on the old 10 N m drive) made the
         # stance arm's references jump 0.7 rad when the carried knuckle landed
         d.qpos[layout.trunk_qpos] = p.data.ctrl[layout.trunk_ctrl]
-        heading = float(self.desired[2])
-        # the desired body: moved and turned, at the stance's body tilt (the arms hold it there)
+        base = self.desired.copy()
+        self._pose_base(base)
+        for side in sides:
+            d.qpos[layout.qpos_index[side]] = self.arm_q[side]
+        posture = self._posture(sides)
+        n = 3 + 4 * len(sides)
+        columns = {s: slice(3 + 4 * k, 7 + 4 * k) for k, s in enumerate(sides)}
+        held = [s for s in sides if s not in self.moving]
+        order = held + [s for s in sides if s in self.moving]
+        # the two levels' errors and Jacobians, each knuckle's 3 rows a view into them: the
+        # held knuckles (hold), then the carried ones and the base (move)
+        hold_error, hold_jacobian = np.zeros(3 * len(held)), np.zeros((3 * len(held), n))
+        moved = len(sides) - len(held)
+        move_error, move_jacobian = np.zeros(3 * moved + 3), np.zeros((3 * moved + 3, n))
+        move_jacobian[-3:, :3] = np.eye(3)
+        base_error_rows = move_error[-3:]
+        blocks, error_rows = {}, {}
+        for k, side in enumerate(order):
+            e, j, r = (hold_error, hold_jacobian, k) if k < len(held) else (
+                move_error, move_jacobian, k - len(held))
+            blocks[side], error_rows[side] = j[3 * r : 3 * r + 3], e[3 * r : 3 * r + 3]
+        q = {s: self.arm_q[s].copy() for s in sides}
+        jac = self._jac
+        tolerance = IK_TOLERANCE**2
+        for _ in range(IK_ITERATIONS):
+            self._pose_base(base)
+            for side in sides:
+                d.qpos[layout.qpos_index[side]] = q[side]
+            mujoco.mj_kinematics(m, d)
+            errors = {s: self.targets[s] - d.site_xpos[self.site[s]] for s in sides}
+            base_error = self.desired - base
+            worst = max(float(e @ e) for e in errors.values())
+            if posture is None and worst < tolerance and float(base_error @ base_error) < tolerance:
+                break
+            mujoco.mj_comPos(m, d)  # Jacobians need com-based quantities, not just poses
+            yaw_axis = d.xmat[layout.root_body].reshape(3, 3)[2]  # world z in the body frame
+            for side in sides:
+                mujoco.mj_jacSite(m, d, jac, None, self.site[side])
+                block = blocks[side]
+                block[:, 0:2] = jac[:, 0:2]
+                block[:, 2] = jac[:, 3:6] @ yaw_axis
+                block[:, columns[side]] = jac[:, layout.dof_index[side]]
+                error_rows[side][:] = errors[side]
+            base_error_rows[:] = base_error
+            levels = [Task("move", move_error, move_jacobian)]
+            if held:
+                levels.insert(0, Task("hold", hold_error, hold_jacobian))
+            step = solve_tasks(levels, n, posture=posture)
+            posture = None
+            base += step[:3]
+            for side in sides:
+                lo, hi = layout.bounds[side][:2]
+                q[side] = np.clip(q[side] + step[columns[side]], lo, hi)
+        for side in sides:
+            self.arm_q[side] = q[side]
+        self._yield_base(base)
+        self._solved["body"] = self.desired.tobytes() + b"".join(
+            self.targets[s].tobytes() for s in sides
+        )
+
+    def _pose_base(self, base: np.ndarray) -> None:
+        """Put the scratch body at planar pose ``base`` (x, y, heading), at the stance tilt."""
+        d = self.scratch
+        d.qpos[0], d.qpos[1] = base[0], base[1]
+        heading = float(base[2])
         yaw, pitch = self._yaw, self._pitch
         yaw[0], yaw[3] = math.cos(heading / 2), math.sin(heading / 2)
         pitch[0], pitch[2] = math.cos(self.tilt / 2), math.sin(self.tilt / 2)
         mujoco.mju_mulQuat(d.qpos[3:7], yaw, pitch)
-        jac, qpos, site_xpos = self._jac, d.qpos, d.site_xpos
-        kinematics, com_pos, jac_site = mujoco.mj_kinematics, mujoco.mj_comPos, mujoco.mj_jacSite
-        maximum, minimum, tolerance = np.maximum, np.minimum, IK_TOLERANCE**2
-        for side, target in self.targets.items():
-            key = self.desired.tobytes() + target.tobytes()  # the exact values, cheaply
-            if side not in self.maximize_manipulability and self._solved.get(side) == key:
-                continue  # nothing moved: keep the references, without nullspace drift
-            self._solved[side] = key
-            adrs, dofs, site = layout.qpos_index[side], layout.dof_index[side], self.site[side]
+
+    def _posture(self, sides: list[str]) -> np.ndarray | None:
+        """The posture step (None: nothing to do): per arm, the push out of the
+        :data:`LIMIT_MARGIN` band and the raise's manipulability ascent, at the scratch pose.
+        Most periods no joint is in the band: a scalar test first, then the push only if one
+        is."""
+        posture = np.zeros(3 + 4 * len(sides))
+        active = False
+        for k, side in enumerate(sides):
             q = self.arm_q[side]
-            lo, hi, inner_lo, inner_hi = layout.bounds[side]
-            qpos[adrs] = q
-            # joint-limit avoidance in the nullspace of the knuckle task: the arm's fourth DOF
-            # moves joints out of the LIMIT_MARGIN band without moving the knuckle (to first
-            # order); the Newton steps below then stay inside the joint ranges. Most periods
-            # no joint is in the band: a scalar test first, then the bias only if one is
-            bias = None
-            band_lo, band_hi = layout.band[side]
+            lo, hi, inner_lo, inner_hi = self._layout.bounds[side]
+            band_lo, band_hi = self._layout.band[side]
             q_list = q.tolist()
+            bias = posture[3 + 4 * k : 7 + 4 * k]
             if any(map(operator.lt, q_list, band_lo)) or any(map(operator.gt, q_list, band_hi)):
-                bias = LIMIT_GAIN * (maximum(0.0, inner_lo - q) - maximum(0.0, q - inner_hi))
+                bias += LIMIT_GAIN * (np.maximum(0.0, inner_lo - q) - np.maximum(0.0, q - inner_hi))
+                active = True
             gain = self.maximize_manipulability.get(side)
             if gain is not None:
-                ascent = gain * manipulability_gradient(partial(self._jacobian, side), q)
-                bias = ascent if bias is None else bias + ascent
-            if bias is not None and bias.any():
-                j = self._jacobian(side, q)
-                qpos[adrs] = minimum(maximum(q + bias - j.T @ self._solve(j, j @ bias), lo), hi)
-            knuckle = site_xpos[site]  # a view: each mj_kinematics refreshes it
-            for _ in range(IK_ITERATIONS):
-                kinematics(m, d)
-                error = target - knuckle
-                # |error|^2 in Python floats (a BLAS dot costs 2 us here); its rounding can
-                # differ from the dot's in the last bit, which moves the stop by that much
-                ex, ey, ez = error.tolist()
-                if ex * ex + ey * ey + ez * ez < tolerance:
-                    break
-                # a Newton step, the Jacobian at this iterate. The arm is redundant (4 joints, a
-                # 3-D knuckle), so the iteration decides which solution it ends at: keeping the
-                # first Jacobian for the whole solve (a chord method) was faster, but its
-                # postures made a rotate gait's raise fall in physics (README, on-line learning)
-                com_pos(m, d)  # Jacobians need com-based quantities, not just poses
-                jac_site(m, d, jac, None, site)
-                j = jac[:, dofs]
-                # damped least squares, dq = J^T (J J^T + lambda I)^-1 e, clipped in place
-                step = qpos[adrs] + j.T @ self._solve(j, error)
-                qpos[adrs] = minimum(maximum(step, lo, out=step), hi, out=step)
-            self.arm_q[side] = qpos[adrs].copy()
+                bias += gain * manipulability_gradient(partial(self._jacobian, side), q)
+                self.scratch.qpos[self._layout.qpos_index[side]] = q
+                active = True
+        return posture if active and posture.any() else None
 
-    def _solve(self, j: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-        """``(J J^T + lambda I)^-1 rhs`` for the 3 x 3 system, by MuJoCo's Cholesky (no NumPy
-        linalg call overhead): with ``J^T`` in front, the damped pseudoinverse applied."""
-        a = j @ j.T
-        a += self._damping
-        mujoco.mju_cholFactor(a, 0.0)
-        y = self._y  # overwritten here, read by the caller before the next solve
-        mujoco.mju_cholSolve(y, a, rhs)  # rhs: a fresh (contiguous) array at both callers
-        return y
+    def _yield_base(self, base: np.ndarray) -> None:
+        """Where the hold moved the base off the desired pose, send the wheels there too (the
+        base motion is inferior to the hold) and take it as the desired pose."""
+        offset = base - self.desired
+        if not offset.any():
+            return
+        h = float(self.desired[2])
+        forward = float(offset[0]) * math.cos(h) + float(offset[1]) * math.sin(h)
+        turn = float(offset[2])
+        half = self.track / 2.0
+        self.wheels.ref["left"] += (forward - turn * half) / self.r
+        self.wheels.ref["right"] += (forward + turn * half) / self.r
+        self.desired[:] = base
 
     def joint_limit_distance(self) -> float:
         """How close (rad) any held arm's joint reference is to its range (inf: none held)."""
