@@ -44,9 +44,9 @@ def test_both_plants_run_an_action_by_its_plan(plant_module, monkeypatch):
     module = importlib.import_module(f"dexmo.plants.{plant_module}")
     asked = []
 
-    def spy(action):
+    def spy(action, tables=None):
         asked.append(action)
-        return action_plan(action)
+        return action_plan(action, tables)
 
     monkeypatch.setattr(module, "action_plan", spy)
     if plant_module == "quasistatic.plant":
@@ -55,3 +55,28 @@ def test_both_plants_run_an_action_by_its_plan(plant_module, monkeypatch):
         plant = module.MuJoCoPlant(0)
     plant.execute(Action((3,)))
     assert asked == [Action((3,))]
+
+
+def test_the_stage_order_is_the_tables_kind_order():
+    from dexmo.knuckle.tables import CONTROLLER_KINDS, KINDS, KnuckleTables
+
+    assert tuple(KINDS) == tuple(kind for kind, _ in STAGE_ORDER)
+    for kind, ids in STAGE_ORDER:
+        assert KnuckleTables.paper().ids_of(kind) == ids
+        assert all(CONTROLLER_KINDS[i - 1] == kind for i in ids)
+
+
+def test_tables_are_values_a_cache_can_key_on():
+    import numpy as np
+
+    from dexmo.knuckle.tables import KnuckleTables
+
+    paper = KnuckleTables.paper()
+    again = KnuckleTables.from_matrices(paper.concurrency.copy(), paper.executability.copy())
+    assert again == paper and hash(again) == hash(paper)
+    with pytest.raises(ValueError, match="read-only"):
+        paper.concurrency[0, 0] = True
+    changed = paper.executability.copy()
+    changed[0, 0] = not changed[0, 0]
+    assert KnuckleTables.from_matrices(paper.concurrency, changed) != paper
+    assert isinstance(paper.key, tuple) and np.shape(paper.concurrency) == (11, 11)

@@ -9,7 +9,6 @@ from dexmo.controllers import (
     height_controller,
     manipulability,
     manipulability_gradient,
-    manipulability_step,
     place_target,
     remaining_support_margin,
 )
@@ -60,15 +59,6 @@ def test_the_batched_gradient_is_the_central_difference_of_manipulability_exactl
     expected /= 2 * step
     assert manipulability_gradient(jacobian_of, q, step).tobytes() == expected.tobytes()
     assert np.abs(expected).max() > 1e-3
-
-
-@pytest.mark.parametrize("seed", range(10))
-def test_the_manipulability_step_does_not_move_the_knuckle_to_first_order(seed):
-    rng = np.random.default_rng(seed)
-    j = rng.normal(size=(3, 4))
-    step = manipulability_step(j, rng.normal(size=4), gain=0.1, damping=1e-9)
-    assert np.linalg.norm(j @ step) < 1e-6
-    assert np.linalg.norm(step) > 1e-3
 
 
 def test_the_height_objective_lifts_to_the_raised_height():

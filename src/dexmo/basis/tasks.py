@@ -31,6 +31,7 @@ as :class:`~dexmo.basis.linalg.NullspaceBasis` holds them, with the thresholds o
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -55,8 +56,14 @@ class Task:
     """:math:`e` (m rows), gain applied."""
     jacobian: FloatArray
     """:math:`J` (m x n) in the stack's dofs."""
+    damping: float = 0.0
+    r""":math:`\lambda` of this task's damped least-squares step (mink's ``lm_damping``): it
+    bounds the step where the task's Jacobian, within what the levels above leave free, is
+    ill-conditioned. The projectors are never damped."""
 
     def __post_init__(self) -> None:
+        if not self.damping >= 0.0:
+            raise ValueError(f"task {self.name!r}: damping must be >= 0, got {self.damping}")
         e, j = np.asarray(self.error), np.asarray(self.jacobian)
         if e.ndim != 1 or j.ndim != 2 or j.shape[0] != e.shape[0]:
             raise ShapeError(
@@ -65,12 +72,13 @@ class Task:
             )
 
     @staticmethod
-    def stacked(name: str, tasks: Sequence[Task]) -> Task:
+    def stacked(name: str, tasks: Sequence[Task], damping: float = 0.0) -> Task:
         """Several tasks of equal priority as one level (their rows stacked)."""
         return Task(
             name,
             np.concatenate([t.error for t in tasks]),
             np.vstack([t.jacobian for t in tasks]),
+            damping,
         )
 
 
@@ -82,8 +90,11 @@ def solve_tasks(
     rcond: float = DEFAULT_RCOND,
     atol: float = DEFAULT_ATOL,
 ) -> FloatArray:
-    """The prioritized step of ``levels`` (highest first) over ``n`` dofs, with ``posture`` in
-    the nullspace of them all (module docstring). Raises :class:`ShapeError` naming the task
+    r"""The prioritized step of ``levels`` (highest first) over ``n`` dofs, with ``posture`` in
+    the nullspace of them all (module docstring). A task's :attr:`Task.damping`
+    :math:`\lambda` makes its step damped least squares, :math:`(JN)^T(JN(JN)^T +
+    \lambda^2 I)^{-1}`, as :func:`~dexmo.basis.linalg.pseudoinverse` damps; the projectors are
+    never damped, so no level leaks into the ones above. Raises :class:`ShapeError` naming the task
     whose Jacobian does not have ``n`` columns, and :class:`NonFiniteError` naming a task with a
     non-finite error or Jacobian."""
     step = np.zeros(n)
@@ -94,15 +105,18 @@ def solve_tasks(
                 f"task {task.name!r}: Jacobian has {task.jacobian.shape[1]} columns, the stack "
                 f"has {n} dofs"
             )
-        if not (np.all(np.isfinite(task.error)) and np.all(np.isfinite(task.jacobian))):
-            raise NonFiniteError(f"task {task.name!r}: non-finite error or Jacobian")
         j = task.jacobian
         if j.shape[0] == 0:
             continue
         jn = j if basis is None else j - (j @ basis.T) @ basis  # J N
         residual = task.error - j @ step
-        lengths2 = np.einsum("ij,ij->i", j, j).tolist()
-        correction, rows = _least_norm(jn, lengths2, residual, rcond, atol)
+        lengths2 = [float(row @ row) for row in j] if j.shape[0] <= 3 else (j * j).sum(1).tolist()
+        try:
+            correction, rows = _least_norm(jn, lengths2, residual, task.damping, rcond, atol)
+        except np.linalg.LinAlgError:
+            if not (np.all(np.isfinite(task.error)) and np.all(np.isfinite(task.jacobian))):
+                raise NonFiniteError(f"task {task.name!r}: non-finite error or Jacobian") from None
+            raise
         step += correction
         if rows.shape[0]:
             basis = rows if basis is None else np.vstack((basis, rows))
@@ -111,42 +125,69 @@ def solve_tasks(
         if g.shape != (n,):
             raise ShapeError(f"posture step has shape {g.shape}, the stack has {n} dofs")
         step += g if basis is None else g - basis.T @ (basis @ g)
+    if not math.isfinite(float(step.sum())):
+        # a non-finite input makes a non-finite step: name the task it came from
+        for task in levels:
+            if not (np.all(np.isfinite(task.error)) and np.all(np.isfinite(task.jacobian))):
+                raise NonFiniteError(f"task {task.name!r}: non-finite error or Jacobian")
+        raise NonFiniteError("solve_tasks: the step is not finite (a posture step, or overflow)")
     return step
 
 
 def _least_norm(
-    jn: FloatArray, lengths2: list[float], residual: FloatArray, rcond: float, atol: float
+    jn: FloatArray,
+    lengths2: list[float],
+    residual: FloatArray,
+    damping: float,
+    rcond: float,
+    atol: float,
 ) -> tuple[FloatArray, FloatArray]:
-    r""":math:`(JN)^{\#} r` and orthonormal rows spanning the row space of :math:`JN`.
+    r""":math:`(JN)^{\#} r` (damped by ``damping``) and orthonormal rows spanning the row space
+    of :math:`JN`.
 
     The common case, :math:`JN` of full row rank with every row keeping at least
     :data:`~dexmo.basis.linalg.WELL_CONDITIONED` of its squared length (``lengths2``, of
-    :math:`J`'s rows) after the rows before it, takes the Cholesky factor of
-    :math:`G = JN(JN)^T = LL^T`: the rows :math:`W = L^{-1}JN` are orthonormal and the step is
-    :math:`W^T L^{-1} r` (the pivot test of :class:`~dexmo.basis.linalg.NullspaceBasis`).
-    Otherwise the thresholded SVD of :func:`~dexmo.basis.linalg.pseudoinverse` decides the
-    rank."""
+    :math:`J`'s rows) after the rows before it (the pivot test of
+    :class:`~dexmo.basis.linalg.NullspaceBasis`), is solved in closed form: the rows by block
+    Cholesky QR, three at a time, and the step :math:`(JN)^T (G + \lambda^2 I)^{-1} r` with
+    :math:`G = JN(JN)^T`. Otherwise the thresholded SVD of
+    :func:`~dexmo.basis.linalg.pseudoinverse` decides the rank, with the same damping of the
+    retained singular values (:math:`s / (s^2 + \lambda^2)`)."""
     m = jn.shape[0]
-    bounds = [max(WELL_CONDITIONED * n2, atol * atol) for n2 in lengths2]
-    gram = jn @ jn.T
-    if m <= 3:  # closed form, in Python floats
-        inverse = _inverse_cholesky(gram.tolist(), bounds)
+    floor = atol * atol
+    bounds = [max(WELL_CONDITIONED * n2, floor) for n2 in lengths2]
+    lam2 = damping * damping
+    if m <= 3:  # one block, in closed form: the Gram matrix once, as Python floats
+        gram = (jn @ jn.T).tolist()
+        inverse = _inverse_cholesky(gram, bounds)
         if inverse is not None:
             l_inv = np.array(inverse)
             rows: FloatArray = l_inv @ jn
-            return rows.T @ (l_inv @ residual), rows
-    else:
-        try:
-            factor = np.linalg.cholesky(gram)
-        except np.linalg.LinAlgError:
-            factor = None
-        if factor is not None and all(
-            d * d > b for d, b in zip(np.diag(factor).tolist(), bounds, strict=True)
-        ):
-            solved = np.linalg.solve(factor, np.column_stack((jn, residual)))
-            rows = solved[:, :-1]
-            return rows.T @ solved[:, -1], rows
+            if lam2 == 0.0:
+                return rows.T @ (l_inv @ residual), rows
+            for i in range(m):
+                gram[i][i] += lam2
+            damped = np.array(_inverse_cholesky(gram, [0.0] * m))
+            return jn.T @ (damped.T @ (damped @ residual)), rows
+    else:  # block Cholesky QR, three rows at a time
+        blocks: list[FloatArray] = []
+        for start in range(0, m, 3):
+            block = jn[start : start + 3]
+            if blocks:
+                held = blocks[0] if len(blocks) == 1 else np.vstack(blocks)
+                block = block - (block @ held.T) @ held
+            inverse = _inverse_cholesky((block @ block.T).tolist(), bounds[start : start + 3])
+            if inverse is None:
+                break
+            blocks.append(np.array(inverse) @ block)
+        else:
+            rows = np.vstack(blocks)
+            full = jn @ jn.T
+            if lam2:
+                full += lam2 * np.eye(m)
+            return jn.T @ np.linalg.solve(full, residual), rows
     u, sigma, vt = np.linalg.svd(jn, full_matrices=False)
     keep = sigma > max(rcond * float(sigma[0]), atol)
-    correction: FloatArray = vt[keep].T @ ((u[:, keep].T @ residual) / sigma[keep])
+    s = sigma[keep]
+    correction: FloatArray = vt[keep].T @ ((u[:, keep].T @ residual) * (s / (s * s + damping**2)))
     return correction, vt[keep]

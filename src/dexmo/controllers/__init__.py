@@ -5,7 +5,15 @@ them. Their shared numbers live in :mod:`dexmo.controllers.parameters`."""
 
 from dexmo.controllers.context import ArmContext, StanceContext
 from dexmo.controllers.frames import forward_axis, to_base, to_world
-from dexmo.controllers.motion import DIRECTION, MOTIONS, MotionPredicate, motion_direction
+from dexmo.controllers.motion import (
+    DIRECTION,
+    MOTIONS,
+    TABLE_I_MOTIONS,
+    BaseMotion,
+    MotionPredicate,
+    check_definitions,
+    motion_direction,
+)
 from dexmo.controllers.parameters import DEFAULT_CONTROL, ControlParameters
 from dexmo.controllers.place_endpoint import place_target
 from dexmo.controllers.pushup import pushup_controller
@@ -13,7 +21,6 @@ from dexmo.controllers.raise_endpoint import (
     height_controller,
     manipulability,
     manipulability_gradient,
-    manipulability_step,
     remaining_support_margin,
 )
 from dexmo.controllers.stabilizer import (
@@ -29,8 +36,11 @@ __all__ = [
     "DIRECTION",
     "MOTIONS",
     "STABILIZER_RESOURCE",
+    "TABLE_I_MOTIONS",
     "ArmContext",
+    "BaseMotion",
     "ControlParameters",
+    "check_definitions",
     "MotionPredicate",
     "StanceContext",
     "forward_axis",
@@ -38,7 +48,6 @@ __all__ = [
     "limited_base_step",
     "manipulability",
     "manipulability_gradient",
-    "manipulability_step",
     "motion_direction",
     "place_target",
     "registered_zmp",

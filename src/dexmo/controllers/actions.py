@@ -21,17 +21,18 @@ from __future__ import annotations
 
 import functools
 from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, cast
 
 from dexmo.basis.composition import SUBJECT_TO
 from dexmo.knuckle.actions import Action
 from dexmo.knuckle.tables import (
-    CONTROLLERS,
+    KINDS,
     MOTION,
     PLACE_LEFT,
     PLACE_RIGHT,
     RAISE_LEFT,
     RAISE_RIGHT,
+    KnuckleTables,
 )
 from dexmo.knuckle.tables import STABILITY as STABILIZERS
 
@@ -43,7 +44,10 @@ STAGE_ORDER: tuple[tuple[StageKind, tuple[int, ...]], ...] = (
     ("move", MOTION),
     ("place", (PLACE_LEFT, PLACE_RIGHT)),
 )
-"""The kinds of stage, in the order they run, and the Table I controllers of each kind."""
+"""The kinds of stage, in the order they run, and the Table I controllers of each kind (extended
+tables add controllers of these kinds: :meth:`~dexmo.knuckle.tables.KnuckleTables.extended`)."""
+
+_PAPER = KnuckleTables.paper()
 
 
 @dataclass(frozen=True)
@@ -54,10 +58,8 @@ class Stage:
     kind: StageKind
     controllers: tuple[int, ...]
     """Table I ids, ascending."""
-
-    @property
-    def names(self) -> tuple[str, ...]:
-        return tuple(CONTROLLERS[c - 1] for c in self.controllers)
+    names: tuple[str, ...]
+    """Their names, in the same order."""
 
     def __str__(self) -> str:
         if self.kind == "stabilize":
@@ -76,17 +78,37 @@ class ActionPlan:
     def __str__(self) -> str:
         return "; ".join(str(stage) for stage in self.stages)
 
+    def composition(self, stance: str) -> str:
+        """The action as one composition subject to ``stance`` (the stabilizer it runs, or the
+        active stance's), as the paper writes it: e.g. ``(forward, raise_left) ◁
+        stabilize_left_tripod``."""
+        stabilizer = next((st.names[0] for st in self.stages if st.kind == "stabilize"), None)
+        others = [name for st in self.stages if st.kind != "stabilize" for name in st.names]
+        superior = stabilizer or f"stabilize_{stance}"
+        if not others:
+            return superior
+        inferior = others[0] if len(others) == 1 else f"({', '.join(others)})"
+        return f"{inferior} {SUBJECT_TO} {superior}"
 
-@functools.cache
-def action_plan(action: Action) -> ActionPlan:
-    """The :class:`ActionPlan` of ``action`` (built once per action: actions are values)."""
+
+def action_plan(action: Action, tables: KnuckleTables | None = None) -> ActionPlan:
+    """The :class:`ActionPlan` of ``action`` under ``tables`` (Table I's by default; each
+    controller's stage is its kind there). Built once per action and tables: actions and tables
+    are values."""
+    return _plan(action, tables or _PAPER)
+
+
+@functools.lru_cache(maxsize=4096)
+def _plan(action: Action, tables: KnuckleTables) -> ActionPlan:
+    for c in action.controllers:
+        tables.index(c)  # an id the tables do not have is named
     stages: list[Stage] = []
-    for kind, ids in STAGE_ORDER:
-        chosen = tuple(c for c in action.controllers if c in ids)
+    for kind in cast(tuple[StageKind, ...], KINDS):
+        chosen = tuple(c for c in action.controllers if tables.kinds[c - 1] == kind)
         if not chosen:
             continue
-        if kind == "move":
-            stages.append(Stage(kind, chosen))  # the motions run concurrently
+        if kind == "move":  # the motions run concurrently
+            stages.append(Stage(kind, chosen, tuple(tables.names[c - 1] for c in chosen)))
         else:
-            stages.extend(Stage(kind, (c,)) for c in chosen)
+            stages.extend(Stage(kind, (c,), (tables.names[c - 1],)) for c in chosen)
     return ActionPlan(action, tuple(stages))

@@ -9,10 +9,12 @@ ZMP: the stance's allowance is spent. Concurrent motions (forward + rotate) add 
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
 
 from dexmo.basis import ConvergencePredicate, PredicateValue
 from dexmo.controllers.parameters import DEFAULT_CONTROL
+from dexmo.knuckle.tables import N_CONTROLLERS, KnuckleTables
 
 MOTIONS = ("forward", "reverse", "rotate_clockwise", "rotate_counterclockwise")
 """Controllers 4-7 in Table I's order."""
@@ -26,15 +28,50 @@ DIRECTION = {
 """Each motion's (forward, counter-clockwise) reference sign."""
 
 
-def motion_direction(motions: Iterable[str]) -> tuple[int, int]:
-    """The summed ``(forward, ccw)`` reference signs of concurrently running motions."""
+@dataclass(frozen=True)
+class BaseMotion:
+    """A base-motion controller: its name and its ``(forward, ccw)`` reference signs. Table I's
+    four are :data:`TABLE_I_MOTIONS`; a new one is one of these in its own module, with a
+    :class:`~dexmo.knuckle.tables.TableRow` of kind ``"move"`` (both plants run it)."""
+
+    name: str
+    forward: int
+    turn: int
+
+
+TABLE_I_MOTIONS = tuple(BaseMotion(name, *DIRECTION[name]) for name in MOTIONS)
+
+
+def motion_direction(
+    motions: Iterable[str], definitions: Sequence[BaseMotion] = ()
+) -> tuple[int, int]:
+    """The summed ``(forward, ccw)`` reference signs of concurrently running motions: Table I's
+    and those of ``definitions``."""
+    known = dict(DIRECTION)
+    known.update((d.name, (d.forward, d.turn)) for d in definitions)
     forward = turn = 0
     for name in motions:
-        if name not in DIRECTION:
-            raise ValueError(f"unknown motion {name!r}: expected one of {', '.join(MOTIONS)}")
-        f, t = DIRECTION[name]
+        if name not in known:
+            raise ValueError(f"unknown motion {name!r}: expected one of {', '.join(known)}")
+        f, t = known[name]
         forward, turn = forward + f, turn + t
     return forward, turn
+
+
+def check_definitions(tables: KnuckleTables, definitions: Sequence[BaseMotion]) -> None:
+    """Every controller the tables add beyond Table I must be a motion with a definition
+    (what a plant can run today); raises ``ValueError`` naming the first that is not."""
+    defined = {d.name for d in definitions}
+    for name, kind in zip(tables.names[N_CONTROLLERS:], tables.kinds[N_CONTROLLERS:], strict=True):
+        if kind != "move":
+            raise ValueError(
+                f"controller {name!r} of kind {kind!r}: the plants run new controllers of kind "
+                "'move' only (a BaseMotion); a new stance or endpoint needs its own plant code"
+            )
+        if name not in defined:
+            raise ValueError(
+                f"controller {name!r}: the tables have its row but no BaseMotion defines it"
+            )
 
 
 class MotionPredicate:

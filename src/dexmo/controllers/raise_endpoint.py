@@ -60,18 +60,6 @@ def manipulability_gradient(
     return grad / (2.0 * step)
 
 
-def manipulability_step(
-    jacobian: np.ndarray, gradient: np.ndarray, gain: float, damping: float = 1e-3
-) -> np.ndarray:
-    """The secondary objective's joint update projected into the nullspace of the knuckle
-    position task ``jacobian`` (3 x n): ``(I - J^+ J) gain * grad w``."""
-    j = np.asarray(jacobian, dtype=float)
-    pinv = j.T @ np.linalg.inv(j @ j.T + damping * np.eye(j.shape[0]))
-    step = gain * np.asarray(gradient, dtype=float)
-    result: np.ndarray = step - pinv @ (j @ step)
-    return result
-
-
 def height_controller(side: str, raised_height: float) -> Controller:
     """The primary objective: a quadratic potential on the ``side`` knuckle's height above its
     floor contact, over a 1-D resource (the height reference); the context is that height."""

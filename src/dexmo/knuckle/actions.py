@@ -9,6 +9,8 @@ from __future__ import annotations
 import itertools
 from dataclasses import dataclass
 
+import numpy as np
+
 from dexmo.knuckle.exceptions import InvalidActionError
 from dexmo.knuckle.tables import N_CONTROLLERS, KnuckleTables, controller_id
 
@@ -32,7 +34,9 @@ class Action:
     controllers: tuple[int, ...]
 
     def __post_init__(self) -> None:
-        ids = tuple(sorted(controller_id(c) for c in self.controllers))
+        # Table I names and ids; an id beyond Table I is a controller of extended tables
+        # (:meth:`KnuckleTables.extended`), checked against them where the action runs
+        ids = tuple(sorted(_controller_id(c) for c in self.controllers))
         if not ids:
             raise InvalidActionError("an action needs at least one controller")
         if len(set(ids)) != len(ids):
@@ -60,6 +64,17 @@ class Action:
         return self.label
 
 
+def _controller_id(controller: int | str) -> int:
+    """A Table I id or name as its id; an int beyond Table I as itself."""
+    if (
+        isinstance(controller, int | np.integer)
+        and not isinstance(controller, bool)
+        and controller > N_CONTROLLERS
+    ):
+        return int(controller)
+    return controller_id(controller)
+
+
 def is_allowable(controllers: tuple[int, ...], tables: KnuckleTables) -> bool:
     """Table II: every pair in the combination may run concurrently."""
     return all(tables.A(i, j) for i, j in itertools.combinations(controllers, 2))
@@ -71,7 +86,7 @@ def allowable_actions(
     """All allowable actions, singles first; ``concurrency=False`` keeps singles only."""
     tables = tables or KnuckleTables.paper()
     sizes = range(1, (max_size if concurrency else 1) + 1)
-    ids = range(1, N_CONTROLLERS + 1)
+    ids = range(1, len(tables.names) + 1)
     return tuple(
         Action(combo)
         for size in sizes

@@ -16,10 +16,10 @@ from dexmo.knuckle.tables import CONTROLLERS, N_CONTROLLERS, STABILITY, KnuckleT
 _BITS = frozenset((0, 1))
 
 
-def check_state(state: State) -> State:
-    """Validate an 11-bit state tuple."""
-    if len(state) != N_CONTROLLERS or any(b not in (0, 1) for b in state):
-        raise InvalidActionError(f"a state is 11 bits of 0/1, got {state!r}")
+def check_state(state: State, n: int = N_CONTROLLERS) -> State:
+    """Validate a state tuple of ``n`` bits (Table I's 11 unless the tables are extended)."""
+    if len(state) != n or any(b not in (0, 1) for b in state):
+        raise InvalidActionError(f"a state is {n} bits of 0/1, got {state!r}")
     return tuple(int(b) for b in state)
 
 
@@ -34,20 +34,23 @@ class Violation:
 
     bit: int
     controller: int
+    names: tuple[str, ...] = CONTROLLERS
 
     def __str__(self) -> str:
         return (
             f"C({self.bit}, {self.controller}) = F: controller {self.controller} "
-            f"({CONTROLLERS[self.controller - 1]}) may not run while controller {self.bit} "
-            f"({CONTROLLERS[self.bit - 1]}) is converged"
+            f"({self.names[self.controller - 1]}) may not run while controller {self.bit} "
+            f"({self.names[self.bit - 1]}) is converged"
         )
 
 
 def violations(state: State, action: Action, tables: KnuckleTables) -> list[Violation]:
     """Every Table III entry that forbids ``action`` in ``state``."""
+    for j in action.controllers:
+        tables.index(j)  # an id the tables do not have is named
     return [
-        Violation(i + 1, j)
-        for i in range(N_CONTROLLERS)
+        Violation(i + 1, j, tables.names)
+        for i in range(len(tables.names))
         if state[i]
         for j in action.controllers
         if not tables.executability[i, j - 1]
@@ -57,7 +60,7 @@ def violations(state: State, action: Action, tables: KnuckleTables) -> list[Viol
 def why_invalid(state: State, action: Action, tables: KnuckleTables | None = None) -> str | None:
     """A sentence explaining why ``action`` is invalid in ``state``, or ``None`` if it is valid."""
     tables = tables or KnuckleTables.paper()
-    state = check_state(state)
+    state = check_state(state, len(tables.names))
     if not is_stable(state):
         return "no stability controller (1-3) is converged in this state"
     found = violations(state, action, tables)
@@ -70,7 +73,7 @@ def is_valid(state: State, action: Action, tables: KnuckleTables) -> bool:
     """``Valid(s, a)`` of Sec. IV-B together with the stability rule."""
     if not is_stable(state):
         return False
-    rows = [i for i in range(N_CONTROLLERS) if state[i]]
+    rows = [i for i in range(len(state)) if state[i]]
     return all(tables.executability[i, j - 1] for i in rows for j in action.controllers)
 
 
@@ -79,7 +82,13 @@ def require_valid(state: State, action: Action, tables: KnuckleTables) -> None:
 
     A well-formed state in which the action is valid (every step of learning) returns after
     :func:`is_valid`; anything else takes :func:`why_invalid`, which names what is wrong."""
-    if len(state) == N_CONTROLLERS and _BITS.issuperset(state) and is_valid(state, action, tables):
+    n = len(tables.names)
+    if (
+        len(state) == n
+        and _BITS.issuperset(state)
+        and action.controllers[-1] <= n
+        and is_valid(state, action, tables)
+    ):
         return
     reason = why_invalid(state, action, tables)
     if reason is not None:

@@ -22,12 +22,13 @@ from dexmo.controllers import (
     to_base,
     to_world,
 )
+from dexmo.controllers.execution import StageEnd, converged, run_stage
 from dexmo.knuckle.vocabulary import SIDE_SIGN, SIDES
 from dexmo.plants.mujoco.checks import NearFallWatch, near_fall, slip_failure
 from dexmo.plants.mujoco.config import DEFAULT_MUJOCO, MuJoCoConfig
 from dexmo.plants.mujoco.phase import Phase, PhaseMonitor
 from dexmo.plants.mujoco.stance import contact_points, loaded_knuckles
-from dexmo.plants.mujoco.tracker import StanceHold
+from dexmo.plants.mujoco.tracker import StanceHold, StanceTracker
 from dexmo.ubot.physics import UBotPhysics
 
 HOLD_S = 1.0
@@ -53,6 +54,67 @@ MANIPULABILITY_GAIN = 0.02
 controller's nullspace objective."""
 
 
+class _CarryLoop:
+    """A raise's or place's :class:`~dexmo.controllers.execution.StageLoop` in physics: the
+    carried knuckle's target moves along its path, one control period at a time, while the
+    tracker holds the other knuckles; converged at the end of the path and the hold."""
+
+    def __init__(
+        self,
+        tracker: StanceTracker,
+        side: str,
+        path: list[np.ndarray],
+        hold_s: float,
+        monitor: PhaseMonitor,
+        watch: NearFallWatch,
+        period: int,
+    ) -> None:
+        physics = self.physics = tracker.physics
+        self.tracker, self.side, self.path, self.monitor, self.watch = (
+            tracker,
+            side,
+            path,
+            monitor,
+            watch,
+        )
+        self.move = int(MOVE_S / physics.timestep)
+        self.steps = self.move * (len(path) - 1) + int(hold_s / physics.timestep)
+        self.period = period
+        self.max_periods = -(-self.steps // period) + 1  # the last update ends it
+        self.k = 0
+        self.until_loaded = False
+        self.touched: np.ndarray | None = None
+
+    def update(self) -> StageEnd | None:
+        if self.k >= self.steps:
+            return converged("carried")
+        physics, side, move, k = self.physics, self.side, self.move, self.k
+        load = physics.support_forces().get(f"{side}_knuckle", 0.0)
+        if self.until_loaded and self.touched is None and load > TOUCH_LOAD:
+            self.touched = physics.knuckle_position(side).copy()
+        if self.touched is not None:
+            self.tracker.targets[side] = self.touched  # on the floor: stop pressing
+        else:
+            path = self.path
+            segment = min(k // move, len(path) - 2)
+            a = min(1.0, (k - segment * move + self.period) / move)
+            s = 0.5 - 0.5 * math.cos(math.pi * a)
+            self.tracker.targets[side] = path[segment] + s * (path[segment + 1] - path[segment])
+        return None
+
+    def apply(self) -> str | None:
+        tracker = self.tracker
+        tracker.move_base(0.0, 0.0)
+        tracker.command()
+        self.monitor.sample_slip()
+        fall = self.watch.check()
+        if fall is not None:
+            return fall
+        tracker.advance(self.monitor, min(self.period, self.steps - self.k))
+        self.k += self.period
+        return None
+
+
 def _move_knuckle(
     hold: StanceHold,
     side: str,
@@ -75,29 +137,12 @@ def _move_knuckle(
     tracker.moving = {side}
     held = tuple(s for s in tracker.targets if s != side)
     monitor = PhaseMonitor(physics, held=held)
-    move = int(MOVE_S / physics.timestep)
-    steps = move * (len(path) - 1) + int(hold_s / physics.timestep)
-    period = config.control_period_steps
-    touched: np.ndarray | None = None
     watch = NearFallWatch(physics, config)
-    for k in range(0, steps, period):  # one control period at a time
-        load = physics.support_forces().get(f"{side}_knuckle", 0.0)
-        if until_loaded and touched is None and load > TOUCH_LOAD:
-            touched = physics.knuckle_position(side).copy()
-        if touched is not None:
-            tracker.targets[side] = touched  # on the floor: stop pressing
-        else:
-            segment = min(k // move, len(path) - 2)
-            a = min(1.0, (k - segment * move + period) / move)
-            s = 0.5 - 0.5 * math.cos(math.pi * a)
-            tracker.targets[side] = path[segment] + s * (path[segment + 1] - path[segment])
-        tracker.move_base(0.0, 0.0)
-        tracker.command()
-        monitor.sample_slip()
-        fall = watch.check()
-        if fall is not None:
-            return monitor, fall
-        tracker.advance(monitor, min(period, steps - k))
+    loop = _CarryLoop(tracker, side, path, hold_s, monitor, watch, config.control_period_steps)
+    loop.until_loaded = until_loaded
+    end = run_stage(loop, loop.max_periods)
+    if end.kind == "fault":
+        return monitor, end.why
     monitor.sample_slip()
     return monitor, near_fall(physics, config)
 

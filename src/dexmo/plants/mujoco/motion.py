@@ -11,14 +11,18 @@ the COM comes within ``minimum_margin`` of the edge of the stance's support poly
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
+
 import numpy as np
 
-from dexmo.controllers import MotionPredicate, motion_direction
+from dexmo.controllers import BaseMotion, MotionPredicate, motion_direction
+from dexmo.controllers.execution import StageEnd, converged, run_stage, stopped, timed_out
 from dexmo.plants.mujoco.checks import NearFallWatch, slip_failure
 from dexmo.plants.mujoco.config import DEFAULT_MUJOCO, MuJoCoConfig
 from dexmo.plants.mujoco.phase import Phase, PhaseMonitor
 from dexmo.plants.mujoco.stance import contact_points, control_period, stance_parts
-from dexmo.plants.mujoco.tracker import StanceHold
+from dexmo.plants.mujoco.tracker import StanceHold, StanceTracker
 from dexmo.ubot.support import stability_margin
 
 MOTION_SPEED = 0.03
@@ -39,51 +43,82 @@ MAX_MOTION_S = 6.0
 """A motion that has not met its stopping condition after this long stops (reported)."""
 
 
+class _MotionLoop:
+    """The concurrent motions' :class:`~dexmo.controllers.execution.StageLoop` in physics:
+    read the COM's distance from the stance's ZMP and the stopping conditions, then roll or
+    turn the desired base one control period at the reference rates."""
+
+    def __init__(
+        self,
+        motions: tuple[str, ...],
+        stance: str,
+        zmp: np.ndarray,
+        tracker: StanceTracker,
+        monitor: PhaseMonitor,
+        watch: NearFallWatch,
+        config: MuJoCoConfig,
+        direction: tuple[int, int],
+    ) -> None:
+        physics = self.physics = tracker.physics
+        sign_forward, sign_turn = direction
+        dt = config.control_period_steps * physics.timestep
+        self.step_forward = sign_forward * MOTION_SPEED * dt
+        self.step_turn = sign_turn * MOTION_TURN_RATE * dt
+        self.max_periods = math.ceil(MAX_MOTION_S / dt) + 1
+        self.predicate = MotionPredicate(config.allowable_distance)
+        self.stance, self.zmp, self.parts = stance, zmp, stance_parts(stance)
+        self.tracker, self.monitor, self.watch, self.config = tracker, monitor, watch, config
+        self.last = float(np.linalg.norm(physics.com_ground() - zmp))
+
+    def update(self) -> StageEnd | None:
+        physics, stance = self.physics, self.stance
+        distance = float(np.linalg.norm(physics.com_ground() - self.zmp))
+        # stop at the last control period that does not overrun the allowance (as the
+        # quasi-static plant does): the next period would add about as much as the last one
+        ahead = distance + max(0.0, distance - self.last) + HEADROOM
+        self.last = distance
+        self.predicate.observe(distance)
+        if self.predicate.converged or self.predicate.would_converge(ahead):
+            return converged(f"COM {distance * 100:.1f} cm from the {stance} ZMP")
+        if self.monitor.elapsed >= MAX_MOTION_S:
+            return timed_out(f"timed out after {MAX_MOTION_S:.0f} s")
+        if self.tracker.joint_limit_distance() < REACH_MARGIN:
+            return stopped("an arm reached the edge of its workspace")
+        margin = stability_margin(physics.com_ground(), contact_points(physics, self.parts))
+        if margin < self.config.minimum_margin:
+            edge = f"COM {margin * 100:.1f} cm from the edge of the {stance} support polygon"
+            return stopped(edge)
+        return None
+
+    def apply(self) -> str | None:
+        self.tracker.move_base(self.step_forward, self.step_turn)
+        return control_period(
+            self.tracker, self.monitor, self.watch, self.config.control_period_steps
+        )
+
+
 def run_motion(
     hold: StanceHold,
     motions: tuple[str, ...],
     stance: str,
     zmp: np.ndarray,
     config: MuJoCoConfig = DEFAULT_MUJOCO,
+    definitions: Sequence[BaseMotion] = (),
 ) -> tuple[Phase, MotionPredicate]:
     """Run the concurrent ``motions`` subject to ``stance`` (whose registered world ZMP is
     ``zmp``) until their stopping condition; the phase and the motions' predicate. ``hold`` is
-    the robot's :class:`~dexmo.plants.mujoco.tracker.StanceHold`."""
+    the robot's :class:`~dexmo.plants.mujoco.tracker.StanceHold`; ``definitions`` define
+    motions beyond Table I's (:class:`~dexmo.controllers.motion.BaseMotion`)."""
+    direction = motion_direction(motions, definitions)
     physics = hold.physics
-    sign_forward, sign_turn = motion_direction(motions)
-    dt = config.control_period_steps * physics.timestep
-    step_forward, step_turn = sign_forward * MOTION_SPEED * dt, sign_turn * MOTION_TURN_RATE * dt
-    predicate = MotionPredicate(config.allowable_distance)
     tracker = hold.tracker(config.stance_tilt)
     monitor = PhaseMonitor(physics, held=tuple(tracker.targets))
     watch = NearFallWatch(physics, config)
-    parts = stance_parts(stance)
-    stop, fall = "", None
-    last = float(np.linalg.norm(physics.com_ground() - zmp))
-    while True:
-        distance = float(np.linalg.norm(physics.com_ground() - zmp))
-        # stop at the last control period that does not overrun the allowance (as the
-        # quasi-static plant does): the next period would add about as much as the last one
-        ahead = distance + max(0.0, distance - last) + HEADROOM
-        last = distance
-        predicate.observe(distance)
-        if predicate.converged or predicate.would_converge(ahead):
-            stop = f"COM {distance * 100:.1f} cm from the {stance} ZMP"
-            break
-        if monitor.elapsed >= MAX_MOTION_S:
-            stop = f"timed out after {MAX_MOTION_S:.0f} s"
-            break
-        if tracker.joint_limit_distance() < REACH_MARGIN:
-            stop = "an arm reached the edge of its workspace"
-            break
-        margin = stability_margin(physics.com_ground(), contact_points(physics, parts))
-        if margin < config.minimum_margin:
-            stop = f"COM {margin * 100:.1f} cm from the edge of the {stance} support polygon"
-            break
-        tracker.move_base(step_forward, step_turn)
-        fall = control_period(tracker, monitor, watch, config.control_period_steps)
-        if fall is not None:
-            break
+    loop = _MotionLoop(motions, stance, zmp, tracker, monitor, watch, config, direction)
+    end = run_stage(loop, loop.max_periods)
+    fall = end.why if end.kind == "fault" else None
+    stop = end.why if end.kind != "fault" else ""
+    predicate = loop.predicate
     failures = ([] if fall is None else [fall]) + slip_failure(monitor.slip)
     name = "+".join(motions)
     phase = Phase(

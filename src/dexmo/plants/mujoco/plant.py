@@ -43,19 +43,17 @@ references the stabilizer left, so that every episode starts the same).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import mujoco
 import numpy as np
 
-from dexmo.controllers import forward_axis, to_base
+from dexmo.controllers import BaseMotion, check_definitions, forward_axis, to_base
 from dexmo.controllers.actions import Stage, action_plan
 from dexmo.knuckle.actions import Action, State
 from dexmo.knuckle.exceptions import PlantFault
 from dexmo.knuckle.plant import PEAK_TORQUE_KEY, PLACE_MISS_KEY, StepResult
-from dexmo.knuckle.tables import (
-    N_CONTROLLERS,
-    STABILITY,
-)
+from dexmo.knuckle.tables import STABILITY, KnuckleTables
 from dexmo.knuckle.transitions import DEFAULT_RULES, TransitionRules
 from dexmo.knuckle.vocabulary import (
     PLACE_OF,
@@ -102,9 +100,15 @@ class MuJoCoPlant:
         config: MuJoCoConfig = DEFAULT_MUJOCO,
         rules: TransitionRules = DEFAULT_RULES,
         reel_kg: float = 0.0,
+        tables: KnuckleTables | None = None,
+        definitions: Sequence[BaseMotion] = (),
     ) -> None:
         if seed < 0:
             raise ValueError(f"MuJoCoPlant: seed must be >= 0, got {seed}")
+        self.tables = tables or KnuckleTables.paper()
+        """Table I's controllers, or tables extended by new motions (``definitions``)."""
+        check_definitions(self.tables, definitions)
+        self.definitions = tuple(definitions)
         params.check_standing_reel(reel_kg)
         self.physics = UBotPhysics(params, reel_kg=reel_kg)
         self.hold = StanceHold(self.physics)
@@ -187,7 +191,7 @@ class MuJoCoPlant:
             "move": self._move,
             "place": self._place,
         }
-        for stage in action_plan(action).stages:  # the order both plants run (one place)
+        for stage in action_plan(action, self.tables).stages:  # the order both plants run
             run_stage[stage.kind](stage)
         state = self.state
         if not any(state[k - 1] for k in STABILITY):
@@ -223,7 +227,9 @@ class MuJoCoPlant:
         self.placed[side] = False
 
     def _move(self, stage: Stage) -> None:
-        phase, predicate = run_motion(self.hold, stage.names, self.stance, self.zmp, self.config)
+        phase, predicate = run_motion(
+            self.hold, stage.names, self.stance, self.zmp, self.config, self.definitions
+        )
         self._run(phase)
         if predicate.converged or "stopped" in phase.note:
             self.motions = set(stage.controllers)
@@ -298,7 +304,7 @@ class MuJoCoPlant:
     def state(self) -> State:
         """Every controller's predicate, measured now (module docstring)."""
         p, c = self.physics, self.config
-        bits = [0] * N_CONTROLLERS
+        bits = [0] * len(self.tables)
         loads = p.support_forces()
         parts = stance_parts(self.stance)
         supported = all(loads.get(part, 0.0) > c.support_load for part in parts)

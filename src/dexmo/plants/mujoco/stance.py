@@ -19,14 +19,18 @@ succeeded (0 of 10 seeds). The measured-force ZMP is still what the tour reports
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from dexmo.basis import Controller
 from dexmo.controllers import (
     limited_base_step,
     registered_zmp,
     stance_stabilizer,
     to_base,
 )
+from dexmo.controllers.execution import StageEnd, converged, run_stage, timed_out
 from dexmo.knuckle.vocabulary import SIDES, STANCE_SIDES
 from dexmo.plants.mujoco.checks import (
     NearFallWatch,
@@ -109,6 +113,43 @@ def control_period(
     return watch.check()
 
 
+class _StabilizerLoop:
+    """The stabilizer's :class:`~dexmo.controllers.execution.StageLoop` in physics: its update
+    moves the desired base, which the tracker realizes for one control period."""
+
+    def __init__(
+        self,
+        controller: Controller,
+        context: PhysicsStance,
+        tracker: StanceTracker,
+        monitor: PhaseMonitor,
+        watch: NearFallWatch,
+        config: MuJoCoConfig,
+        max_time: float,
+    ) -> None:
+        self.controller, self.context, self.tracker = controller, context, tracker
+        self.monitor, self.watch, self.config, self.max_time = monitor, watch, config, max_time
+        dt = config.control_period_steps * tracker.physics.timestep
+        self.max_forward, self.max_turn = config.max_base_speed * dt, config.max_turn_rate * dt
+        self.max_periods = math.ceil(max_time / dt) + 1
+        self.step = (0.0, 0.0)
+
+    def update(self) -> StageEnd | None:
+        if self.monitor.elapsed >= self.max_time:
+            return timed_out(f"{self.max_time:.0f} s")
+        out = self.controller.step(self.context)
+        if self.controller.predicate.converged:
+            return converged()
+        self.step = limited_base_step(out.delta_tau, self.max_forward, self.max_turn)
+        return None
+
+    def apply(self) -> str | None:
+        self.tracker.move_base(*self.step)
+        return control_period(
+            self.tracker, self.monitor, self.watch, self.config.control_period_steps
+        )
+
+
 def stabilize(
     hold: StanceHold,
     stance: str,
@@ -126,20 +167,10 @@ def stabilize(
     controller = stance_stabilizer(stance, config.stabilizer_tolerance, config.stabilizer_gain)
     tracker = hold.tracker(config.stance_tilt)
     monitor = PhaseMonitor(physics, held=tuple(tracker.targets))
-    dt = config.control_period_steps * physics.timestep
     watch = NearFallWatch(physics, config)
-    fall = None
-    while monitor.elapsed < max_time:
-        out = controller.step(context)
-        if controller.predicate.converged:
-            break
-        forward, turn = limited_base_step(
-            out.delta_tau, config.max_base_speed * dt, config.max_turn_rate * dt
-        )
-        tracker.move_base(forward, turn)
-        fall = control_period(tracker, monitor, watch, config.control_period_steps)
-        if fall is not None:
-            break
+    loop = _StabilizerLoop(controller, context, tracker, monitor, watch, config, max_time)
+    end = run_stage(loop, loop.max_periods)
+    fall = end.why if end.kind == "fault" else None
     if fall is None:
         tracker.command()
         tracker.advance(monitor, int(SETTLE_S / physics.timestep))

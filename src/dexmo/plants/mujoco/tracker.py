@@ -53,6 +53,13 @@ SAG_LIMIT = 0.15
 SAG_DECAY = 0.05
 """Fraction of the sag compensation released per control period while it is not applied."""
 IK_ITERATIONS = 20
+IK_DAMPING = 0.01
+"""Damping lambda (m) of the ``move`` level's step (damped least squares): it bounds the gain of
+a direction with singular value s at s / (s^2 + lambda^2) <= 50, near a singular arm posture,
+and costs little elsewhere (0.25 % of a step at s = 0.2, so one Newton iteration still meets
+:data:`IK_TOLERANCE` for the sub-millimetre moves of a control period: 1.24 solves a period,
+against 1.9 at the per-arm IK's lambda^2 = 1e-3). Random valid actions, seeds 0-9, 150 each:
+14 faults in 1500 (the per-arm IK of e3f4ec0: 12; undamped: 9)."""
 IK_TOLERANCE = 1e-5
 """The arm IK stops when each held knuckle is this close (m) to its target."""
 
@@ -249,20 +256,37 @@ class StanceTracker:
 
         1. ``hold``: each loaded knuckle at its world contact (superior);
         2. ``move``: the base at the desired pose, integrated from the commands (so measurement
-           errors do not creep in), and a knuckle that a raise or place carries at its target;
+           errors do not creep in), and a knuckle that a raise or place carries at its target,
+           damped (:data:`IK_DAMPING`);
         3. posture, in the nullspace of both (the first iteration only): joint-limit avoidance
            (:data:`LIMIT_GAIN`) and the raise's manipulability ascent.
 
-        Where the arms can follow, the base ends at the desired pose and each arm at the
-        minimum-norm Newton solution; where a held arm cannot (its joints clipped at their
-        range), the hold wins and the base yields: the wheels are sent where the solve left the
-        base (:meth:`move_base`)."""
+        Where the arms can follow, the base ends at the desired pose and each arm at its Newton
+        solution; where a held arm cannot (its joints clipped at their range), the hold wins
+        and the base yields: the wheels are sent where the solve left the base
+        (:meth:`_yield_base`). A period in which neither the desired pose nor a held knuckle's
+        target moved (a raise, a place) solves the carried arm alone: the base and the held
+        arms keep their references, as the solve would leave them."""
         sides = list(self.targets)
         if not sides:
             return
-        key = self.desired.tobytes() + b"".join(self.targets[s].tobytes() for s in sides)
-        if not self.maximize_manipulability and self._solved.get("body") == key:
-            return  # nothing moved: keep the references, without nullspace drift
+        held = [s for s in sides if s not in self.moving]
+        key = self.desired.tobytes() + b"".join(self.targets[s].tobytes() for s in held)
+        body = self._solved.get("body") != key
+        self._solved["body"] = key
+        carried = [s for s in sides if s in self.moving or s in self.maximize_manipulability]
+        if not body:
+            held = []
+            # a manipulability objective climbs every period; a carried knuckle only if moved
+            carried = [
+                s
+                for s in carried
+                if s in self.maximize_manipulability
+                or self._solved.get(s) != self.targets[s].tobytes()
+            ]
+            if not carried:
+                return  # nothing moved: keep the references, without nullspace drift
+        solved = held + [s for s in carried if s not in held]
         p, m, d, layout = self.physics, self.physics.model, self.scratch, self._layout
         d.qpos[:] = p.data.qpos
         # the trunk at its reference, not its measured twist: following the twist that a
@@ -273,61 +297,73 @@ class StanceTracker:
         self._pose_base(base)
         for side in sides:
             d.qpos[layout.qpos_index[side]] = self.arm_q[side]
-        posture = self._posture(sides)
-        n = 3 + 4 * len(sides)
-        columns = {s: slice(3 + 4 * k, 7 + 4 * k) for k, s in enumerate(sides)}
-        held = [s for s in sides if s not in self.moving]
-        order = held + [s for s in sides if s in self.moving]
+        nb = 3 if body else 0  # the base's dofs, first
+        n = nb + 4 * len(solved)
+        columns = {s: slice(nb + 4 * k, nb + 4 + 4 * k) for k, s in enumerate(solved)}
+        posture = self._posture(solved, columns, n)
         # the two levels' errors and Jacobians, each knuckle's 3 rows a view into them: the
         # held knuckles (hold), then the carried ones and the base (move)
+        moved = [s for s in solved if s not in held]
         hold_error, hold_jacobian = np.zeros(3 * len(held)), np.zeros((3 * len(held), n))
-        moved = len(sides) - len(held)
-        move_error, move_jacobian = np.zeros(3 * moved + 3), np.zeros((3 * moved + 3, n))
-        move_jacobian[-3:, :3] = np.eye(3)
-        base_error_rows = move_error[-3:]
-        blocks, error_rows = {}, {}
-        for k, side in enumerate(order):
-            e, j, r = (hold_error, hold_jacobian, k) if k < len(held) else (
-                move_error, move_jacobian, k - len(held))
-            blocks[side], error_rows[side] = j[3 * r : 3 * r + 3], e[3 * r : 3 * r + 3]
-        q = {s: self.arm_q[s].copy() for s in sides}
-        jac = self._jac
+        move_error = np.zeros(3 * len(moved) + nb)
+        move_jacobian = np.zeros((3 * len(moved) + nb, n))
+        if body:
+            move_jacobian[-3:, :3] = np.eye(3)
+        rows: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+        for k, side in enumerate(held):
+            rows[side] = (hold_error[3 * k : 3 * k + 3], hold_jacobian[3 * k : 3 * k + 3])
+        for k, side in enumerate(moved):
+            rows[side] = (move_error[3 * k : 3 * k + 3], move_jacobian[3 * k : 3 * k + 3])
+        q = {s: self.arm_q[s].copy() for s in solved}
+        jac, sites, targets = self._jac, self.site, self.targets
         tolerance = IK_TOLERANCE**2
         for _ in range(IK_ITERATIONS):
-            self._pose_base(base)
-            for side in sides:
+            if body:
+                self._pose_base(base)
+            for side in solved:
                 d.qpos[layout.qpos_index[side]] = q[side]
             mujoco.mj_kinematics(m, d)
-            errors = {s: self.targets[s] - d.site_xpos[self.site[s]] for s in sides}
-            base_error = self.desired - base
-            worst = max(float(e @ e) for e in errors.values())
-            if posture is None and worst < tolerance and float(base_error @ base_error) < tolerance:
+            worst = 0.0
+            for side in solved:
+                error = rows[side][0]
+                np.subtract(targets[side], d.site_xpos[sites[side]], out=error)
+                ex, ey, ez = error.tolist()
+                worst = max(worst, ex * ex + ey * ey + ez * ez)
+            if body:
+                bx, by, bh = (self.desired - base).tolist()
+                move_error[-3:] = (bx, by, bh)
+                worst = max(worst, bx * bx + by * by + bh * bh)
+            if posture is None and worst < tolerance:
                 break
             mujoco.mj_comPos(m, d)  # Jacobians need com-based quantities, not just poses
             yaw_axis = d.xmat[layout.root_body].reshape(3, 3)[2]  # world z in the body frame
-            for side in sides:
-                mujoco.mj_jacSite(m, d, jac, None, self.site[side])
-                block = blocks[side]
-                block[:, 0:2] = jac[:, 0:2]
-                block[:, 2] = jac[:, 3:6] @ yaw_axis
+            for side in solved:
+                mujoco.mj_jacSite(m, d, jac, None, sites[side])
+                block = rows[side][1]
+                if body:
+                    block[:, 0:2] = jac[:, 0:2]
+                    block[:, 2] = jac[:, 3:6] @ yaw_axis
                 block[:, columns[side]] = jac[:, layout.dof_index[side]]
-                error_rows[side][:] = errors[side]
-            base_error_rows[:] = base_error
-            levels = [Task("move", move_error, move_jacobian)]
+            levels = [Task("move", move_error, move_jacobian, IK_DAMPING)]
             if held:
                 levels.insert(0, Task("hold", hold_error, hold_jacobian))
             step = solve_tasks(levels, n, posture=posture)
             posture = None
-            base += step[:3]
-            for side in sides:
+            if body:
+                base += step[:3]
+            for side in solved:
                 lo, hi = layout.bounds[side][:2]
-                q[side] = np.clip(q[side] + step[columns[side]], lo, hi)
-        for side in sides:
+                updated = q[side] + step[columns[side]]
+                q[side] = np.minimum(np.maximum(updated, lo, out=updated), hi, out=updated)
+        for side in solved:
             self.arm_q[side] = q[side]
-        self._yield_base(base)
-        self._solved["body"] = self.desired.tobytes() + b"".join(
-            self.targets[s].tobytes() for s in sides
-        )
+        for side in carried:
+            self._solved[side] = self.targets[side].tobytes()
+        if body:
+            self._yield_base(base)
+            self._solved["body"] = self.desired.tobytes() + b"".join(
+                self.targets[s].tobytes() for s in held
+            )
 
     def _pose_base(self, base: np.ndarray) -> None:
         """Put the scratch body at planar pose ``base`` (x, y, heading), at the stance tilt."""
@@ -339,28 +375,30 @@ class StanceTracker:
         pitch[0], pitch[2] = math.cos(self.tilt / 2), math.sin(self.tilt / 2)
         mujoco.mju_mulQuat(d.qpos[3:7], yaw, pitch)
 
-    def _posture(self, sides: list[str]) -> np.ndarray | None:
+    def _posture(self, sides: list[str], columns: dict[str, slice], n: int) -> np.ndarray | None:
         """The posture step (None: nothing to do): per arm, the push out of the
         :data:`LIMIT_MARGIN` band and the raise's manipulability ascent, at the scratch pose.
         Most periods no joint is in the band: a scalar test first, then the push only if one
         is."""
-        posture = np.zeros(3 + 4 * len(sides))
-        active = False
-        for k, side in enumerate(sides):
+        posture: np.ndarray | None = None
+        for side in sides:
             q = self.arm_q[side]
-            lo, hi, inner_lo, inner_hi = self._layout.bounds[side]
             band_lo, band_hi = self._layout.band[side]
             q_list = q.tolist()
-            bias = posture[3 + 4 * k : 7 + 4 * k]
+            bias = None
             if any(map(operator.lt, q_list, band_lo)) or any(map(operator.gt, q_list, band_hi)):
-                bias += LIMIT_GAIN * (np.maximum(0.0, inner_lo - q) - np.maximum(0.0, q - inner_hi))
-                active = True
+                inner_lo, inner_hi = self._layout.bounds[side][2:]
+                bias = LIMIT_GAIN * (np.maximum(0.0, inner_lo - q) - np.maximum(0.0, q - inner_hi))
             gain = self.maximize_manipulability.get(side)
             if gain is not None:
-                bias += gain * manipulability_gradient(partial(self._jacobian, side), q)
+                ascent = gain * manipulability_gradient(partial(self._jacobian, side), q)
                 self.scratch.qpos[self._layout.qpos_index[side]] = q
-                active = True
-        return posture if active and posture.any() else None
+                bias = ascent if bias is None else bias + ascent
+            if bias is not None and bias.any():
+                if posture is None:
+                    posture = np.zeros(n)
+                posture[columns[side]] = bias
+        return posture
 
     def _yield_base(self, base: np.ndarray) -> None:
         """Where the hold moved the base off the desired pose, send the wheels there too (the

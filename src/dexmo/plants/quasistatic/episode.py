@@ -18,6 +18,7 @@ from dexmo.basis import (
     SensorResource,
 )
 from dexmo.controllers import (
+    BaseMotion,
     MotionPredicate,
     height_controller,
     limited_base_step,
@@ -27,6 +28,7 @@ from dexmo.controllers import (
     remaining_support_margin,
     stance_stabilizer,
 )
+from dexmo.controllers.execution import StageEnd, converged, run_stage, stopped
 from dexmo.knuckle.exceptions import PlantFault
 from dexmo.knuckle.tables import (
     CONTROLLERS,
@@ -36,6 +38,7 @@ from dexmo.knuckle.tables import (
     RAISE_LEFT,
     RAISE_RIGHT,
     RIGHT_TRIPOD,
+    KnuckleTables,
 )
 from dexmo.knuckle.vocabulary import LEFT, RIGHT, SIDE_OF_SIGN, STANCE_OF
 from dexmo.plants.quasistatic.config import (
@@ -51,6 +54,8 @@ from dexmo.plants.quasistatic.geometry import StanceGeometry, stability_margin
 class _HasGeometry(Protocol):
     geometry: StanceGeometry
     config: QuasiStaticConfig
+    tables: KnuckleTables
+    definitions: tuple[BaseMotion, ...]
 
 
 class Episode:
@@ -59,6 +64,8 @@ class Episode:
     def __init__(self, plant: _HasGeometry, config: Configuration) -> None:
         self.geo = plant.geometry
         self.cfg = plant.config
+        self.names = plant.tables.names
+        self.definitions = plant.definitions
         self.pose = np.zeros(3)  # base x (right), y (forward), heading (ccw) in the start frame
         self.down: dict[int, np.ndarray] = {}
         for side in (LEFT, RIGHT):
@@ -227,42 +234,17 @@ class Episode:
         # An endpoint outside the stance's support set is being unloaded by this very
         # controller: its arm holds it in the base frame and it slides with the base.
         free = {s: self.to_base(p) for s, p in self.down.items() if s not in SUPPORT_OF[stance]}
-        for _ in range(self.cfg.max_iterations):
-            delta_tau, _ = controller.step_terms(self)  # step() without its output record
-            if controller.predicate.converged:
-                return
-            forward, turn = limited_base_step(
-                delta_tau, self.cfg.max_base_step, self.cfg.max_turn_step
+        end = run_stage(_StabilizerLoop(self, controller, free), self.cfg.max_iterations)
+        if not end.converged:
+            raise self.fault(
+                f"{CONTROLLERS[stance - 1]} did not converge in {self.cfg.max_iterations} "
+                f"iterations (|COM - ZMP| = {self.com_error():.4f} m)"
             )
-            self.pose = self.moved(forward, turn)
-            for side, held in free.items():
-                self.down[side] = self.to_start(held)
-            self.slide_into_reach()
-        raise self.fault(
-            f"{CONTROLLERS[stance - 1]} did not converge in {self.cfg.max_iterations} "
-            f"iterations (|COM - ZMP| = {self.com_error():.4f} m)"
-        )
 
     def move(self, motions: tuple[int, ...]) -> None:
-        sign_forward, sign_turn = motion_direction(CONTROLLERS[m - 1] for m in motions)
-        forward, turn = self.cfg.wheel_step * sign_forward, self.cfg.turn_step * sign_turn
-        predicate = MotionPredicate(self.cfg.allowable_distance)
-        support = SUPPORT_OF[self.stance]
-        wheels = [self.geo.wheel(LEFT), self.geo.wheel(RIGHT)]
-        for _ in range(self.cfg.max_iterations):
-            new = self.moved(forward, turn)
-            if predicate.would_converge(self.com_error(new)):
-                break
-            # each floor knuckle in the new base frame once, for the reach and margin tests
-            local = {side: self.to_base(p, new) for side, p in self.down.items()}
-            if not all(self.geo.in_workspace(side, b) for side, b in local.items()):
-                break
-            polygon = wheels + [local[side] for side in support if side in local]
-            if stability_margin(self.geo.com, polygon) < self.cfg.minimum_margin:
-                break
-            self.pose = new
-        else:
-            names = "+".join(CONTROLLERS[m - 1] for m in motions)
+        end = run_stage(_MotionLoop(self, motions), self.cfg.max_iterations)
+        if end.kind == "timed_out":
+            names = "+".join(self.names[m - 1] for m in motions)
             raise self.fault(f"{names} never reached its stopping condition")
         self.motions = set(motions)
         self.base_moved()
@@ -334,14 +316,9 @@ class Episode:
 def _run_height(name: str, side: str, height: float, max_iterations: int) -> None:
     """Run the raise controller's height objective (:mod:`dexmo.controllers.raise_endpoint`;
     the plant has no arm joints for its manipulability level) from the floor to ``height``."""
-    controller = height_controller(side, height)
-    z = np.zeros(1)
-    for _ in range(max_iterations):
-        out = controller.step(z)
-        if controller.predicate.converged:
-            return
-        z = z + out.delta_tau
-    raise PlantFault(f"{name}: the height objective did not converge")
+    loop = _CoordinateLoop(height_controller(side, height), np.zeros(1))
+    if not run_stage(loop, max_iterations).converged:
+        raise PlantFault(f"{name}: the height objective did not converge")
 
 
 def _drive_to(ep: Episode, name: str, start: np.ndarray, target: np.ndarray) -> np.ndarray:
@@ -372,10 +349,86 @@ def _converged_coordinate(
         gain=1.0,
         predicate=ConvergencePredicate(phi_tolerance=1e-12, rate_tolerance=0.0),
     )
-    x = np.array(start, dtype=float)
-    for _ in range(max_iterations):
-        out = controller.step(x)
-        if controller.predicate.converged:
-            return tuple(x.tolist())
-        x = x + out.delta_tau
+    loop = _CoordinateLoop(controller, np.array(start, dtype=float))
+    if run_stage(loop, max_iterations).converged:
+        return tuple(loop.x.tolist())
     return None
+
+
+class _StabilizerLoop:
+    """A stabilizer's :class:`~dexmo.controllers.execution.StageLoop` on the geometry: its
+    update moves the base by the limited step; an endpoint outside the stance's support set is
+    held in the base frame (``free``) and slides with it."""
+
+    def __init__(self, ep: Episode, controller: Controller, free: dict[int, np.ndarray]) -> None:
+        self.ep, self.controller, self.free = ep, controller, free
+        self.delta_tau = np.zeros(2)
+
+    def update(self) -> StageEnd | None:
+        self.delta_tau, _ = self.controller.step_terms(self.ep)  # step() without its record
+        return converged() if self.controller.predicate.converged else None
+
+    def apply(self) -> str | None:
+        ep, cfg = self.ep, self.ep.cfg
+        forward, turn = limited_base_step(self.delta_tau, cfg.max_base_step, cfg.max_turn_step)
+        ep.pose = ep.moved(forward, turn)
+        for side, held in self.free.items():
+            ep.down[side] = ep.to_start(held)
+        ep.slide_into_reach()
+        return None
+
+
+class _MotionLoop:
+    """The concurrent motions' :class:`~dexmo.controllers.execution.StageLoop` on the geometry:
+    the next base pose at the reference step, taken unless it would overrun the allowance,
+    carry a knuckle out of its arm's workspace, or bring the COM within ``minimum_margin`` of
+    the stance's polygon edge (the stopping conditions)."""
+
+    def __init__(self, ep: Episode, motions: tuple[int, ...]) -> None:
+        names = (ep.names[m - 1] for m in motions)
+        sign_forward, sign_turn = motion_direction(names, ep.definitions)
+        self.ep = ep
+        self.forward, self.turn = ep.cfg.wheel_step * sign_forward, ep.cfg.turn_step * sign_turn
+        self.predicate = MotionPredicate(ep.cfg.allowable_distance)
+        self.support = SUPPORT_OF[ep.stance]
+        self.wheels = [ep.geo.wheel(LEFT), ep.geo.wheel(RIGHT)]
+        self.new = ep.pose
+
+    def update(self) -> StageEnd | None:
+        ep = self.ep
+        new = self.new = ep.moved(self.forward, self.turn)
+        if self.predicate.would_converge(ep.com_error(new)):
+            return converged("the allowance")
+        # each floor knuckle in the new base frame once, for the reach and margin tests
+        local = {side: ep.to_base(p, new) for side, p in ep.down.items()}
+        if not all(ep.geo.in_workspace(side, b) for side, b in local.items()):
+            return stopped("an arm at the edge of its workspace")
+        polygon = self.wheels + [local[side] for side in self.support if side in local]
+        if stability_margin(ep.geo.com, polygon) < ep.cfg.minimum_margin:
+            return stopped("the stance's polygon edge")
+        return None
+
+    def apply(self) -> str | None:
+        self.ep.pose = self.new
+        return None
+
+
+class _CoordinateLoop:
+    """A quadratic-potential controller on a coordinate (a raise's height, a place's floor
+    point) as a :class:`~dexmo.controllers.execution.StageLoop`: the coordinate is the
+    context, and the update is applied to it exactly."""
+
+    def __init__(self, controller: Controller, x: np.ndarray) -> None:
+        self.controller, self.x = controller, x
+        self.delta_tau = np.zeros_like(x)
+
+    def update(self) -> StageEnd | None:
+        out = self.controller.step(self.x)
+        if self.controller.predicate.converged:
+            return converged()
+        self.delta_tau = out.delta_tau
+        return None
+
+    def apply(self) -> str | None:
+        self.x = self.x + self.delta_tau
+        return None

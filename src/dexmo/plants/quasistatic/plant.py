@@ -73,18 +73,19 @@ from typing import ClassVar
 
 import numpy as np
 
+from dexmo.controllers import BaseMotion, check_definitions
 from dexmo.controllers.actions import action_plan
 from dexmo.knuckle.actions import Action, State
 from dexmo.knuckle.exceptions import PlantFault
 from dexmo.knuckle.plant import StepResult
 from dexmo.knuckle.tables import (
-    N_CONTROLLERS,
     PLACE_LEFT,
     PLACE_RIGHT,
     QUADRUPED,
     RAISE_LEFT,
     RAISE_RIGHT,
     STABILITY,
+    KnuckleTables,
 )
 from dexmo.knuckle.vocabulary import LEFT, RIGHT, SIDE_OF, SIDE_SIGN
 from dexmo.plants.quasistatic.config import (
@@ -104,8 +105,14 @@ class QuasiStaticPlant:
     name: ClassVar[str] = "quasistatic"
     params: UBotParameters = DEFAULT_PARAMETERS
     config: QuasiStaticConfig = field(default_factory=QuasiStaticConfig)
+    tables: KnuckleTables = field(default_factory=KnuckleTables.paper)
+    """Table I's controllers, or tables extended by new motions (``definitions``)."""
+    definitions: tuple[BaseMotion, ...] = ()
+    """The :class:`~dexmo.controllers.motion.BaseMotion` of each motion beyond Table I."""
 
     def __post_init__(self) -> None:
+        check_definitions(self.tables, self.definitions)
+        self.definitions = tuple(self.definitions)
         self.geometry = StanceGeometry.from_parameters(self.params)
         self._cache: dict[tuple[Configuration, Action], tuple[Configuration, np.ndarray]] = {}
         self._bits_cache: dict[Configuration, State] = {}
@@ -149,7 +156,7 @@ class QuasiStaticPlant:
 
     def _read_predicates(self, config: Configuration) -> State:
         ep = Episode(self, config)
-        bits = [0] * N_CONTROLLERS
+        bits = [0] * len(self.tables)
         stance = config.stance
         if stance in STABILITY and ep.supported(stance) and stance in ep.zmps:
             within = ep.com_error() <= self.config.allowable_distance + SNAP * 10
@@ -173,7 +180,7 @@ class QuasiStaticPlant:
         if hit is not None:
             return hit
         ep = Episode(self, config)
-        for stage in action_plan(action).stages:  # the order both plants run (one place)
+        for stage in action_plan(action, self.tables).stages:  # the order both plants run
             first = stage.controllers[0]
             if stage.kind == "stabilize":
                 ep.stabilize(first)
