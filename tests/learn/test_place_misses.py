@@ -1,5 +1,6 @@
 """Places that end off their target are counted while learning and reported per action by a
-walk (issue 27's measurement; dexmo.knuckle.plant.PLACE_MISS_KEY)."""
+walk (issue 27's measurement; dexmo.knuckle.plant.PLACE_MISS_KEY), and every placed knuckle's
+offset from its target is read after every action (PLACE_OFFSET_KEY)."""
 
 from dataclasses import replace
 
@@ -7,7 +8,7 @@ import pytest
 
 from dexmo.controllers import DEFAULT_CONTROL
 from dexmo.knuckle.actions import Action
-from dexmo.knuckle.plant import PLACE_MISS_KEY, StepResult
+from dexmo.knuckle.plant import PLACE_MISS_KEY, PLACE_OFFSET_KEY, StepResult
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.learn.experiment import PlantSession
 from dexmo.plants.quasistatic import QuasiStaticPlant
@@ -52,4 +53,7 @@ def test_the_physics_plant_reports_each_places_miss():
     miss = result.info[PLACE_MISS_KEY + "left"]
     assert plant.phases[-1].miss_m == miss
     assert 0.0 <= miss < TOLERANCE  # a nominal place lands within the tolerance
-    assert not any(k.startswith(PLACE_MISS_KEY) for k in plant.execute(Action((1,))).info)
+    assert result.info[PLACE_OFFSET_KEY + "left"] == pytest.approx(miss, abs=1e-12)
+    later = plant.execute(Action((1,))).info
+    assert not any(k.startswith(PLACE_MISS_KEY) for k in later)  # no place ran
+    assert PLACE_OFFSET_KEY + "left" in later  # but the placed knuckle's offset is read again

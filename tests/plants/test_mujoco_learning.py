@@ -6,7 +6,7 @@ import pytest
 
 from dexmo.controllers import DEFAULT_CONTROL
 from dexmo.knuckle.exceptions import PlantFault
-from dexmo.knuckle.plant import PLACE_MISS_KEY
+from dexmo.knuckle.plant import PLACE_OFFSET_KEY
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.knuckle.tables import PLACE_LEFT, PLACE_RIGHT
 from dexmo.knuckle.transitions import DEFAULT_RULES
@@ -40,24 +40,26 @@ def random_walk(seed: int, n: int):
             falls.append(str(exc))
             state = plant.reset()
             continue
-        misses = {
-            k.removeprefix(PLACE_MISS_KEY): v
+        offsets = {
+            k.removeprefix(PLACE_OFFSET_KEY): v
             for k, v in result.info.items()
-            if k.startswith(PLACE_MISS_KEY)
+            if k.startswith(PLACE_OFFSET_KEY)
         }
-        pairs.append((state, action.label, result.state, predicted, misses))
+        pairs.append((state, action.label, result.state, predicted, offsets))
         state = result.state
     return pairs, falls
 
 
-def missed_places_only(measured, predicted, misses) -> bool:
-    """Does ``measured`` differ from ``predicted`` only in place bits that read 0 because their
-    place ended beyond the tolerance (the model's places always land)?"""
+def missed_places_only(measured, predicted, offsets) -> bool:
+    """Does ``measured`` differ from ``predicted`` only in place bits that read what their
+    knuckle's offset from its place's target says: 0 beyond the tolerance (the place missed, or
+    the knuckle slid off since), 1 back within it (the model's places always land and never
+    slide)?"""
     for k, (m, p) in enumerate(zip(measured, predicted, strict=True)):
         if m == p:
             continue
         side = {PLACE_LEFT - 1: "left", PLACE_RIGHT - 1: "right"}.get(k)
-        if side is None or (m, p) != (0, 1) or misses.get(side, 0.0) <= TOLERANCE:
+        if side is None or side not in offsets or m != int(offsets[side] <= TOLERANCE):
             return False
     return True
 
@@ -65,9 +67,10 @@ def missed_places_only(measured, predicted, misses) -> bool:
 @pytest.mark.parametrize("seed", [0, 1])
 def test_measured_bits_are_the_transition_models_but_for_missed_places(seed):
     """2 x 150 = 300 random valid actions: every next state read from the controllers'
-    predicates in physics is the one the transition rules predict, except a place that ended
-    more than ``place_tolerance`` from its target, whose bit reads 0 (measured: 299 of 300
-    equal; the other, seed 0, a place that missed)."""
+    predicates in physics is the one the transition rules predict, except a place bit whose
+    knuckle lies across ``place_tolerance`` from its place's target from where the model puts it
+    (measured: 298 of 300 equal; seed 0, a stabilizer after which a knuckle placed 2.9 cm off
+    lay beyond 3 cm; seed 1, a place after which one 3.1 cm off lay 2.75 cm off)."""
     pairs, falls = random_walk(seed, 150)
     wrong = [(s, a, m, p, x) for s, a, m, p, x in pairs if m != p]
     assert not falls, falls
@@ -83,22 +86,38 @@ def test_a_place_that_misses_its_target_leaves_its_bit_unconverged(monkeypatch):
 
     real = plant_module.place_endpoint
 
-    def off_target(*args, **kwargs):
-        phase = real(*args, **kwargs)
-        phase.miss_m = TOLERANCE + 0.01  # as if it had landed 4 cm off
-        return phase
+    def off_target(hold, side, config, target):
+        # the knuckle lands 4 cm behind where its controller aimed
+        return real(hold, side, config=config, target=target + np.array([0.0, -0.04]))
 
     plant = MuJoCoFactory()(0)
     for ids in ((3,), (8,)):
         plant.execute(Action(ids))
-    landed = plant.execute(Action((10,))).state
-    assert landed[PLACE_LEFT - 1] == 1  # on target: converged
+    landed = plant.execute(Action((10,)))
+    assert landed.state[PLACE_LEFT - 1] == 1  # on target: converged
+    assert landed.info[PLACE_OFFSET_KEY + "left"] <= TOLERANCE
     plant.reset()
     monkeypatch.setattr(plant_module, "place_endpoint", off_target)
     for ids in ((3,), (8,)):
         plant.execute(Action(ids))
-    missed = plant.execute(Action((10,))).state
-    assert missed[PLACE_LEFT - 1] == 0  # loaded, but not where its controller aimed
+    missed = plant.execute(Action((10,)))
+    assert missed.state[PLACE_LEFT - 1] == 0  # loaded, but not where its controller aimed
+    assert missed.info[PLACE_OFFSET_KEY + "left"] > TOLERANCE
+
+
+def test_a_knuckle_carried_off_its_target_unconverges_its_place_later():
+    from dexmo.knuckle.actions import Action
+
+    plant = MuJoCoFactory()(0)
+    for ids in ((3,), (8,), (10,)):
+        state = plant.execute(Action(ids)).state
+    assert state[PLACE_LEFT - 1] == 1
+    after = plant.execute(Action((4,)))  # a motion: the knuckle stays on its contact
+    assert after.state[PLACE_LEFT - 1] == 1
+    assert after.info[PLACE_OFFSET_KEY + "left"] <= TOLERANCE
+    # the predicate is read with every state: a knuckle 4 cm off its target is not converged
+    plant.place_targets["left"] = plant.place_targets["left"] + np.array([0.04, 0.0])
+    assert plant.state[PLACE_LEFT - 1] == 0
 
 
 def test_the_quasistatic_forward_gait_walks_in_physics():

@@ -110,7 +110,7 @@ def solve_tasks(
             continue
         jn = j if basis is None else j - (j @ basis.T) @ basis  # J N
         residual = task.error - j @ step
-        lengths2 = [float(row @ row) for row in j] if j.shape[0] <= 3 else (j * j).sum(1).tolist()
+        lengths2 = None if basis is None else (j * j).sum(1).tolist()  # None: JN's own
         try:
             correction, rows = _least_norm(jn, lengths2, residual, task.damping, rcond, atol)
         except np.linalg.LinAlgError:
@@ -136,7 +136,7 @@ def solve_tasks(
 
 def _least_norm(
     jn: FloatArray,
-    lengths2: list[float],
+    lengths2: list[float] | None,
     residual: FloatArray,
     damping: float,
     rcond: float,
@@ -147,7 +147,8 @@ def _least_norm(
 
     The common case, :math:`JN` of full row rank with every row keeping at least
     :data:`~dexmo.basis.linalg.WELL_CONDITIONED` of its squared length (``lengths2``, of
-    :math:`J`'s rows) after the rows before it (the pivot test of
+    :math:`J`'s rows; None: those of :math:`JN`, which is :math:`J` at the top) after the rows
+    before it (the pivot test of
     :class:`~dexmo.basis.linalg.NullspaceBasis`), is solved in closed form: the rows by block
     Cholesky QR, three at a time, and the step :math:`(JN)^T (G + \lambda^2 I)^{-1} r` with
     :math:`G = JN(JN)^T`. Otherwise the thresholded SVD of
@@ -155,10 +156,12 @@ def _least_norm(
     retained singular values (:math:`s / (s^2 + \lambda^2)`)."""
     m = jn.shape[0]
     floor = atol * atol
-    bounds = [max(WELL_CONDITIONED * n2, floor) for n2 in lengths2]
     lam2 = damping * damping
     if m <= 3:  # one block, in closed form: the Gram matrix once, as Python floats
         gram = (jn @ jn.T).tolist()
+        if lengths2 is None:
+            lengths2 = [gram[i][i] for i in range(m)]
+        bounds = [max(WELL_CONDITIONED * n2, floor) for n2 in lengths2]
         inverse = _inverse_cholesky(gram, bounds)
         if inverse is not None:
             l_inv = np.array(inverse)
@@ -170,6 +173,9 @@ def _least_norm(
             damped = np.array(_inverse_cholesky(gram, [0.0] * m))
             return jn.T @ (damped.T @ (damped @ residual)), rows
     else:  # block Cholesky QR, three rows at a time
+        if lengths2 is None:
+            lengths2 = (jn * jn).sum(1).tolist()
+        bounds = [max(WELL_CONDITIONED * n2, floor) for n2 in lengths2]
         blocks: list[FloatArray] = []
         for start in range(0, m, 3):
             block = jn[start : start + 3]

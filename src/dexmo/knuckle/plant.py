@@ -19,6 +19,11 @@ PLACE_MISS_KEY = "place_miss_m."
 """Prefix of the :attr:`StepResult.info` keys in which a plant reports, for each place an action
 ran, how far (m) the placed knuckle ended from its place target: ``place_miss_m.<side>``."""
 
+PLACE_OFFSET_KEY = "place_offset_m."
+"""Prefix of the :attr:`StepResult.info` keys in which a plant reports, after every action, how
+far (m) each knuckle its place controller put down now lies from that place's target:
+``place_offset_m.<side>`` (the place predicate's error, read with the state)."""
+
 FALLEN: State = (0,) * N_CONTROLLERS
 """The state a learner is shown after a fall: no controller converged, so no action is valid
 (a dead end, :func:`dexmo.knuckle.validity.is_stable`); the episode ends and the plant is reset."""

@@ -13,7 +13,14 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from dexmo.knuckle.actions import Action, State, state_bits
-from dexmo.knuckle.plant import PEAK_TORQUE_KEY, PLACE_MISS_KEY, Plant, StepResult, plant_name
+from dexmo.knuckle.plant import (
+    PEAK_TORQUE_KEY,
+    PLACE_MISS_KEY,
+    PLACE_OFFSET_KEY,
+    Plant,
+    StepResult,
+    plant_name,
+)
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.learn.experiment import Trace, run_policy
 
@@ -37,6 +44,9 @@ class WalkStep:
     peak_torques_nm: dict[str, float] = field(default_factory=dict)
     place_miss_m: dict[str, float] = field(default_factory=dict)
     """Per place the action ran, how far (m) its knuckle ended from the place target."""
+    place_offset_m: dict[str, float] = field(default_factory=dict)
+    """Per knuckle a place put down (and no raise since), how far (m) it lies from that place's
+    target after the action: its place bit is 1 only within the tolerance."""
 
 
 @dataclass
@@ -112,11 +122,10 @@ def walk(
                 for k, v in info.items()
                 if k.startswith(PEAK_TORQUE_KEY)
             }
-            misses = {
-                k[len(PLACE_MISS_KEY) :]: round(v, 4)
-                for k, v in info.items()
-                if k.startswith(PLACE_MISS_KEY)
-            }
+            misses, offsets = (
+                {k[len(key) :]: round(v, 4) for k, v in info.items() if k.startswith(key)}
+                for key in (PLACE_MISS_KEY, PLACE_OFFSET_KEY)
+            )
             step = WalkStep(
                 action.label,
                 float(info.get("simulated_s", 0.0)),
@@ -126,6 +135,7 @@ def walk(
                 state_bits(result.state),
                 peak_torques_nm=peaks,
                 place_miss_m=misses,
+                place_offset_m=offsets,
             )
         steps.append(step)
         if on_step is not None:

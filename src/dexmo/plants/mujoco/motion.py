@@ -104,9 +104,10 @@ def run_motion(
     zmp: np.ndarray,
     config: MuJoCoConfig = DEFAULT_MUJOCO,
     definitions: Sequence[BaseMotion] = (),
-) -> tuple[Phase, MotionPredicate]:
+) -> tuple[Phase, StageEnd]:
     """Run the concurrent ``motions`` subject to ``stance`` (whose registered world ZMP is
-    ``zmp``) until their stopping condition; the phase and the motions' predicate. ``hold`` is
+    ``zmp``) until their stopping condition; the phase and how the stage ended (converged at
+    the allowance, stopped at another stopping condition, timed out, or a fault). ``hold`` is
     the robot's :class:`~dexmo.plants.mujoco.tracker.StanceHold`; ``definitions`` define
     motions beyond Table I's (:class:`~dexmo.controllers.motion.BaseMotion`)."""
     direction = motion_direction(motions, definitions)
@@ -118,7 +119,6 @@ def run_motion(
     end = run_stage(loop, loop.max_periods)
     fall = end.why if end.kind == "fault" else None
     stop = end.why if end.kind != "fault" else ""
-    predicate = loop.predicate
     failures = ([] if fall is None else [fall]) + slip_failure(monitor.slip)
     name = "+".join(motions)
     phase = Phase(
@@ -132,4 +132,4 @@ def run_motion(
         slip_m=monitor.slip,
         failures=failures,
     )
-    return phase, predicate
+    return phase, end

@@ -13,12 +13,16 @@ the transition rules:
 * stabilizer of the *active stance* (the last one stabilized, or the tripod a place formed):
   1 while all its supports are loaded and the measured COM is within ``allowable_distance`` of
   the stance's registered ZMP; the other two stabilizers 0;
-* a motion: 1 once it stopped at its stopping condition, held until the active stance's ZMP is
-  registered afresh (a place forms a new tripod), since its allowance is measured from it;
+* a motion: 1 once it stopped at its stopping condition (the allowance, the tripod's edge, an
+  arm at the edge of its workspace), held until the active stance's ZMP is registered afresh
+  (a place forms a new tripod), since its allowance is measured from it; a motion that timed out
+  leaves its bits 0 (issue 27);
 * raise: 1 while the knuckle is above the floor by half the raised height or more;
-* place: 1 while the knuckle, put down by its place controller, carries load, if the place
-  left it within ``MuJoCoConfig.place_tolerance`` (3 cm) of its COM = ZMP target (judged
-  when the place ends; a later base motion does not yet clear it, issue 27);
+* place: 1 while the knuckle its place controller put down carries load and lies within
+  ``MuJoCoConfig.place_tolerance`` (3 cm) of that place's COM = ZMP target, read with every
+  state (issue 27): a place that ended off its target, or a knuckle carried off it since,
+  reads 0, and one back within the tolerance reads 1 again. Each action reports every placed
+  knuckle's offset (``place_offset_m.<side>``).
 
 **Rules.** ``rules`` (:mod:`dexmo.knuckle.transitions`) are implemented as the quasi-static
 plant implements them: whether a stabilizer clears the motions, whether a base motion clears the
@@ -52,7 +56,7 @@ from dexmo.controllers import BaseMotion, check_definitions, forward_axis, to_ba
 from dexmo.controllers.actions import Stage, action_plan
 from dexmo.knuckle.actions import Action, State
 from dexmo.knuckle.exceptions import PlantFault
-from dexmo.knuckle.plant import PEAK_TORQUE_KEY, PLACE_MISS_KEY, StepResult
+from dexmo.knuckle.plant import PEAK_TORQUE_KEY, PLACE_MISS_KEY, PLACE_OFFSET_KEY, StepResult
 from dexmo.knuckle.tables import STABILITY, KnuckleTables
 from dexmo.knuckle.transitions import DEFAULT_RULES, TransitionRules
 from dexmo.knuckle.vocabulary import (
@@ -65,7 +69,7 @@ from dexmo.knuckle.vocabulary import (
     TRIPOD_OF,
 )
 from dexmo.plants.mujoco.config import DEFAULT_MUJOCO, MuJoCoConfig
-from dexmo.plants.mujoco.endpoints import place_endpoint, raise_endpoint
+from dexmo.plants.mujoco.endpoints import place_endpoint, place_target_world, raise_endpoint
 from dexmo.plants.mujoco.motion import run_motion
 from dexmo.plants.mujoco.phase import Phase
 from dexmo.plants.mujoco.stance import (
@@ -142,7 +146,8 @@ class MuJoCoPlant:
         p.step(int(SETTLE_S / p.timestep))
         self.stance = "quadruped"
         self.motions: set[int] = set()
-        self.placed = {"left": False, "right": False}
+        self.place_targets: dict[str, np.ndarray] = {}
+        """Per side whose place controller ran (and no raise since), its world floor target."""
         try:
             self.zmp = stance_zmp(p, "quadruped", self.config.zmp_margin)
         except ValueError as exc:  # fewer than three loaded supports: no polygon, no ZMP
@@ -151,9 +156,9 @@ class MuJoCoPlant:
         if not phase.success:
             raise PlantFault(f"MuJoCoPlant: the initial quadruped does not hold: {phase.note}")
 
-    def _bookkeeping(self) -> tuple[str, np.ndarray, frozenset[int], tuple[bool, bool]]:
-        placed = (self.placed["left"], self.placed["right"])
-        return self.stance, self.zmp.copy(), frozenset(self.motions), placed
+    def _bookkeeping(self) -> tuple[str, np.ndarray, frozenset[int], dict[str, np.ndarray]]:
+        targets = {side: t.copy() for side, t in self.place_targets.items()}
+        return self.stance, self.zmp.copy(), frozenset(self.motions), targets
 
     def _planar_pose(self) -> tuple[float, float, float]:
         p = self.physics
@@ -175,9 +180,9 @@ class MuJoCoPlant:
         )
         self.physics.forward()  # recompute, and invalidate the accessors cached at this time
         self.hold.restore(self._snapshot_references)  # servo references too
-        stance, zmp, motions, placed = self._snapshot_bookkeeping
+        stance, zmp, motions, targets = self._snapshot_bookkeeping
         self.stance, self.zmp, self.motions = stance, zmp.copy(), set(motions)
-        self.placed = {"left": placed[0], "right": placed[1]}
+        self.place_targets = {side: t.copy() for side, t in targets.items()}
         self.phases = []
         return self.state
 
@@ -224,14 +229,16 @@ class MuJoCoPlant:
     def _raise(self, stage: Stage) -> None:
         side = SIDE_OF[stage.controllers[0]]
         self._run(raise_endpoint(self.hold, side, hold_s=0.0, config=self.config))
-        self.placed[side] = False
+        self.place_targets.pop(side, None)
 
     def _move(self, stage: Stage) -> None:
-        phase, predicate = run_motion(
+        phase, end = run_motion(
             self.hold, stage.names, self.stance, self.zmp, self.config, self.definitions
         )
         self._run(phase)
-        if predicate.converged or "stopped" in phase.note:
+        # converged at the allowance or at a stopping condition (the tripod's edge, an arm at
+        # the edge of its workspace); a motion that timed out leaves its bits 0
+        if end.kind in ("converged", "stopped"):
             self.motions = set(stage.controllers)
         self._base_moved()
 
@@ -241,12 +248,13 @@ class MuJoCoPlant:
             return  # a loaded knuckle is held by friction: placing it does nothing
         if self._knuckle_down(side):
             self._run(raise_endpoint(self.hold, side, hold_s=0.0, config=self.config))
-        phase = place_endpoint(self.hold, side, config=self.config)
+        target = place_target_world(self.physics, side, self.config)
+        phase = place_endpoint(self.hold, side, config=self.config, target=target)
         self._run(phase)
         if phase.miss_m is not None:
             self._misses[side] = phase.miss_m
-        # the place controller converged only if it put its knuckle on its target
-        self.placed[side] = phase.miss_m is None or phase.miss_m <= self.config.place_tolerance
+        # its predicate, read with the state from now on: loaded, within tolerance of target
+        self.place_targets[side] = target
         if self.rules.place_makes_stance:
             # the resulting tripod has COM = ZMP: the converged stance, its ZMP afresh
             self.stance = TRIPOD_OF[side]
@@ -255,11 +263,13 @@ class MuJoCoPlant:
 
     def _action_info(self, phases: list[Phase]) -> dict[str, float]:
         """An action's simulated duration (s), per actuator its peak |torque| (N m) under
-        ``peak_nm.<actuator>``, and per place it ran the miss (m) under
-        ``place_miss_m.<side>``."""
+        ``peak_nm.<actuator>``, per place it ran the miss (m) under ``place_miss_m.<side>``,
+        and per placed knuckle its offset from its target now under ``place_offset_m.<side>``."""
         info = {"simulated_s": sum(ph.duration_s for ph in phases)}
         for side, miss in self._misses.items():
             info[PLACE_MISS_KEY + side] = miss
+        for side in self.place_targets:
+            info[PLACE_OFFSET_KEY + side] = self._place_offset(side)
         for ph in phases:
             for name, value in (ph.peak_torques_nm or {}).items():
                 key = PEAK_TORQUE_KEY + name
@@ -280,7 +290,7 @@ class MuJoCoPlant:
         """Under base-relative rules a place target moves with the base: a stabilizer or motion
         leaves both place controllers unconverged."""
         if self.rules.base_motion_clears_placement:
-            self.placed = {"left": False, "right": False}
+            self.place_targets = {}
 
     def _run(self, phase: Phase) -> None:
         self.phases.append(phase)
@@ -296,6 +306,19 @@ class MuJoCoPlant:
 
         points = contact_points(self.physics, stance_parts(self.stance))
         return len(points) >= 3 and stability_margin(self.zmp, points) > 0.0
+
+    def _placed(self, side: str) -> bool:
+        """The place controller's predicate (issue 27): the knuckle it put down carries load
+        and lies within ``place_tolerance`` of the place's target. Read with every state, so a
+        place that ended off its target, or a knuckle that slid off it since, reads 0."""
+        if side not in self.place_targets or not self._knuckle_down(side):
+            return False
+        return self._place_offset(side) <= self.config.place_tolerance
+
+    def _place_offset(self, side: str) -> float:
+        """How far (m) the ``side`` knuckle lies from its place's target now."""
+        target = self.place_targets[side]
+        return float(np.linalg.norm(self.physics.knuckle_position(side)[:2] - target[:2]))
 
     def _knuckle_down(self, side: str) -> bool:
         return side in loaded_knuckles(self.physics, self.config)
@@ -316,7 +339,7 @@ class MuJoCoPlant:
             raise_id, place_id = RAISE_OF[side], PLACE_OF[side]
             height = float(p.knuckle_position(side)[2]) - p.params.knuckle_radius
             bits[raise_id - 1] = int(height >= c.raised_height / 2)
-            bits[place_id - 1] = int(self.placed[side] and self._knuckle_down(side))
+            bits[place_id - 1] = int(self._placed(side))
         return tuple(bits)
 
     def support_points(self) -> list[np.ndarray]:
