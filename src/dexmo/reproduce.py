@@ -83,13 +83,13 @@ def knuckle_states() -> dict[str, Any]:
     }
 
 
-PHYSICS_RUNS = {False: 2, True: 1}
-"""Learning runs per configuration in physics, full / ``--quick``: a run learns on the MuJoCo
-plant for about 100 CPU seconds, so the paper's 10 per configuration (40 runs) would take the
-reproduction far past 15 minutes on 2 cores (with 3 it took 15.6 minutes);
-``dexmo sweep --plant mujoco`` runs more (the README's physics rows: 10 per configuration)."""
+PHYSICS_RUNS = {False: 10, True: 1}
+"""Learning runs per configuration in physics, full / ``--quick``: the paper's 10 (Sec. IV-C),
+40 runs in all, spread over :data:`PHYSICS_WORKERS` processes or a Ray cluster. A run learns
+for 18-25 CPU seconds on the machine of 2026-12-17 (it was about 100 when issue 29 was filed;
+that machine's speed drifts several times from day to day)."""
 
-PHYSICS_RANDOM_TRIALS = {False: 5, True: 2}
+PHYSICS_RANDOM_TRIALS = {False: 10, True: 2}
 """Trials of the random policy in physics (Fig. 8), full / ``--quick``."""
 
 PHYSICS_WORKERS = 2
@@ -101,16 +101,6 @@ VIDEO_ACTIONS = 30
 VIDEO_FPS = {False: 10, True: 5}
 """Frame rate of the gait videos, full / ``--quick``: a frame costs about 0.1 s of CPU on a
 software renderer, and a knuckle-walking gait moves at centimetres per second."""
-
-
-def _learn_in_physics(job: tuple[str, bool, int, int, int | None]) -> Any:
-    """One configuration's runs on the MuJoCo plant (module-level: a process pool ships it)."""
-    from dexmo.plants.mujoco import MuJoCoFactory
-
-    task, concurrency, runs, seed, steps = job
-    return run_experiments(
-        task, runs, seed, concurrency=concurrency, plant=MuJoCoFactory(), steps=steps
-    )
 
 
 def _record_walks(out: Path, policies: list[PolicyFile], fps: int) -> dict[str, Any]:
@@ -151,21 +141,31 @@ def physics_learning(
     steps: int | None,
     fps: int,
     media: dict[str, Path],
+    backend: str = "local",
+    address: str | None = None,
 ) -> dict[str, Any]:
     """Sec. IV in physics: the four learning configurations on the MuJoCo plant, Fig. 8 there
     (with a random policy run in physics), and videos of the first learned forward and rotate
-    gaits (:data:`VIDEO_ACTIONS` greedy actions)."""
-    from dexmo.learn.pool import in_fresh_process, process_pool
-    from dexmo.learn.runner import random_policy_traces
+    gaits (:data:`VIDEO_ACTIONS` greedy actions). The learning runs go to :data:`PHYSICS_WORKERS`
+    local processes or to a Ray cluster (``backend``, ``address``): the same numbers either
+    way."""
+    from dexmo.learn.pool import in_fresh_process
+    from dexmo.learn.runner import random_policy_traces, run_configurations
     from dexmo.plants.mujoco import MuJoCoFactory
     from dexmo.report.figures import write_physics_fig8
 
     factory = MuJoCoFactory()
     configurations = [(task, c) for task in ("forward", "rotate") for c in (True, False)]
-    jobs = [(task, c, runs, seed, steps) for task, c in configurations]
-    # the four configurations spread over the workers, each learning one at a time
-    with process_pool(PHYSICS_WORKERS) as pool:
-        learned = dict(zip(configurations, pool.map(_learn_in_physics, jobs), strict=True))
+    learned = run_configurations(
+        configurations,
+        runs,
+        seed,
+        plant=factory,
+        steps=steps,
+        backend=backend,
+        workers=PHYSICS_WORKERS,
+        address=address,
+    )
     randoms = random_policy_traces(random_trials, seed, plant=factory)
     result: dict[str, Any] = {
         "runs": runs,
@@ -199,11 +199,17 @@ def run_reproduction(
     progress: Callable[[str], None] | None = None,
     physics_runs: int | None = None,
     physics_steps: int | None = None,
+    backend: str = "local",
+    address: str | None = None,
 ) -> dict[str, Any]:
     """Run every section, write figures, media and ``report.html`` into ``out``; return the
     results (every number; the CLI writes them to ``results.json``). ``physics_runs`` and
     ``physics_steps`` shrink the physics learning (:data:`PHYSICS_RUNS` runs to convergence by
-    default; the tests learn a few steps)."""
+    default; the tests learn a few steps); ``backend`` ``"ray"`` sends its runs to a Ray
+    cluster at ``address`` (or one started here)."""
+    from dexmo.learn.backend import check_backend
+
+    check_backend(backend, address)  # before any work
     from dexmo.report.figures import write_figures
     from dexmo.report.html import draw_transition_graph, environment, write_report
 
@@ -300,6 +306,8 @@ def run_reproduction(
         physics_steps,
         VIDEO_FPS[quick],
         media,
+        backend,
+        address,
     )
     step(SECTIONS[8])
     write_report(out, results, media)

@@ -210,3 +210,25 @@ def test_sweep_on_an_address_that_is_not_ray_fails_within_seconds(tmp_path, not_
     text = no_traceback(result)
     assert f"Ray address {not_ray_address}" in text
     assert out.read_text() == "earlier rows\n"  # nothing lost
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--backend", "slurm"], "unknown backend 'slurm'"),
+        (["--address", "10.0.0.1:6379"], "--address 10.0.0.1:6379 needs --backend ray"),
+        (["--backend", "ray", "--address", "127.0.0.1:1"], "Ray address 127.0.0.1:1 does not"),
+    ],
+)
+def test_reproduce_backend_is_checked_before_any_work(tmp_path, monkeypatch, args, message):
+    import dexmo.cli.reproduce_cmd as cmd
+
+    def never(*_args, **_kwargs):
+        raise AssertionError("the reproduction started")
+
+    monkeypatch.setattr(cmd, "run_reproduction", never)
+    if "ray" in args:
+        pytest.importorskip("ray")
+    result = runner.invoke(app, ["reproduce", "--out", str(tmp_path / "r"), *args])
+    assert result.exit_code == 2
+    assert message in no_traceback(result)

@@ -71,17 +71,31 @@ def reproduce(
     docs: Path | None = typer.Option(
         None, help="Also copy results.json and results.md here (the repository's docs/)."
     ),
+    backend: str = typer.Option(
+        "local", help="Where the physics learning runs go: local (2 processes) or ray."
+    ),
+    address: str = typer.Option(
+        "", help="Ray cluster address (host:port) for --backend ray; empty: start Ray here."
+    ),
 ) -> None:
     """Reproduce the paper's results and write DIR/results.json, DIR/results.md and
     DIR/report.html."""
+    from dexmo.learn.backend import check_backend
+    from dexmo.learn.sweep import SweepError
+
     check_output_dir(out, "--out")
     if docs is not None:
         check_output_dir(docs, "--docs")
+    try:
+        check_backend(backend, address or None)
+    except SweepError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        raise typer.Exit(2) from None
     with output_lock(out):
         removed = remove_stale_builds(out)
         if removed:
             typer.echo(f"removed {removed} unfinished build(s) of killed runs from {out}", err=True)
-        _reproduce_into(out, quick, seed)
+        _reproduce_into(out, quick, seed, backend=backend, address=address or None)
     typer.echo(f"wrote {out / 'results.json'}, {out / 'results.md'} and {out / 'report.html'}")
     if docs is not None:
         for name in ("results.json", "results.md"):
@@ -89,7 +103,9 @@ def reproduce(
         typer.echo(f"copied results.json and results.md into {docs}")
 
 
-def _reproduce_into(out: Path, quick: bool, seed: int) -> None:
+def _reproduce_into(
+    out: Path, quick: bool, seed: int, *, backend: str = "local", address: str | None = None
+) -> None:
     from rich.progress import BarColumn, Progress, SpinnerColumn, TimeElapsedColumn
 
     from dexmo.report.results_page import results_markdown
@@ -109,7 +125,14 @@ def _reproduce_into(out: Path, quick: bool, seed: int) -> None:
             def advance(label: str) -> None:
                 bar.update(task, description=label, advance=1)
 
-            results = run_reproduction(build, quick=quick, seed=seed, progress=advance)
+            results = run_reproduction(
+                build,
+                quick=quick,
+                seed=seed,
+                progress=advance,
+                backend=backend,
+                address=address,
+            )
         atomic.write_text(build / "results.md", results_markdown(results))
         publish(build, out, results)
     except BaseException as exc:  # Ctrl-C, or SIGTERM / SIGHUP (guarded)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import statistics
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -149,6 +149,45 @@ def run_job(
         learner=job.learner,
         on_step=on_step,
     )
+
+
+def run_configurations(
+    configurations: Sequence[tuple[str, bool]],
+    runs: int,
+    seed: int = 0,
+    *,
+    plant: PlantFactory,
+    steps: int | None = None,
+    backend: str = "local",
+    workers: int = 2,
+    address: str | None = None,
+) -> dict[tuple[str, bool], Summary]:
+    """:func:`run_experiments` for each ``(task, concurrency)`` of ``configurations``, its runs
+    of every configuration spread together over ``workers`` processes or a Ray cluster
+    (:func:`dexmo.learn.backend.map_in_order`): one job per run, so a slow configuration does
+    not hold a worker while the others wait. The same summaries on either backend (each run
+    depends only on its seed)."""
+    from dexmo.learn.backend import map_in_order
+
+    jobs = [
+        ExperimentJob(plant, task, seed + k, concurrency, steps, EPISODE_LENGTH, "q")
+        for task, concurrency in configurations
+        for k in range(runs)
+    ]
+    results = map_in_order(run_job, jobs, backend=backend, workers=workers, address=address)
+    return {
+        (task, concurrency): Summary(
+            task,
+            concurrency,
+            results[i * runs : (i + 1) * runs],
+            steps,
+            EPISODE_LENGTH,
+            "q",
+            plant.rules.name,
+            plant.name,
+        )
+        for i, (task, concurrency) in enumerate(configurations)
+    }
 
 
 def learn_all(

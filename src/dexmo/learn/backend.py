@@ -1,0 +1,78 @@
+"""Where independent jobs run: a local process pool (the default) or a Ray cluster.
+
+:func:`map_in_order` applies a module-level function to each job and returns the results in the
+jobs' order, on either backend. A learning run depends only on its seed, so the results do not
+depend on the backend or on how many workers there are (tested). ``dexmo sweep`` streams rows as
+they finish (:mod:`dexmo.learn.sweep`); ``dexmo reproduce`` maps its physics learning runs here.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import Any, TypeVar
+
+from dexmo.learn.pool import process_pool
+from dexmo.learn.sweep import BACKENDS, SweepError, check_ray_address
+
+J = TypeVar("J")
+R = TypeVar("R")
+
+
+def check_backend(backend: str, address: str | None) -> None:
+    """Fail fast, naming what is wrong, for an unknown backend, a Ray address given to the local
+    backend, a missing Ray, or a Ray address that does not answer (:class:`SweepError`)."""
+    if backend not in BACKENDS:
+        raise SweepError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
+    if backend == "local":
+        if address:
+            raise SweepError(f"--address {address} needs --backend ray")
+        return
+    try:
+        import ray  # noqa: F401
+    except ImportError as exc:
+        raise SweepError("the ray backend needs Ray: pip install 'dexmo[ray]'") from exc
+    if address:
+        check_ray_address(address)
+
+
+def map_in_order(
+    fn: Callable[[J], R],
+    jobs: Sequence[J],
+    *,
+    backend: str = "local",
+    workers: int = 2,
+    address: str | None = None,
+) -> list[R]:
+    """``[fn(job) for job in jobs]``, spread over ``workers`` local processes or a Ray cluster
+    (at ``address``, or one started here with ``workers`` CPUs). ``fn`` must be importable by
+    the workers (a module-level function)."""
+    check_backend(backend, address)
+    if not jobs:
+        return []
+    if backend == "local":
+        if workers <= 1 or len(jobs) == 1:
+            return [fn(job) for job in jobs]
+        with process_pool(min(workers, len(jobs))) as pool:
+            return list(pool.map(fn, jobs))
+    import ray
+
+    started_here = not ray.is_initialized()
+    if started_here:
+        kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False}
+        if address:
+            kwargs["address"] = address
+        else:
+            kwargs["num_cpus"] = workers
+        ray.init(**kwargs)
+    refs: list[Any] = []
+    try:
+        remote = ray.remote(fn)
+        refs = [remote.remote(job) for job in jobs]
+        results: list[R] = ray.get(refs)
+        refs = []
+        return results
+    finally:
+        for ref in refs:  # an interruption or a failed job: nothing left running
+            ray.cancel(ref, force=True)
+        if started_here:
+            ray.shutdown()
