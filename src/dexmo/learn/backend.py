@@ -35,6 +35,23 @@ def check_backend(backend: str, address: str | None) -> None:
         check_ray_address(address)
 
 
+def init_ray(workers: int, address: str | None) -> bool:
+    """Join the Ray cluster at ``address``, or start one here with ``workers`` CPUs, unless Ray
+    is running in this process already; whether it was started here (then the caller shuts it
+    down)."""
+    import ray
+
+    if ray.is_initialized():
+        return False
+    kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False}
+    if address:
+        kwargs["address"] = address
+    else:
+        kwargs["num_cpus"] = workers
+    ray.init(**kwargs)
+    return True
+
+
 def map_in_order(
     fn: Callable[[J], R],
     jobs: Sequence[J],
@@ -56,14 +73,7 @@ def map_in_order(
             return list(pool.map(fn, jobs))
     import ray
 
-    started_here = not ray.is_initialized()
-    if started_here:
-        kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False}
-        if address:
-            kwargs["address"] = address
-        else:
-            kwargs["num_cpus"] = workers
-        ray.init(**kwargs)
+    started_here = init_ray(workers, address)
     refs: list[Any] = []
     try:
         remote = ray.remote(fn)

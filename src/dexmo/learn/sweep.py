@@ -185,14 +185,9 @@ def _ray(specs: list[RunSpec], workers: int, address: str | None) -> Iterator[di
         raise SweepError("the ray backend needs Ray: pip install 'dexmo[ray]'") from exc
     if address:
         check_ray_address(address)
-    started_here = not ray.is_initialized()
-    if started_here:
-        kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False}
-        if address:
-            kwargs["address"] = address
-        else:
-            kwargs["num_cpus"] = workers
-        ray.init(**kwargs)
+    from dexmo.learn.backend import init_ray  # it imports this module: here, not above
+
+    started_here = init_ray(workers, address)
     remote = ray.remote(run_one)
     try:
         pending = [remote.remote(s) for s in specs]
