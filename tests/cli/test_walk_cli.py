@@ -42,6 +42,8 @@ def test_walk_learns_a_policy_when_given_none_and_reports_every_action():
     assert set(data) >= WALK_KEYS and data["falls"] == 0
     assert data["translation_m"] > 0.08  # four 3 cm forward motions in the first 12 actions
     assert [a["action"] for a in data["actions"]][:4] == ["4", "2", "9", "11"]
+    # the learned gait's compositions converge: each action's controllers' bits end 1
+    assert all(a["converged"] for a in data["actions"])
 
 
 @pytest.mark.parametrize(

@@ -80,3 +80,24 @@ def test_tables_are_values_a_cache_can_key_on():
     changed[0, 0] = not changed[0, 0]
     assert KnuckleTables.from_matrices(paper.concurrency, changed) != paper
     assert isinstance(paper.key, tuple) and np.shape(paper.concurrency) == (11, 11)
+
+
+def test_the_composition_predicate_fails_only_where_a_controller_cannot_converge():
+    """On the transition model, every valid action converges (all its controllers' bits are 1
+    after it) except a place of a knuckle that is on the floor already, unplaced: a loaded
+    knuckle is held by friction, so that place cannot move it and its bit stays 0."""
+    from dexmo.knuckle.tables import PLACE_LEFT, PLACE_RIGHT, RAISE_LEFT, RAISE_RIGHT
+    from dexmo.knuckle.transitions import DEFAULT_RULES
+
+    mdp = KnuckleMDP()
+    failed = []
+    for state in mdp.states:
+        for i in mdp.valid_action_indices(state):
+            action = mdp.actions[i]
+            if not action_plan(action).converged(DEFAULT_RULES.next_state(state, action)):
+                failed.append((state, action))
+    assert failed  # some do not
+    for state, action in failed:
+        (place,) = action.controllers
+        raised = {PLACE_LEFT: RAISE_LEFT, PLACE_RIGHT: RAISE_RIGHT}[place]
+        assert state[raised - 1] == 0 and state[place - 1] == 0  # down, and not placed

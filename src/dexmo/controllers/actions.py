@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from typing import Literal, cast
 
 from dexmo.basis.composition import SUBJECT_TO
-from dexmo.knuckle.actions import Action
+from dexmo.knuckle.actions import Action, State
 from dexmo.knuckle.tables import (
     KINDS,
     MOTION,
@@ -77,6 +77,12 @@ class ActionPlan:
 
     def __str__(self) -> str:
         return "; ".join(str(stage) for stage in self.stages)
+
+    def converged(self, state: State) -> bool:
+        """The composition's predicate, read on the state the action ended in: every one of
+        its controllers converged. A motion that timed out, a place that missed its target, or
+        a place of a knuckle that is down already (it cannot move it) leaves it False."""
+        return all(state[c - 1] for c in self.action.controllers)
 
     def composition(self, stance: str) -> str:
         """The action as one composition subject to ``stance`` (the stabilizer it runs, or the

@@ -12,6 +12,7 @@ from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+from dexmo.controllers.actions import action_plan
 from dexmo.knuckle.actions import Action, State, state_bits
 from dexmo.knuckle.plant import (
     PEAK_TORQUE_KEY,
@@ -44,6 +45,9 @@ class WalkStep:
     peak_torques_nm: dict[str, float] = field(default_factory=dict)
     place_miss_m: dict[str, float] = field(default_factory=dict)
     """Per place the action ran, how far (m) its knuckle ended from the place target."""
+    converged: bool = True
+    """Whether the action's composition converged: every one of its controllers' bits is 1 in
+    the state it ended in (:meth:`dexmo.controllers.actions.ActionPlan.converged`)."""
     place_offset_m: dict[str, float] = field(default_factory=dict)
     """Per knuckle a place put down (and no raise since), how far (m) it lies from that place's
     target after the action: its place bit is 1 only within the tolerance."""
@@ -114,7 +118,9 @@ def walk(
 
     def record(action: Action, result: StepResult | None, fault: str) -> None:
         if result is None:
-            step = WalkStep(action.label, 0.0, 0.0, 0.0, 0.0, "", fell=True, fault=fault)
+            step = WalkStep(
+                action.label, 0.0, 0.0, 0.0, 0.0, "", fell=True, fault=fault, converged=False
+            )
         else:
             info = result.info
             peaks = {
@@ -135,6 +141,7 @@ def walk(
                 state_bits(result.state),
                 peak_torques_nm=peaks,
                 place_miss_m=misses,
+                converged=action_plan(action).converged(result.state),
                 place_offset_m=offsets,
             )
         steps.append(step)
