@@ -143,6 +143,7 @@ def physics_learning(
     media: dict[str, Path],
     backend: str = "local",
     address: str | None = None,
+    on_run: Callable[[int, int], None] | None = None,
 ) -> dict[str, Any]:
     """Sec. IV in physics: the four learning configurations on the MuJoCo plant, Fig. 8 there
     (with a random policy run in physics), and videos of the first learned forward and rotate
@@ -165,6 +166,7 @@ def physics_learning(
         backend=backend,
         workers=PHYSICS_WORKERS,
         address=address,
+        on_run=on_run,
     )
     randoms = random_policy_traces(random_trials, seed, plant=factory)
     result: dict[str, Any] = {
@@ -196,7 +198,7 @@ def run_reproduction(
     *,
     quick: bool = False,
     seed: int = 0,
-    progress: Callable[[str], None] | None = None,
+    progress: Callable[..., None] | None = None,
     physics_runs: int | None = None,
     physics_steps: int | None = None,
     backend: str = "local",
@@ -216,6 +218,10 @@ def run_reproduction(
     def step(label: str) -> None:
         if progress is not None:
             progress(label)
+
+    def physics_run(k: int, total: int) -> None:
+        if progress is not None:  # the same section: its label only
+            progress(f"{SECTIONS[7]} (run {k}/{total})", advance=False)
 
     from dexmo.learn.pool import in_fresh_process
     from dexmo.posture.tour import run_tour, tour_summary
@@ -308,6 +314,7 @@ def run_reproduction(
         media,
         backend,
         address,
+        physics_run,
     )
     step(SECTIONS[8])
     write_report(out, results, media)

@@ -19,7 +19,12 @@ def _square(x: int) -> int:
 
 def test_local_map_keeps_the_jobs_order():
     jobs = list(range(7))
-    assert map_in_order(_square, jobs, workers=3) == [x * x for x in jobs]
+    for workers in (1, 3):
+        done = []
+        assert map_in_order(_square, jobs, workers=workers, on_done=done.append) == [
+            x * x for x in jobs
+        ]
+        assert done == list(range(1, 8))  # a progress bar sees every job finish
     assert map_in_order(_square, [], workers=3) == []
 
 
@@ -62,8 +67,17 @@ def test_a_two_node_ray_cluster_gives_the_local_numbers(two_node_cluster):
     assert len([n for n in two_node_cluster.nodes() if n["Alive"]]) == 2
     for plant, steps in ((QuasiStaticFactory(), None), (MuJoCoFactory(), 15)):
         local = run_configurations(CONFIGURATIONS, 2, 0, plant=plant, steps=steps, workers=2)
+        runs = []
         on_ray = run_configurations(
-            CONFIGURATIONS, 2, 0, plant=plant, steps=steps, backend="ray", workers=2
+            CONFIGURATIONS,
+            2,
+            0,
+            plant=plant,
+            steps=steps,
+            backend="ray",
+            workers=2,
+            on_run=lambda k, total: runs.append((k, total)),
         )
+        assert runs == [(k, 4) for k in range(1, 5)]
         for key in CONFIGURATIONS:
             assert json.dumps(on_ray[key].to_dict()) == json.dumps(local[key].to_dict())

@@ -75,6 +75,15 @@ def test_measured_bits_are_the_transition_models_but_for_missed_places(seed):
     wrong = [(s, a, m, p, x) for s, a, m, p, x in pairs if m != p]
     assert not falls, falls
     assert len(pairs) == 150
+    # a place bit reads converged only within the tolerance of its target: the largest offset
+    # of a converged place is at most place_tolerance (issue 27)
+    converged = [
+        x[side]
+        for _, _, m, _, x in pairs
+        for side, bit in (("left", PLACE_LEFT), ("right", PLACE_RIGHT))
+        if m[bit - 1]
+    ]
+    assert converged and max(converged) <= TOLERANCE
     unexplained = [w for w in wrong if not missed_places_only(w[2], w[3], w[4])]
     assert not unexplained, f"{len(unexplained)} of {len(pairs)} disagree: {unexplained[:3]}"
     assert len(wrong) <= 3  # a miss is rare: places end 0.6-1.9 cm off, typically

@@ -122,8 +122,8 @@ def _reproduce_into(
 
             task = bar.add_task("reproducing", total=len(SECTIONS))
 
-            def advance(label: str) -> None:
-                bar.update(task, description=label, advance=1)
+            def advance(label: str, advance: bool = True) -> None:
+                bar.update(task, description=label, advance=1 if advance else 0)
 
             results = run_reproduction(
                 build,

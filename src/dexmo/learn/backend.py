@@ -59,18 +59,28 @@ def map_in_order(
     backend: str = "local",
     workers: int = 2,
     address: str | None = None,
+    on_done: Callable[[int], None] | None = None,
 ) -> list[R]:
     """``[fn(job) for job in jobs]``, spread over ``workers`` local processes or a Ray cluster
     (at ``address``, or one started here with ``workers`` CPUs). ``fn`` must be importable by
-    the workers (a module-level function)."""
+    the workers (a module-level function). ``on_done(k)`` is called as the ``k``-th job has
+    finished (for a progress bar)."""
     check_backend(backend, address)
     if not jobs:
         return []
+    done = on_done or (lambda _k: None)
     if backend == "local":
+        results: list[R] = []
         if workers <= 1 or len(jobs) == 1:
-            return [fn(job) for job in jobs]
+            for job in jobs:
+                results.append(fn(job))
+                done(len(results))
+            return results
         with process_pool(min(workers, len(jobs))) as pool:
-            return list(pool.map(fn, jobs))
+            for result in pool.map(fn, jobs):  # in order, as each is ready
+                results.append(result)
+                done(len(results))
+        return results
     import ray
 
     started_here = init_ray(workers, address)
@@ -78,9 +88,13 @@ def map_in_order(
     try:
         remote = ray.remote(fn)
         refs = [remote.remote(job) for job in jobs]
-        results: list[R] = ray.get(refs)
+        pending = list(refs)
+        while pending:
+            finished, pending = ray.wait(pending, num_returns=1)
+            done(len(refs) - len(pending))
+        ordered: list[R] = ray.get(refs)
         refs = []
-        return results
+        return ordered
     finally:
         for ref in refs:  # an interruption or a failed job: nothing left running
             ray.cancel(ref, force=True)

@@ -161,12 +161,13 @@ def run_configurations(
     backend: str = "local",
     workers: int = 2,
     address: str | None = None,
+    on_run: Callable[[int, int], None] | None = None,
 ) -> dict[tuple[str, bool], Summary]:
     """:func:`run_experiments` for each ``(task, concurrency)`` of ``configurations``, its runs
     of every configuration spread together over ``workers`` processes or a Ray cluster
     (:func:`dexmo.learn.backend.map_in_order`): one job per run, so a slow configuration does
     not hold a worker while the others wait. The same summaries on either backend (each run
-    depends only on its seed)."""
+    depends only on its seed). ``on_run(k, total)`` is called as the ``k``-th run finishes."""
     from dexmo.learn.backend import map_in_order
 
     jobs = [
@@ -174,7 +175,14 @@ def run_configurations(
         for task, concurrency in configurations
         for k in range(runs)
     ]
-    results = map_in_order(run_job, jobs, backend=backend, workers=workers, address=address)
+    results = map_in_order(
+        run_job,
+        jobs,
+        backend=backend,
+        workers=workers,
+        address=address,
+        on_done=None if on_run is None else (lambda k: on_run(k, len(jobs))),
+    )
     return {
         (task, concurrency): Summary(
             task,
