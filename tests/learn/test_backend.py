@@ -76,7 +76,7 @@ def test_a_two_node_ray_cluster_gives_the_local_numbers(two_node_cluster):
             steps=steps,
             backend="ray",
             workers=2,
-            on_run=lambda k, total: runs.append((k, total)),
+            on_run=lambda k, total, seen=runs: seen.append((k, total)),
         )
         assert runs == [(k, 4) for k in range(1, 5)]
         for key in CONFIGURATIONS:
