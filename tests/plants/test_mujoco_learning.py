@@ -150,3 +150,23 @@ def test_the_factory_seeds_the_initial_quadruped_and_checks_the_reel():
     assert not np.array_equal(a.physics.data.qpos, c.physics.data.qpos)
     with pytest.raises(ValueError, match="reel_kg"):
         MuJoCoFactory(reel_kg=-1.0)
+
+
+def test_a_place_whose_knuckle_takes_no_load_is_not_a_fall(monkeypatch):
+    """Issue 27: a controller that does not converge leaves its bit 0; the robot still stands on
+    the stance the place ran under (the rotate gait's greedy 'falls' were such places)."""
+    import dexmo.plants.mujoco.plant as plant_module
+    from dexmo.knuckle.actions import Action
+    from dexmo.knuckle.tables import RAISE_LEFT, RIGHT_TRIPOD
+    from dexmo.plants.mujoco.phase import Phase
+
+    def never_lands(hold, side, config, target):
+        return Phase(f"place {side} endpoint", False, 0.0, note="the knuckle does not take load")
+
+    plant = MuJoCoFactory()(0)
+    for ids in ((3,), (8,)):
+        plant.execute(Action(ids))
+    monkeypatch.setattr(plant_module, "place_endpoint", never_lands)
+    state = plant.execute(Action((10,))).state  # no PlantFault
+    assert state[PLACE_LEFT - 1] == 0 and state[RAISE_LEFT - 1] == 1  # still up, not placed
+    assert state[RIGHT_TRIPOD - 1] == 1 and plant.stance == "right_tripod"

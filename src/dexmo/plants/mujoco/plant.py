@@ -255,11 +255,14 @@ class MuJoCoPlant:
             self._misses[side] = phase.miss_m
         # its predicate, read with the state from now on: loaded, within tolerance of target
         self.place_targets[side] = target
-        if self.rules.place_makes_stance:
+        if self.rules.place_makes_stance and self._knuckle_down(side):
             # the resulting tripod has COM = ZMP: the converged stance, its ZMP afresh
             self.stance = TRIPOD_OF[side]
             self.zmp = self._register(self.stance)
             self.motions = set()
+        # else a knuckle that took no load forms no tripod: the place did not converge (its
+        # bit reads 0), which is not a fall; the stance it ran under holds the robot still, and
+        # if it does not, no stability bit reads 1 and execute() reports the fall (issue 27)
 
     def _action_info(self, phases: list[Phase]) -> dict[str, float]:
         """An action's simulated duration (s), per actuator its peak |torque| (N m) under
