@@ -152,6 +152,41 @@ class _ArmLayout:
         )
 
 
+@dataclass(frozen=True)
+class _StackLayout:
+    """The whole-body solve's tasks for one set of held and carried knuckles, allocated once per
+    tracker: each knuckle's 3 rows are views into its level's error and Jacobian, which every
+    iteration overwrites (the columns of other arms stay zero)."""
+
+    n: int
+    columns: dict[str, slice]
+    """Each solved arm's joint columns (after the base's 3, when the base is solved)."""
+    rows: dict[str, tuple[np.ndarray, np.ndarray]]
+    """Each knuckle's error and Jacobian rows."""
+    move: Task
+    levels: list[Task]
+
+    @classmethod
+    def of(cls, held: list[str], moved: list[str], body: bool) -> _StackLayout:
+        nb = 3 if body else 0  # the base's dofs, first
+        solved = held + moved
+        n = nb + 4 * len(solved)
+        columns = {s: slice(nb + 4 * k, nb + 4 + 4 * k) for k, s in enumerate(solved)}
+        hold_error, hold_jacobian = np.zeros(3 * len(held)), np.zeros((3 * len(held), n))
+        move_error = np.zeros(3 * len(moved) + nb)
+        move_jacobian = np.zeros((3 * len(moved) + nb, n))
+        if body:
+            move_jacobian[-3:, :3] = np.eye(3)
+        rows: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+        for k, side in enumerate(held):
+            rows[side] = (hold_error[3 * k : 3 * k + 3], hold_jacobian[3 * k : 3 * k + 3])
+        for k, side in enumerate(moved):
+            rows[side] = (move_error[3 * k : 3 * k + 3], move_jacobian[3 * k : 3 * k + 3])
+        move = Task("move", move_error, move_jacobian, IK_DAMPING)
+        levels = ([Task("hold", hold_error, hold_jacobian)] if held else []) + [move]
+        return cls(n, columns, rows, move, levels)
+
+
 class StanceHold:
     """One simulated robot as its stance trackers see it: its arms' model layout, looked up
     once, and the servo references the last tracker left, which the next one takes over
@@ -210,8 +245,9 @@ class StanceTracker:
         self._layout = layout
         self._jac = np.zeros((3, physics.model.nv))
         self._yaw = np.zeros(4)
-        self._pitch = np.zeros(4)
+        self._pitch = np.array([math.cos(tilt / 2), 0.0, math.sin(tilt / 2), 0.0])
         self._solved: dict[str, bytes] = {}
+        self._stacks: dict[tuple[tuple[str, ...], tuple[str, ...], bool], _StackLayout] = {}
         self.sag: dict[str, np.ndarray] = {}
         self.moving: set[str] = set()
         """Arms whose knuckle target a controller moves (raise, place): not holding a contact."""
@@ -297,23 +333,14 @@ class StanceTracker:
         self._pose_base(base)
         for side in sides:
             d.qpos[layout.qpos_index[side]] = self.arm_q[side]
-        nb = 3 if body else 0  # the base's dofs, first
-        n = nb + 4 * len(solved)
-        columns = {s: slice(nb + 4 * k, nb + 4 + 4 * k) for k, s in enumerate(solved)}
-        posture = self._posture(solved, columns, n)
-        # the two levels' errors and Jacobians, each knuckle's 3 rows a view into them: the
-        # held knuckles (hold), then the carried ones and the base (move)
         moved = [s for s in solved if s not in held]
-        hold_error, hold_jacobian = np.zeros(3 * len(held)), np.zeros((3 * len(held), n))
-        move_error = np.zeros(3 * len(moved) + nb)
-        move_jacobian = np.zeros((3 * len(moved) + nb, n))
-        if body:
-            move_jacobian[-3:, :3] = np.eye(3)
-        rows: dict[str, tuple[np.ndarray, np.ndarray]] = {}
-        for k, side in enumerate(held):
-            rows[side] = (hold_error[3 * k : 3 * k + 3], hold_jacobian[3 * k : 3 * k + 3])
-        for k, side in enumerate(moved):
-            rows[side] = (move_error[3 * k : 3 * k + 3], move_jacobian[3 * k : 3 * k + 3])
+        layout_key = (tuple(held), tuple(moved), body)
+        stack = self._stacks.get(layout_key)
+        if stack is None:
+            stack = self._stacks[layout_key] = _StackLayout.of(held, moved, body)
+        n, columns, rows = stack.n, stack.columns, stack.rows
+        move_error = stack.move.error
+        posture = self._posture(solved, columns, n)
         q = {s: self.arm_q[s].copy() for s in solved}
         jac, sites, targets = self._jac, self.site, self.targets
         tolerance = IK_TOLERANCE**2
@@ -344,10 +371,7 @@ class StanceTracker:
                     block[:, 0:2] = jac[:, 0:2]
                     block[:, 2] = jac[:, 3:6] @ yaw_axis
                 block[:, columns[side]] = jac[:, layout.dof_index[side]]
-            levels = [Task("move", move_error, move_jacobian, IK_DAMPING)]
-            if held:
-                levels.insert(0, Task("hold", hold_error, hold_jacobian))
-            step = solve_tasks(levels, n, posture=posture)
+            step = solve_tasks(stack.levels, n, posture=posture)
             posture = None
             if body:
                 base += step[:3]
@@ -370,10 +394,9 @@ class StanceTracker:
         d = self.scratch
         d.qpos[0], d.qpos[1] = base[0], base[1]
         heading = float(base[2])
-        yaw, pitch = self._yaw, self._pitch
+        yaw = self._yaw
         yaw[0], yaw[3] = math.cos(heading / 2), math.sin(heading / 2)
-        pitch[0], pitch[2] = math.cos(self.tilt / 2), math.sin(self.tilt / 2)
-        mujoco.mju_mulQuat(d.qpos[3:7], yaw, pitch)
+        mujoco.mju_mulQuat(d.qpos[3:7], yaw, self._pitch)  # the tilt's, set once
 
     def _posture(self, sides: list[str], columns: dict[str, slice], n: int) -> np.ndarray | None:
         """The posture step (None: nothing to do): per arm, the push out of the
