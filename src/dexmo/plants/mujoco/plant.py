@@ -41,7 +41,10 @@ stops ``MuJoCoConfig.minimum_margin`` (2.5 cm) from its tripod's edge.
 :mod:`~dexmo.plants.mujoco.checks`, or a non-finite state) raise
 :class:`~dexmo.knuckle.exceptions.PlantFault` with the phase that fell; :meth:`reset` then
 restores the saved stable quadruped (a MuJoCo state snapshot taken once per plant, with the servo
-references the stabilizer left, so that every episode starts the same).
+references the stabilizer left, so that every episode starts the same). So does an action after
+which no stability controller is converged. A controller that does not converge is not a fall
+(issue 27): a motion that times out, or a place whose knuckle takes no load, leaves its bits 0,
+and the stance it ran under still holds the robot.
 """
 
 from __future__ import annotations
