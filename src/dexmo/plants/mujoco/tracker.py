@@ -167,20 +167,20 @@ class _StackLayout:
     levels: list[Task]
 
     @classmethod
-    def of(cls, held: list[str], moved: list[str], body: bool) -> _StackLayout:
+    def of(cls, held: list[str], carried: list[str], body: bool) -> _StackLayout:
         nb = 3 if body else 0  # the base's dofs, first
-        solved = held + moved
+        solved = held + carried
         n = nb + 4 * len(solved)
         columns = {s: slice(nb + 4 * k, nb + 4 + 4 * k) for k, s in enumerate(solved)}
         hold_error, hold_jacobian = np.zeros(3 * len(held)), np.zeros((3 * len(held), n))
-        move_error = np.zeros(3 * len(moved) + nb)
-        move_jacobian = np.zeros((3 * len(moved) + nb, n))
+        move_error = np.zeros(3 * len(carried) + nb)
+        move_jacobian = np.zeros((3 * len(carried) + nb, n))
         if body:
             move_jacobian[-3:, :3] = np.eye(3)
         rows: dict[str, tuple[np.ndarray, np.ndarray]] = {}
         for k, side in enumerate(held):
             rows[side] = (hold_error[3 * k : 3 * k + 3], hold_jacobian[3 * k : 3 * k + 3])
-        for k, side in enumerate(moved):
+        for k, side in enumerate(carried):
             rows[side] = (move_error[3 * k : 3 * k + 3], move_jacobian[3 * k : 3 * k + 3])
         move = Task("move", move_error, move_jacobian, IK_DAMPING)
         levels = ([Task("hold", hold_error, hold_jacobian)] if held else []) + [move]
@@ -307,7 +307,7 @@ class StanceTracker:
         if not sides:
             return
         held = [s for s in sides if s not in self.moving]
-        key = self.desired.tobytes() + b"".join(self.targets[s].tobytes() for s in held)
+        key = self._body_key(held)
         body = self._solved.get("body") != key
         self._solved["body"] = key
         carried = [s for s in sides if s in self.moving or s in self.maximize_manipulability]
@@ -322,7 +322,7 @@ class StanceTracker:
             ]
             if not carried:
                 return  # nothing moved: keep the references, without nullspace drift
-        solved = held + [s for s in carried if s not in held]
+        solved = held + carried  # disjoint: a carried knuckle is moving, a held one is not
         p, m, d, layout = self.physics, self.physics.model, self.scratch, self._layout
         d.qpos[:] = p.data.qpos
         # the trunk at its reference, not its measured twist: following the twist that a
@@ -333,11 +333,10 @@ class StanceTracker:
         self._pose_base(base)
         for side in sides:
             d.qpos[layout.qpos_index[side]] = self.arm_q[side]
-        moved = [s for s in solved if s not in held]
-        layout_key = (tuple(held), tuple(moved), body)
+        layout_key = (tuple(held), tuple(carried), body)
         stack = self._stacks.get(layout_key)
         if stack is None:
-            stack = self._stacks[layout_key] = _StackLayout.of(held, moved, body)
+            stack = self._stacks[layout_key] = _StackLayout.of(held, carried, body)
         n, columns, rows = stack.n, stack.columns, stack.rows
         move_error = stack.move.error
         posture = self._posture(solved, columns, n)
@@ -385,9 +384,12 @@ class StanceTracker:
             self._solved[side] = self.targets[side].tobytes()
         if body:
             self._yield_base(base)
-            self._solved["body"] = self.desired.tobytes() + b"".join(
-                self.targets[s].tobytes() for s in held
-            )
+            self._solved["body"] = self._body_key(held)  # the desired pose may have yielded
+
+    def _body_key(self, held: list[str]) -> bytes:
+        """What the base and the held arms' solve depends on: the desired pose and the held
+        knuckles' targets, as their exact bytes."""
+        return self.desired.tobytes() + b"".join(self.targets[s].tobytes() for s in held)
 
     def _pose_base(self, base: np.ndarray) -> None:
         """Put the scratch body at planar pose ``base`` (x, y, heading), at the stance tilt."""
