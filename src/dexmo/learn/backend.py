@@ -36,9 +36,9 @@ def check_backend(backend: str, address: str | None) -> None:
 
 
 def init_ray(workers: int, address: str | None) -> bool:
-    """Join the Ray cluster at ``address``, or start one here with ``workers`` CPUs, unless Ray
-    is running in this process already; whether it was started here (then the caller shuts it
-    down)."""
+    """Join the Ray cluster at ``address``, or start a new one here with ``workers`` CPUs,
+    unless Ray is running in this process already; whether it was started here (then the
+    caller shuts it down)."""
     import ray
 
     if ray.is_initialized():
@@ -47,6 +47,9 @@ def init_ray(workers: int, address: str | None) -> bool:
     if address:
         kwargs["address"] = address
     else:
+        # a Ray of its own: without "local", ray.init joins whatever cluster was started last
+        # on this machine (another user's, another test's), and refuses num_cpus there
+        kwargs["address"] = "local"
         kwargs["num_cpus"] = workers
     ray.init(**kwargs)
     return True
