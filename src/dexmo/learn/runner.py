@@ -109,10 +109,9 @@ def run_experiments(
         for k in range(runs)
     ]
     if workers > 1 and runs > 1:
-        from dexmo.learn.pool import process_pool
+        from dexmo.learn.backend import map_in_order
 
-        with process_pool(min(workers, runs)) as pool:
-            results = list(pool.map(run_job, jobs))
+        results = map_in_order(run_job, jobs, workers=workers)
     else:
         results = [run_job(job, mdp, on_step) for job in jobs]
     return Summary(
