@@ -30,6 +30,8 @@ from multiprocessing.connection import Connection
 from pathlib import Path
 from typing import Any
 
+from since_filing import _extract, import_from
+
 FILED_AT = "5213e07"
 """main when issue 29 was filed (its physics learning measurements)."""
 TASKS = ("forward", "rotate")
@@ -75,21 +77,13 @@ def _learn(task: str, steps: int, seed: int) -> dict[str, float]:
 
 
 def _worker(src: str, conn: Connection) -> None:
-    sys.path.insert(0, src)
-    import dexmo
-
-    if not str(Path(dexmo.__file__).resolve()).startswith(str(Path(src).resolve())):
-        conn.send(RuntimeError(f"worker for {src} imported dexmo from {dexmo.__file__}"))
+    if not import_from(src, conn):
         return
-    conn.send("ready")
     while (job := conn.recv()) != "stop":
         conn.send(_learn(*job))
 
 
 def main(argv: list[str]) -> None:
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
-    from since_filing import _extract
-
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rounds", type=int, default=2, help="ABBA rounds (default 2)")
     parser.add_argument("--steps", type=int, default=150, help="Q-steps a run (default 150)")

@@ -106,14 +106,22 @@ def _tour_speed() -> tuple[float, bool]:
     return sum(p.duration_s for p in phases) / cpu, all(p.success for p in phases)
 
 
-def _worker(src: str, conn: Connection) -> None:
+def import_from(src: str, conn: Connection) -> bool:
+    """Make this worker import dexmo from ``src``; tell the parent "ready", or send it the error
+    and return False if dexmo came from elsewhere (an installed copy shadowing ``src``)."""
     sys.path.insert(0, src)
     import dexmo
 
     if not str(Path(dexmo.__file__).resolve()).startswith(str(Path(src).resolve())):
         conn.send(RuntimeError(f"worker for {src} imported dexmo from {dexmo.__file__}"))
-        return
+        return False
     conn.send("ready")
+    return True
+
+
+def _worker(src: str, conn: Connection) -> None:
+    if not import_from(src, conn):
+        return
     jobs = {"update": _update_us, "update_result": _update_result, "tour": _tour_speed}
     while (job := conn.recv()) != "stop":
         conn.send(jobs[job]())

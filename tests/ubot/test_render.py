@@ -47,14 +47,20 @@ def test_mp4_has_the_frames(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["q.mp4"]
 
 
+def _recorder_over_an_earlier_file(physics, target):
+    """A small recorder of ``physics`` aimed at ``target``, which holds an earlier run's bytes
+    (skips without rendering)."""
+    target.write_bytes(b"earlier run")
+    try:
+        return VideoRecorder(physics, target, fps=20, width=96, height=64)
+    except RenderingUnavailable as exc:
+        pytest.skip(str(exc))
+
+
 def test_an_aborted_video_leaves_an_earlier_file_alone(tmp_path):
     physics = UBotPhysics()
     target = tmp_path / "old.mp4"
-    target.write_bytes(b"earlier run")
-    try:
-        video = VideoRecorder(physics, target, fps=20, width=96, height=64)
-    except RenderingUnavailable as exc:
-        pytest.skip(str(exc))
+    video = _recorder_over_an_earlier_file(physics, target)
     video.maybe_capture()
     video.abort()
     assert target.read_bytes() == b"earlier run"
@@ -102,11 +108,7 @@ def test_a_frame_the_encoder_cannot_write_stops_the_recording_and_close_names_th
 
     physics = UBotPhysics()
     target = tmp_path / "v.mp4"
-    target.write_bytes(b"earlier run")
-    try:
-        video = VideoRecorder(physics, target, fps=20, width=96, height=64)
-    except RenderingUnavailable as exc:
-        pytest.skip(str(exc))
+    video = _recorder_over_an_earlier_file(physics, target)
 
     def full(_frame):
         raise OSError(errno.ENOSPC, "No space left on device\n\nFFMPEG COMMAND: ...")
