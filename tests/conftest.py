@@ -1,6 +1,7 @@
 """Shared test settings."""
 
 import os
+import pathlib
 import socket
 import threading
 
@@ -8,6 +9,12 @@ import pytest
 from hypothesis import settings
 
 os.environ.setdefault("MUJOCO_GL", "egl")
+# the learners' yardstick (dexmo.learn.optimum) is computed once per code version and shared by
+# the test workers, without touching the user's ~/.cache
+os.environ.setdefault(
+    "DEXMO_CACHE_DIR",
+    str(pathlib.Path(__file__).resolve().parent.parent / ".pytest_cache" / "dexmo"),
+)
 
 settings.register_profile("ci", max_examples=60, deadline=None, derandomize=True)
 settings.register_profile("dev", max_examples=100, deadline=None)

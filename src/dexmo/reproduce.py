@@ -83,6 +83,21 @@ def knuckle_states() -> dict[str, Any]:
     }
 
 
+def best_gaits() -> dict[str, Any]:
+    """The best 50-action gait found on the quasi-static plant for forward and rotate, with
+    and without concurrent actions (:func:`dexmo.learn.optimum.optimum` at the yardstick's
+    width, the same search every optimality is measured against, so cached)."""
+    from dexmo.learn.optimum import YARDSTICK_WIDTH, optimum
+
+    return {
+        summary_key(task, concurrency): optimum(
+            task, concurrency=concurrency, width=YARDSTICK_WIDTH, ladder=()
+        ).to_dict()
+        for task in ("forward", "rotate")
+        for concurrency in (True, False)
+    }
+
+
 PHYSICS_RUNS = {False: 10, True: 1}
 """Learning runs per configuration in physics, full / ``--quick``: the paper's 10 (Sec. IV-C),
 40 runs in all, spread over :data:`PHYSICS_WORKERS` processes or a Ray cluster. A run learns
@@ -241,6 +256,7 @@ def run_reproduction(
     step(SECTIONS[2])
     learned = learn_all(runs, seed)
     results["knuckle_learning"] = {summary_key(*k): s.to_dict() for k, s in learned.items()}
+    results["optimum"] = best_gaits()
     continuing = learn_all(runs, seed, episode_length=None)
     results["knuckle_learning_continuing"] = {
         summary_key(*k): s.to_dict() for k, s in continuing.items()

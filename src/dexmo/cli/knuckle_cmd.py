@@ -214,16 +214,25 @@ def _print_learning(data: dict[str, Any], task: str, learner: str, plant: str, r
         f"{sum(data['succeeded'])}/{runs} policies succeed ({data['success_criterion']}); "
         f"{sum(data['falls'])} falls while learning"
     )
-    for s, n, t, r, ok in zip(
+    if data["optimal_return"] is not None:
+        typer.echo(
+            f"  optimality: the greedy 50-action return over the quasi-static optimum's "
+            f"({data['optimal_return']:.3f}, dexmo optimal)"
+        )
+    for s, n, t, r, opt, ok in zip(
         data["seeds"],
         data["convergence_steps"],
         data["greedy_translation_m"],
         data["greedy_rotation_rad"],
+        data["optimality"],
         data["succeeded"],
         strict=True,
     ):
         verdict = "succeeds" if ok else "FAILS"
-        typer.echo(f"  seed {s}: {n:5d} steps, greedy policy: {t:+.3f} m, {r:+.3f} rad, {verdict}")
+        quality = "" if opt is None else f", optimality {opt:.2f}"
+        typer.echo(
+            f"  seed {s}: {n:5d} steps, greedy policy: {t:+.3f} m, {r:+.3f} rad{quality}, {verdict}"
+        )
 
 
 def figures(

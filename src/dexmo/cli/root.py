@@ -36,6 +36,7 @@ def _register() -> None:
         demo_cmd,
         knuckle_cmd,
         model_cmd,
+        optimal_cmd,
         reproduce_cmd,
         sweep_cmd,
         torques_cmd,
@@ -46,6 +47,7 @@ def _register() -> None:
     demo_cmd.register(app)
     knuckle_cmd.register(app)
     model_cmd.register(app)
+    optimal_cmd.register(app)
     reproduce_cmd.register(app)
     sweep_cmd.register(app)
     tour_cmd.register(app)

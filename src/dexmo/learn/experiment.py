@@ -79,6 +79,9 @@ class Trace:
     fall, from the reset)."""
     falls: int = 0
     """Actions that ended in a fall (each followed by a reset to the stable quadruped)."""
+    total_reward: float = 0.0
+    """The sum of the task's rewards over the actions (a fall earns :data:`FALL_REWARD`); 0 when
+    :func:`run_policy` was given no reward."""
 
 
 @dataclass
@@ -127,15 +130,16 @@ def run_policy(
     choose: Callable[[State, tuple[int, ...]], int],
     n: int,
     on_action: Callable[[Action, StepResult | None, str], None] | None = None,
+    reward: Callable[[StepResult], float] | None = None,
 ) -> Trace:
     """Execute ``n`` actions chosen by ``choose(state, valid)`` from the stable quadruped; a
     fall is counted and followed by a reset (module docstring). ``on_action(action, result,
     fault)`` is called after each action: ``result`` None and ``fault`` the plant's message
-    after a fall."""
+    after a fall. With ``reward`` (a task's, :mod:`dexmo.learn.tasks`) the trace sums it."""
     state = plant.reset()
     x0, y0, _ = plant.pose
     forward, rotation, states, labels = [], [], [state], []
-    total_f = total_r = 0.0
+    total_f = total_r = total_reward = 0.0
     falls = 0
     for _ in range(n):
         valid = mdp.valid_action_indices(state)
@@ -145,6 +149,8 @@ def run_policy(
             result = plant.execute(action)
         except PlantFault as exc:
             falls += 1
+            if reward is not None:
+                total_reward += FALL_REWARD
             if on_action is not None:
                 on_action(action, None, str(exc))
             state = plant.reset()
@@ -156,13 +162,16 @@ def run_policy(
             # net clockwise rotation; the world pose is kept in plant.pose
             total_f += result.forward
             total_r += result.rotation_cw
+            if reward is not None:
+                total_reward += reward(result)
             state = result.state
         forward.append(total_f)
         rotation.append(total_r)
         states.append(state)
         labels.append(action.label)
     x, y, _ = plant.pose
-    return Trace(forward, rotation, states, labels, math.hypot(x - x0, y - y0), falls)
+    displacement = math.hypot(x - x0, y - y0)
+    return Trace(forward, rotation, states, labels, displacement, falls, total_reward)
 
 
 class Session(Protocol):
@@ -295,7 +304,7 @@ def learn(
     def greedy(s: State, valid: tuple[int, ...]) -> int:
         return agent.best(s, valid)
 
-    trace = run_policy(plant, mdp, greedy, EVALUATION_ACTIONS)
+    trace = run_policy(plant, mdp, greedy, EVALUATION_ACTIONS, reward=get_task(task).reward)
     return ExperimentResult(
         task,
         seed,

@@ -18,8 +18,21 @@ from dexmo.learn.experiment import (
     learn,
     run_policy,
 )
+from dexmo.learn.optimum import optimal_return, optimality
 from dexmo.learn.success import criterion
 from dexmo.plants.quasistatic import QuasiStaticConfig, QuasiStaticFactory
+
+
+def yardstick(task: str, concurrency: bool, factory: PlantFactory) -> float:
+    """The quasi-static optimum a run on ``factory``'s plants is measured against: the
+    quasi-static plant's own config, or the default one under the plant's rules (physics)."""
+    config = (
+        factory.config
+        if isinstance(factory, QuasiStaticFactory)
+        else QuasiStaticConfig(rules=factory.rules)
+    )
+    return optimal_return(task, concurrency, config)
+
 
 PAPER_CONVERGENCE_STEPS = {"forward": 282.1, "rotate": 292.2}
 """Sec. IV-C: mean steps to a fixed greedy policy over 10 experiments."""
@@ -37,6 +50,18 @@ class Summary:
     rules: str = "stepping"
     """The name of the transition rules (:data:`~dexmo.knuckle.transitions.RULE_SETS`)."""
     plant: str = "quasistatic"
+    optimal_return: float | None = None
+    """The quasi-static optimum's 50-action return for this task and action set
+    (:func:`dexmo.learn.optimum.optimal_return`), the yardstick of :attr:`optimality`."""
+
+    @property
+    def optimality(self) -> list[float | None]:
+        """Per run, the greedy policy's 50-action return over the optimum's (None without a
+        positive optimum)."""
+        best = self.optimal_return
+        if best is None or best <= 0.0:
+            return [None] * len(self.results)
+        return [optimality(r.greedy_trace.total_reward, best) for r in self.results]
 
     def to_dict(self) -> dict[str, Any]:
         steps = [r.convergence_steps for r in self.results]
@@ -72,6 +97,9 @@ class Summary:
             "greedy_falls": [r.greedy_trace.falls for r in self.results],
             "place_misses": [r.place_misses for r in self.results],
             "worst_place_miss_m": [r.worst_place_miss_m for r in self.results],
+            "greedy_return": [r.greedy_trace.total_reward for r in self.results],
+            "optimal_return": self.optimal_return,
+            "optimality": self.optimality,
         }
 
 
@@ -115,7 +143,15 @@ def run_experiments(
     else:
         results = [run_job(job, mdp, on_step) for job in jobs]
     return Summary(
-        task, concurrency, results, steps, episode_length, learner, rules.name, factory.name
+        task,
+        concurrency,
+        results,
+        steps,
+        episode_length,
+        learner,
+        rules.name,
+        factory.name,
+        yardstick(task, concurrency, factory),
     )
 
 
@@ -192,6 +228,7 @@ def run_configurations(
             "q",
             plant.rules.name,
             plant.name,
+            yardstick(task, concurrency, plant),
         )
         for i, (task, concurrency) in enumerate(configurations)
     }

@@ -28,6 +28,40 @@ def successes(d: dict[str, Any]) -> str:
     return f"{sum(d['succeeded'])}/{len(d['succeeded'])}"
 
 
+def mean_optimality(d: dict[str, Any]) -> float | None:
+    """The mean optimality of a summary's runs (dexmo.learn.optimum), None where it has none."""
+    values = [v for v in d.get("optimality") or () if v is not None]
+    return sum(values) / len(values) if values else None
+
+
+def optimality_text(d: dict[str, Any]) -> str:
+    value = mean_optimality(d)
+    return "" if value is None else f"optimality {value:.2f}"
+
+
+def _optimum_rows(results: dict[str, Any]) -> list[ComparisonRow]:
+    """The best 50-action gait found on the quasi-static plant (dexmo optimal), per task."""
+    optima = results.get("optimum")
+    if not optima:
+        return []
+    rows = []
+    for task, unit in (("forward", "m"), ("rotate", "rad")):
+        conc, single = optima[f"{task}_concurrent"], optima[f"{task}_single"]
+        rows.append(
+            ComparisonRow(
+                f"{task}: the best 50-action gait found (dexmo optimal), concurrent vs single",
+                "not given",
+                f"{conc['optimal_gain']:+.2f} / {single['optimal_gain']:+.2f} {unit}",
+                None,
+                f"returns {conc['optimal_return']:.2f} / {single['optimal_return']:.2f}, the "
+                f"yardstick of every optimality here; gaits {' '.join(conc['cycle'])} / "
+                f"{' '.join(single['cycle'])}; beam width {conc['width']}, a lower bound "
+                "(no upper bound proven)",
+            )
+        )
+    return rows
+
+
 def _continuing_rows(results: dict[str, Any]) -> list[ComparisonRow]:
     """The other reading of the protocol: one continuing episode (dexmo.learn.experiment)."""
     continuing = results.get("knuckle_learning_continuing")
@@ -79,7 +113,15 @@ def _learning_rows(results: dict[str, Any]) -> list[ComparisonRow]:
                 "yes",
                 f"{successes(d)} {verb}, {mean} in 50 actions",
                 sum(d["succeeded"]) == n,
-                f"success = {d['success_criterion']}; single controllers only: {successes(single)}",
+                f"success = {d['success_criterion']}; single controllers only: {successes(single)}"
+                + "".join(
+                    f"; {label} {text}"
+                    for label, text in (
+                        ("", optimality_text(d)),
+                        ("single", optimality_text(single)),
+                    )
+                    if text
+                ),
             )
         )
     return rows
@@ -103,7 +145,8 @@ def _learner_rows(results: dict[str, Any]) -> list[ComparisonRow]:
             ComparisonRow(
                 f"{task}: steps to a fixed policy, best model-based learner ({best})",
                 f"{d['paper_mean']} (Q-learning)",
-                f"{d['mean']:.1f} ± {d['std']:.1f}, {successes(d)} succeed",
+                f"{d['mean']:.1f} ± {d['std']:.1f}, {successes(d)} succeed"
+                + (f", {optimality_text(d)}" if optimality_text(d) else ""),
                 None,
                 f"{ratio:.2f} times the paper's steps, learning its model on-line in the same "
                 f"single trial (target 0.5); others: {others}",
@@ -148,6 +191,7 @@ def comparison_rows(results: dict[str, Any]) -> list[ComparisonRow]:
             "base-relative rules",
         ),
         ComparisonRow("valid state-action pairs", "not given", str(states["transitions"]), None),
+        *_optimum_rows(results),
         *_learning_rows(results),
         *_learner_rows(results),
         *_continuing_rows(results),
@@ -172,10 +216,10 @@ PLANT_COLUMNS = (
     "paper steps",
     "quasi-static: steps",
     "succeed",
-    "greedy, 50 actions",
+    "greedy, 50 actions (optimality)",
     "MuJoCo: steps",
     "succeed",
-    "greedy, 50 actions",
+    "greedy, 50 actions (optimality)",
     "MuJoCo falls: learning / greedy",
 )
 """The columns of :func:`plant_rows`."""
@@ -199,10 +243,11 @@ def plant_rows(results: dict[str, Any]) -> list[tuple[str, ...]]:
                 cells += ["–", "–", "–"]
                 continue
             mean_value = sum(d[values]) / len(d[values])
+            quality = mean_optimality(d)
             cells += [
                 f"{d['mean']:.1f} ± {d['std']:.1f} ({len(d['seeds'])} runs)",
                 successes(d),
-                f"{mean_value:+.2f} {unit}",
+                f"{mean_value:+.2f} {unit}" + ("" if quality is None else f" ({quality:.2f})"),
             ]
         cells.append(f"{sum(mj['falls'])} / {sum(mj['greedy_falls'])}")
         rows.append(tuple(cells))

@@ -194,6 +194,37 @@ class QuasiStaticPlant:
         self._cache[key] = result
         return result
 
+    def memo_size(self) -> int:
+        """Transitions memoised so far."""
+        return len(self._cache)
+
+    def clear_memo(self) -> None:
+        """Forget the memoised transitions and predicates (results do not depend on them): a
+        search over many configurations keeps its memory bounded this way."""
+        self._cache.clear()
+        self._bits_cache.clear()
+
+    def outcome(self, config: Configuration, action: Action) -> tuple[Configuration, StepResult]:
+        """Pure function: the next configuration and what ``action`` did from ``config``, as
+        :meth:`execute` reports it (the displacement in the start-of-action frame). Raises
+        :class:`~dexmo.knuckle.exceptions.PlantFault` where no stability controller converges."""
+        nxt, delta = self.transition(config, action)
+        return nxt, self._result(action, nxt, delta)
+
+    def _result(self, action: Action, config: Configuration, delta: np.ndarray) -> StepResult:
+        state = self.bits(config)
+        if not any(state[k - 1] for k in STABILITY):
+            raise PlantFault(
+                f"action {action.label} left no stability controller converged (state {state})"
+            )
+        sideways, ahead, turn = delta.tolist()
+        return StepResult(
+            state=state,
+            forward=ahead,
+            translation=math.hypot(sideways, ahead),
+            rotation_cw=-turn,
+        )
+
     def execute(self, action: Action) -> StepResult:
         config, delta = self.transition(self._configuration, action)
         x, y, heading = self._world
@@ -206,14 +237,4 @@ class QuasiStaticPlant:
             heading + turn,
         )
         self._configuration = config
-        state = self.bits(config)
-        if not any(state[k - 1] for k in STABILITY):
-            raise PlantFault(
-                f"action {action.label} left no stability controller converged (state {state})"
-            )
-        return StepResult(
-            state=state,
-            forward=ahead,
-            translation=math.hypot(sideways, ahead),
-            rotation_cw=-turn,
-        )
+        return self._result(action, config, delta)
