@@ -10,7 +10,7 @@ from typing import Any
 
 from dexmo.knuckle.reachability import PAPER_ALLOWABLE_ACTIONS, PAPER_REACHABLE_STATES, KnuckleMDP
 from dexmo.knuckle.transitions import BASE_RELATIVE_RULES, PAPER_COUNT_RULES
-from dexmo.learn.model_based import LEARNERS
+from dexmo.learn.learners import LEARNERS
 from dexmo.learn.policy_file import PolicyFile
 from dexmo.learn.runner import learn_all, run_experiments, summary_key
 from dexmo.posture.pushup import QUADRUPED_TILT, run_kinematic_pushup
@@ -28,6 +28,11 @@ SECTIONS = (
     "report",
 )
 """The sections of a reproduction, in order, as its progress reports them."""
+
+
+BEST_LEARNER = "structured"
+"""The learner beside the paper's in Fig. 8 and in physics (:mod:`dexmo.learn.structured`): the
+fewest steps to the best gait found on the quasi-static plant."""
 
 
 PUSHUP_STARTS = {"forelimb_vertical": math.pi / 2, "forelimb_off_0.43": 2.0}
@@ -172,22 +177,41 @@ def physics_learning(
 
     factory = MuJoCoFactory()
     configurations = [(task, c) for task in ("forward", "rotate") for c in (True, False)]
-    learned = run_configurations(
-        configurations,
-        runs,
-        seed,
-        plant=factory,
-        steps=steps,
-        backend=backend,
-        workers=PHYSICS_WORKERS,
-        address=address,
-        on_run=on_run,
+    best_configurations = [("forward", True), ("rotate", True)]
+    first = len(configurations) * runs
+    total = first + len(best_configurations) * runs
+
+    def counted(offset: int) -> Callable[[int, int], None] | None:
+        """One count over every physics run: the paper's learner's, then the best learner's."""
+        if on_run is None:
+            return None
+        report = on_run
+        return lambda k, _n: report(offset + k, total)
+
+    learned, best = (
+        run_configurations(
+            chosen,
+            runs,
+            seed,
+            plant=factory,
+            steps=steps,
+            backend=backend,
+            workers=PHYSICS_WORKERS,
+            address=address,
+            on_run=counted(offset),
+            learner=learner,
+        )
+        for chosen, offset, learner in (
+            (configurations, 0, "q"),
+            (best_configurations, first, BEST_LEARNER),
+        )
     )
     randoms = random_policy_traces(random_trials, seed, plant=factory)
     result: dict[str, Any] = {
         "runs": runs,
         "steps": steps,
         "learning": {summary_key(*k): s.to_dict() for k, s in learned.items()},
+        "best_learner": {summary_key(*k): s.to_dict() for k, s in best.items()},
         "random_trials": random_trials,
         "video_actions": VIDEO_ACTIONS,
         "random_falls": [t.falls for t in randoms],
@@ -262,29 +286,36 @@ def run_reproduction(
         summary_key(*k): s.to_dict() for k, s in continuing.items()
     }
     step(SECTIONS[3])
-    # R-max with and without concurrency (Fig. 8's comparison for the learner that explores every
-    # pair it can reach); its concurrent runs are also its row among the learners
-    rmax = learn_all(runs, seed, learner="rmax")
+    # the best learner with and without concurrency (Fig. 8's comparison for a learner that
+    # finds the best gait); its concurrent runs are also its row among the learners
+    best = learn_all(runs, seed, learner=BEST_LEARNER)
     results["knuckle_learners"] = {
         f"{learner}_{task}": (
-            rmax[(task, True)]
-            if learner == "rmax"
+            best[(task, True)]
+            if learner == BEST_LEARNER
             else run_experiments(task, runs, seed, learner=learner)
         ).to_dict()
         for learner in LEARNERS
         if learner != "q"
         for task in ("forward", "rotate")
     }
-    results["fig8_rmax_end_values"] = {
-        summary_key(task, concurrency): statistics.fmean(
-            summary.to_dict()[
-                "greedy_translation_m" if task == "forward" else "greedy_rotation_rad"
-            ]
-        )
-        for (task, concurrency), summary in rmax.items()
+    results["fig8_best_learner"] = {
+        "learner": BEST_LEARNER,
+        "end_values": {
+            summary_key(task, concurrency): statistics.fmean(
+                summary.to_dict()[
+                    "greedy_translation_m" if task == "forward" else "greedy_rotation_rad"
+                ]
+            )
+            for (task, concurrency), summary in best.items()
+        },
+        "optimality": {
+            summary_key(*key): statistics.fmean(v for v in summary.optimality if v is not None)
+            for key, summary in best.items()
+        },
     }
     step(SECTIONS[4])
-    results["figures"] = write_figures(out, learned, seed, also=("R-max", rmax))
+    results["figures"] = write_figures(out, learned, seed, also=(f"{BEST_LEARNER} learner", best))
     step(SECTIONS[5])
     media: dict[str, Path] = {"fig2": draw_transition_graph(out / "fig2_transition_graph.svg")}
     try:

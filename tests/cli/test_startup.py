@@ -37,7 +37,7 @@ def test_version_imports_not_even_numpy():
 def test_the_offered_names_mirror_the_registries():
     from dexmo.knuckle.transitions import RULE_SETS
     from dexmo.learn.experiment import EPISODE_LENGTH
-    from dexmo.learn.model_based import LEARNERS
+    from dexmo.learn.learners import LEARNERS
     from dexmo.learn.tasks import TASKS
     from dexmo.posture.pushup import QUADRUPED_TILT
 

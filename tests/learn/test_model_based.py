@@ -3,12 +3,8 @@ import pytest
 
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.learn.experiment import PlantSession, learn, learning_loop
-from dexmo.learn.model_based import (
-    LEARNERS,
-    ModelBasedLearner,
-    RMaxLearner,
-    make_learner,
-)
+from dexmo.learn.learners import LEARNERS, make_learner
+from dexmo.learn.model_based import ModelBasedLearner, RMaxLearner
 from dexmo.plants.quasistatic import QuasiStaticPlant
 
 

@@ -5,8 +5,8 @@ it mirrors."""
 TASKS = ("forward", "reverse", "rotate", "ccw")
 """Mirrors :data:`dexmo.learn.tasks.TASKS`."""
 
-LEARNERS = ("q", "dyna", "prioritized", "rmax")
-"""Mirrors :data:`dexmo.learn.model_based.LEARNERS`."""
+LEARNERS = ("q", "dyna", "prioritized", "rmax", "structured")
+"""Mirrors :data:`dexmo.learn.learners.LEARNERS`."""
 
 RULES = ("stepping", "base-relative", "paper-count")
 """Mirrors :data:`dexmo.knuckle.transitions.RULE_SETS`."""

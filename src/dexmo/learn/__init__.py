@@ -9,12 +9,11 @@ from dexmo.learn.experiment import (
     learn,
     learning_loop,
 )
+from dexmo.learn.learners import LEARNERS, make_learner
 from dexmo.learn.model_based import (
-    LEARNERS,
     ModelBasedLearner,
     PrioritizedSweepingLearner,
     RMaxLearner,
-    make_learner,
 )
 from dexmo.learn.qlearning import ALPHA, EPSILON, GAMMA, QLearner, TabularLearner
 from dexmo.learn.runner import PAPER_CONVERGENCE_STEPS, Summary, run_experiments

@@ -7,7 +7,7 @@ reads this as one learning run in which the robot is put back in the stable quad
 Convergence is the paper's: the greedy policy unchanged for :data:`STABLE_STEPS` consecutive
 steps, compared over every state seen (for Q-learning, which changes one row a step, that is the
 current state's greedy action; a model-based learner's planning can change many). This module is
-the one statement of the protocol; every learner (:data:`~dexmo.learn.model_based.LEARNERS`)
+the one statement of the protocol; every learner (:data:`~dexmo.learn.learners.LEARNERS`)
 runs under it. The converged greedy policy is then executed (without exploration) for
 :data:`EVALUATION_ACTIONS` actions from the quadruped to measure what it achieves.
 
@@ -32,8 +32,8 @@ from dexmo.knuckle.actions import Action, State
 from dexmo.knuckle.exceptions import PlantFault
 from dexmo.knuckle.plant import FALLEN, PLACE_MISS_KEY, Plant, StepResult, plant_name
 from dexmo.knuckle.reachability import KnuckleMDP
-from dexmo.learn.model_based import make_learner
-from dexmo.learn.qlearning import ALPHA, EPSILON, GAMMA, TabularLearner
+from dexmo.learn.learners import make_learner
+from dexmo.learn.qlearning import ALPHA, GAMMA, TabularLearner
 from dexmo.learn.success import succeeded
 from dexmo.learn.tasks import get_task
 
@@ -97,7 +97,7 @@ class ExperimentResult:
     greedy_trace: Trace = field(repr=False)
     """The converged greedy policy executed for :data:`EVALUATION_ACTIONS` from the quadruped."""
     learner: str = "q"
-    """Which learner (:data:`~dexmo.learn.model_based.LEARNERS`); ``q`` is the paper's."""
+    """Which learner (:data:`~dexmo.learn.learners.LEARNERS`); ``q`` is the paper's."""
     falls: int = 0
     """Falls while learning (module docstring)."""
     plant: str = "quasistatic"
@@ -270,7 +270,7 @@ def learn(
     concurrency: bool = True,
     alpha: float = ALPHA,
     gamma: float = GAMMA,
-    epsilon: float = EPSILON,
+    epsilon: float | None = None,
     mdp: KnuckleMDP | None = None,
     max_steps: int = MAX_STEPS,
     on_step: Callable[[int], None] | None = None,
@@ -280,16 +280,19 @@ def learn(
     initial_value: float = 0.0,
 ) -> ExperimentResult:
     """Learn on-line on ``plant`` (see :func:`learning_loop` for ``steps`` and
-    ``episode_length``), then evaluate the greedy policy from the stable quadruped."""
+    ``episode_length``), then evaluate the greedy policy from the stable quadruped. ``epsilon``
+    None is the learner's own: the paper's :data:`~dexmo.learn.qlearning.EPSILON`, except for
+    the ``structured`` learner, which explores by optimism (0)."""
     mdp = mdp or KnuckleMDP(concurrency=concurrency)
     agent = make_learner(
         learner,
         len(mdp.actions),
         seed,
+        mdp=mdp,
         alpha=alpha,
         gamma=gamma,
-        epsilon=epsilon,
         initial_value=initial_value,
+        **({} if epsilon is None else {"epsilon": epsilon}),
     )
     session = PlantSession(plant, mdp, task)
     converged, convergence = learning_loop(

@@ -36,7 +36,7 @@ from typing import ClassVar
 import numpy as np
 
 from dexmo.knuckle.actions import State
-from dexmo.learn.qlearning import QLearner, TabularLearner
+from dexmo.learn.qlearning import TabularLearner
 
 VI_TOLERANCE = 1e-6
 """Value iteration stops when no Q value moves by more than this."""
@@ -200,21 +200,3 @@ class PrioritizedSweepingLearner(ModelBasedLearner):
                 for pred in sorted(self.predecessors.get(s, ())):
                     self._push(*pred)
         return changed
-
-
-LEARNERS: dict[str, type[TabularLearner]] = {
-    "q": QLearner,
-    "dyna": ModelBasedLearner,
-    "prioritized": PrioritizedSweepingLearner,
-    "rmax": RMaxLearner,
-}
-"""Every learner by the name ``dexmo learn --learner`` takes; ``q`` is the paper's."""
-
-
-def make_learner(name: str, n_actions: int, seed: int = 0, **options: float) -> TabularLearner:
-    """A fresh learner called ``name`` (:data:`LEARNERS`), with a clear error otherwise."""
-    try:
-        cls = LEARNERS[name]
-    except KeyError:
-        raise ValueError(f"unknown learner {name!r}; choose one of {', '.join(LEARNERS)}") from None
-    return cls(n_actions, seed=seed, **options)  # type: ignore[arg-type]

@@ -41,6 +41,9 @@ class TabularLearner:
     epsilon: float = EPSILON
     seed: int = 0
     initial_value: float = 0.0
+    tie_tolerance: float = 0.0
+    """Q values within this of the best count as equal, the lowest index winning (0: exact
+    ties only, as the paper's Q-learning)."""
     q: dict[State, np.ndarray] = field(default_factory=dict)
     greedy: dict[State, int] = field(default_factory=dict)
     valid_of: dict[State, tuple[int, ...]] = field(default_factory=dict)
@@ -63,8 +66,12 @@ class TabularLearner:
         return row
 
     def best(self, state: State, valid: Sequence[int]) -> int:
-        """The valid action of highest Q, the lowest index among equals."""
+        """The valid action of highest Q, the lowest index among equals (within
+        :attr:`tie_tolerance`)."""
         row = self.values(state).tolist()  # Python floats: the same values, cheaper to index
+        if self.tie_tolerance > 0.0:
+            top = max(row[k] for k in valid)
+            return min(k for k in valid if row[k] >= top - self.tie_tolerance)
         best = valid[0]
         top = row[best]
         for k in valid:  # a plain loop: max() with a key builds a tuple per action

@@ -118,7 +118,7 @@ def run_experiments(
     workers: int = 1,
 ) -> Summary:
     """``runs`` independent trials with seeds ``seed, seed + 1, ...``, each by a fresh
-    ``learner`` (:data:`~dexmo.learn.model_based.LEARNERS`; ``q`` is the paper's) on the plant
+    ``learner`` (:data:`~dexmo.learn.learners.LEARNERS`; ``q`` is the paper's) on the plant
     ``plant`` builds for its seed: by default the quasi-static plant under ``rules`` (one plant,
     its transition memo shared; results do not depend on it). The MDP uses the plant's rules.
     ``on_step(step)`` is called after every learning step of every run. With ``workers`` > 1
@@ -197,16 +197,18 @@ def run_configurations(
     workers: int = 2,
     address: str | None = None,
     on_run: Callable[[int, int], None] | None = None,
+    learner: str = "q",
 ) -> dict[tuple[str, bool], Summary]:
     """:func:`run_experiments` for each ``(task, concurrency)`` of ``configurations``, its runs
     of every configuration spread together over ``workers`` processes or a Ray cluster
     (:func:`dexmo.learn.backend.map_in_order`): one job per run, so a slow configuration does
     not hold a worker while the others wait. The same summaries on either backend (each run
-    depends only on its seed). ``on_run(k, total)`` is called as the ``k``-th run finishes."""
+    depends only on its seed). ``on_run(k, total)`` is called as the ``k``-th run finishes.
+    ``learner``: :data:`~dexmo.learn.learners.LEARNERS` (``q``, the paper's, by default)."""
     from dexmo.learn.backend import map_in_order
 
     jobs = [
-        ExperimentJob(plant, task, seed + k, concurrency, steps, EPISODE_LENGTH, "q")
+        ExperimentJob(plant, task, seed + k, concurrency, steps, EPISODE_LENGTH, learner)
         for task, concurrency in configurations
         for k in range(runs)
     ]
@@ -225,7 +227,7 @@ def run_configurations(
             results[i * runs : (i + 1) * runs],
             steps,
             EPISODE_LENGTH,
-            "q",
+            learner,
             plant.rules.name,
             plant.name,
             yardstick(task, concurrency, plant),

@@ -39,6 +39,14 @@ def optimality_text(d: dict[str, Any]) -> str:
     return "" if value is None else f"optimality {value:.2f}"
 
 
+def _optimality_note(conc: dict[str, Any], single: dict[str, Any]) -> str:
+    """``; optimality 0.51 (single controllers 0.99)``: each against its own action set's best."""
+    a, b = mean_optimality(conc), mean_optimality(single)
+    if a is None or b is None:
+        return ""
+    return f"; optimality {a:.2f} (single controllers {b:.2f}), each against its own best gait"
+
+
 def _optimum_rows(results: dict[str, Any]) -> list[ComparisonRow]:
     """The best 50-action gait found on the quasi-static plant (dexmo optimal), per task."""
     optima = results.get("optimum")
@@ -54,9 +62,9 @@ def _optimum_rows(results: dict[str, Any]) -> list[ComparisonRow]:
                 f"{conc['optimal_gain']:+.2f} / {single['optimal_gain']:+.2f} {unit}",
                 None,
                 f"returns {conc['optimal_return']:.2f} / {single['optimal_return']:.2f}, the "
-                f"yardstick of every optimality here; gaits {' '.join(conc['cycle'])} / "
-                f"{' '.join(single['cycle'])}; beam width {conc['width']}, a lower bound "
-                "(no upper bound proven)",
+                "yardstick of every optimality (each action set against its own); gaits "
+                f"{' '.join(conc['cycle'])} / {' '.join(single['cycle'])}; beam width "
+                f"{conc['width']}, a lower bound (no upper bound proven)",
             )
         )
     return rows
@@ -114,14 +122,7 @@ def _learning_rows(results: dict[str, Any]) -> list[ComparisonRow]:
                 f"{successes(d)} {verb}, {mean} in 50 actions",
                 sum(d["succeeded"]) == n,
                 f"success = {d['success_criterion']}; single controllers only: {successes(single)}"
-                + "".join(
-                    f"; {label} {text}"
-                    for label, text in (
-                        ("", optimality_text(d)),
-                        ("single", optimality_text(single)),
-                    )
-                    if text
-                ),
+                + _optimality_note(d, single),
             )
         )
     return rows
@@ -152,19 +153,22 @@ def _learner_rows(results: dict[str, Any]) -> list[ComparisonRow]:
                 f"single trial (target 0.5); others: {others}",
             )
         )
-    rmax = results.get("fig8_rmax_end_values")
-    if rmax:
-        gaits = {"forward": "4+8, 10, 4+9, 11", "rotate": "8, 10, 6+9, 11"}
+    fig8 = results.get("fig8_best_learner")
+    if fig8:
+        name, ends, quality = fig8["learner"], fig8["end_values"], fig8["optimality"]
         for task, unit in (("forward", "m"), ("rotate", "rad")):
-            conc, single = rmax[f"{task}_concurrent"], rmax[f"{task}_single"]
+            conc, single = ends[f"{task}_concurrent"], ends[f"{task}_single"]
             rows.append(
                 ComparisonRow(
-                    f"Fig. 8 with R-max: {task}, concurrent vs single after 50 actions",
+                    f"Fig. 8 with the {name} learner: {task}, concurrent vs single after 50 "
+                    "actions",
                     "concurrent > single",
                     f"{conc:+.2f} / {single:+.2f} {unit}",
                     conc > single,
-                    "R-max tries every pair it can reach before it settles, and finds the "
-                    f"concurrent gait ({gaits[task]}) that Q-learning misses",
+                    f"optimality {quality[f'{task}_concurrent']:.2f} / "
+                    f"{quality[f'{task}_single']:.2f}; it plans on the paper's transition model "
+                    "and predicts an untried action's reward from its controllers "
+                    "(dexmo.learn.structured)",
                 )
             )
     return rows
@@ -229,15 +233,22 @@ def plant_rows(results: dict[str, Any]) -> list[tuple[str, ...]]:
     """Sec. IV on both plants, one row per learning configuration (:data:`PLANT_COLUMNS`):
     steps to a fixed policy, successes and the greedy gait on each plant, and the falls in
     physics; ``–`` where the quasi-static plant has no such configuration."""
+    physics = results["knuckle_physics"]
+    pairs = [
+        (key.replace("_", ", "), results["knuckle_learning"].get(key), mj)
+        for key, mj in physics["learning"].items()
+    ]
+    for key, mj in physics.get("best_learner", {}).items():
+        qs = results.get("knuckle_learners", {}).get(f"{mj['learner']}_{mj['task']}")
+        pairs.append((f"{key.replace('_', ', ')} ({mj['learner']} learner)", qs, mj))
     rows = []
-    for key, mj in results["knuckle_physics"]["learning"].items():
-        qs = results["knuckle_learning"].get(key)
+    for label, qs, mj in pairs:
         unit, values = (
             ("m", "greedy_translation_m")
             if mj["task"] == "forward"
             else ("rad", "greedy_rotation_rad")
         )
-        cells = [key.replace("_", ", "), str(mj["paper_mean"] or "–")]
+        cells = [label, str(mj["paper_mean"] or "–")]
         for d in (qs, mj):
             if d is None:
                 cells += ["–", "–", "–"]
