@@ -18,6 +18,7 @@ from dexmo.cli.paths import (
     interrupted_exit_code,
     interruption,
 )
+from dexmo.cli.plant_choice import RANDOMIZE_HELP
 
 if TYPE_CHECKING:
     from collections.abc import Callable
@@ -103,6 +104,7 @@ def learn_cmd(
     reel_kg: float = typer.Option(
         0.0, "--reel-kg", min=0.0, help="Weight (kg) the inertial reel of Fig. 9 carries (mujoco)."
     ),
+    randomize: float = typer.Option(0.0, "--randomize", help=RANDOMIZE_HELP),
     save_policy: Path | None = typer.Option(
         None, "--save-policy", help="Write the first run's greedy policy here (JSON, for walk)."
     ),
@@ -124,13 +126,13 @@ def learn_cmd(
         raise typer.Exit(2)
     from dexmo.cli.plant_choice import check_plant, plant_factory
 
-    check_plant(plant, reel_kg)
+    check_plant(plant, reel_kg, randomize)
     if save_policy is not None:
         check_output_file(save_policy, "--save-policy", (".json",))
     from dexmo.learn.runner import run_experiments
 
     chosen = _rules(rules)
-    factory = plant_factory(plant, chosen, reel_kg)
+    factory = plant_factory(plant, chosen, reel_kg, randomize)
 
     def learn_runs(on_step: Callable[[int], None] | None) -> Summary:
         return run_experiments(

@@ -1,4 +1,5 @@
-"""``--plant`` and ``--reel-kg``: which plant an experiment runs on, checked before any work."""
+"""``--plant``, ``--reel-kg`` and ``--randomize``: which plant an experiment runs on, checked
+before any work."""
 
 from __future__ import annotations
 
@@ -13,8 +14,25 @@ if TYPE_CHECKING:
     from dexmo.knuckle.transitions import TransitionRules
 
 
-def check_plant(plant: str, reel_kg: float) -> None:
-    """``plant`` must be one of :data:`PLANTS`; a reel only hangs on the simulated robot."""
+RANDOMIZE_HELP = (
+    "Randomize each seed's robot and floor at this level (0: nominal; 1: the documented "
+    "ranges of dexmo.ubot.variation; at most 3)."
+)
+
+
+def check_randomize(randomize: float) -> None:
+    """``--randomize`` must be a level in [0, MAX_LEVEL] (exit 2 naming it otherwise)."""
+    from dexmo.ubot.variation import check_level
+
+    try:
+        check_level(randomize, "--randomize")
+    except ValueError as exc:
+        raise fail(str(exc)) from None
+
+
+def check_plant(plant: str, reel_kg: float, randomize: float = 0.0) -> None:
+    """``plant`` must be one of :data:`PLANTS`; a reel, or a randomized robot, only on the
+    simulated robot."""
     if plant not in PLANTS:
         raise fail(f"--plant {plant!r}: choose one of {', '.join(PLANTS)}")
     check_reel(reel_kg)
@@ -22,15 +40,23 @@ def check_plant(plant: str, reel_kg: float) -> None:
         raise fail(
             f"--reel-kg {reel_kg:g}: the reel needs --plant mujoco (the {plant} plant has no mass)"
         )
+    check_randomize(randomize)
+    if randomize and plant != "mujoco":
+        raise fail(
+            f"--randomize {randomize:g}: randomized physics needs --plant mujoco (the {plant} "
+            "plant has no friction or masses)"
+        )
 
 
-def plant_factory(plant: str, rules: TransitionRules, reel_kg: float = 0.0) -> PlantFactory:
+def plant_factory(
+    plant: str, rules: TransitionRules, reel_kg: float = 0.0, randomize: float = 0.0
+) -> PlantFactory:
     """The :class:`~dexmo.knuckle.plant.PlantFactory` of a checked ``--plant``."""
-    check_plant(plant, reel_kg)
+    check_plant(plant, reel_kg, randomize)
     if plant == "mujoco":
         from dexmo.plants.mujoco import MuJoCoFactory
 
-        return MuJoCoFactory(reel_kg=reel_kg, rules=rules)
+        return MuJoCoFactory(reel_kg=reel_kg, rules=rules, randomize=randomize)
     from dexmo.plants.quasistatic import QuasiStaticConfig, QuasiStaticFactory
 
     return QuasiStaticFactory(QuasiStaticConfig(rules=rules))

@@ -9,6 +9,7 @@ import typer
 
 from dexmo.cli.limits import MAX_RUNS, MAX_STEPS
 from dexmo.cli.paths import check_output_file, interrupted_exit_code
+from dexmo.cli.plant_choice import RANDOMIZE_HELP
 
 
 def sweep_cmd(
@@ -23,6 +24,7 @@ def sweep_cmd(
     reel_kg: float = typer.Option(
         0.0, "--reel-kg", min=0.0, help="Weight (kg) the inertial reel of Fig. 9 carries (mujoco)."
     ),
+    randomize: float = typer.Option(0.0, "--randomize", help=RANDOMIZE_HELP),
     steps: int = typer.Option(
         0, min=0, max=MAX_STEPS, help="Learn exactly N steps (0: stop at convergence)."
     ),
@@ -31,7 +33,7 @@ def sweep_cmd(
     """Run independent learning experiments and write one row per run plus a summary."""
     from dexmo.cli.plant_choice import check_plant, plant_factory
 
-    check_plant(plant, reel_kg)
+    check_plant(plant, reel_kg, randomize)
     check_output_file(out, "--out", (".csv",))
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
@@ -45,7 +47,7 @@ def sweep_cmd(
         sweep,
     )
 
-    factory = plant_factory(plant, DEFAULT_RULES, reel_kg)
+    factory = plant_factory(plant, DEFAULT_RULES, reel_kg, randomize)
     try:
         check_inputs(task, backend, out)
         with Progress(

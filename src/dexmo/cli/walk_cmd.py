@@ -11,7 +11,7 @@ import typer
 from dexmo.atomic import WriteError
 from dexmo.cli.choices import TASKS
 from dexmo.cli.paths import check_output_file, fail
-from dexmo.cli.plant_choice import check_plant
+from dexmo.cli.plant_choice import RANDOMIZE_HELP, check_plant
 
 MAX_ACTIONS = 10_000
 """Actions one walk may ask for (about two hours of simulated walking)."""
@@ -53,13 +53,14 @@ def walk_cmd(
     reel_kg: float = typer.Option(
         0.0, "--reel-kg", min=0.0, help="Weight (kg) the inertial reel of Fig. 9 carries."
     ),
+    randomize: float = typer.Option(0.0, "--randomize", help=RANDOMIZE_HELP),
     video: Path | None = typer.Option(None, "--video", help="Also record an MP4 here."),
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ) -> None:
     """Run a greedy gait from the stable quadruped and report every action; exit 1 if it fell."""
     if task is not None and task not in TASKS:
         raise fail(f"--task {task!r}: choose one of {', '.join(TASKS)}")
-    check_plant(plant, reel_kg)
+    check_plant(plant, reel_kg, randomize)
     if video is not None:
         if plant != "mujoco":
             raise fail("--video needs --plant mujoco")
@@ -70,7 +71,7 @@ def walk_cmd(
     from dexmo.learn.walk import walk
 
     mdp = chosen.mdp()
-    robot = plant_factory(plant, get_rules(chosen.rules), reel_kg)(seed)
+    robot = plant_factory(plant, get_rules(chosen.rules), reel_kg, randomize)(seed)
 
     def run() -> Any:
         return walk(robot, mdp, chosen.chooser(mdp), actions, task=chosen.task, seed=seed)

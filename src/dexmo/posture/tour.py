@@ -28,6 +28,7 @@ from dexmo.posture.pushup_physics import arms_to_pushup
 from dexmo.ubot.physics import UBotPhysics
 from dexmo.ubot.posing import pose
 from dexmo.ubot.statics import static_torques
+from dexmo.ubot.variation import PhysicsVariation
 
 EdgeRunner = Callable[[StanceHold, np.random.Generator], list[Phase]]
 """What performs an edge: the robot (its :class:`~dexmo.plants.mujoco.tracker.StanceHold`, which
@@ -158,12 +159,21 @@ def run_tour(
     push_newton: float = DOCUMENTED_PUSH_N,
     on_step: Callable[[UBotPhysics], None] | None = None,
     reel_kg: float = 0.0,
+    randomize: float = 0.0,
 ) -> list[Phase]:
     """Run :data:`TOUR_ROUTE` from a seeded, slightly perturbed prone start (with the inertial
-    reel of Fig. 9 carrying ``reel_kg``, :func:`dexmo.ubot.mjcf.reel_gravcomp`)."""
+    reel of Fig. 9 carrying ``reel_kg``, :func:`dexmo.ubot.mjcf.reel_gravcomp`); ``randomize``
+    > 0 makes the robot and floor the seed's randomized ones at that level
+    (:mod:`dexmo.ubot.variation`), its arms starting off the prone posture by their offsets."""
     rng = np.random.default_rng(seed)
     physics = UBotPhysics(reel_kg=reel_kg)
+    if randomize > 0.0:
+        physics.vary(PhysicsVariation.sample(physics.model, seed, randomize))
     pose(physics, "prone")
+    if physics.variation is not None:
+        for joint, offset in physics.variation.posture_offset_rad.items():
+            physics.set_joint_angle(joint, physics.joint_angle(joint) + offset)
+        physics.forward()
     physics.data.qvel[4] = rng.normal(0.0, INITIAL_TILT_NOISE)
     physics.on_step = on_step
     return run_route(physics, TOUR_ROUTE, rng, push_newton)

@@ -18,6 +18,7 @@ def record_tour(
     strip: Path | None = None,
     strip_frames: int = 6,
     reel_kg: float = 0.0,
+    randomize: float = 0.0,
 ) -> dict[str, Any]:
     """Run the tour while recording an MP4 (and, optionally, a Fig. 5 style strip of frames).
     A file that cannot be written (a full disk) leaves its target as it was and is named in the
@@ -37,7 +38,9 @@ def record_tour(
         recorder["r"].maybe_capture()
 
     try:
-        summary = tour_summary(run_tour(seed, on_step=capture, reel_kg=reel_kg))
+        summary = tour_summary(
+            run_tour(seed, on_step=capture, reel_kg=reel_kg, randomize=randomize)
+        )
     except BaseException:
         if "r" in recorder:
             recorder["r"].abort()

@@ -26,6 +26,7 @@ import numpy as np
 
 from dexmo.ubot.mjcf import ACTUATED_JOINTS, SCENE, WHEEL_SERVO_GAINS, robot_xml
 from dexmo.ubot.params import DEFAULT_PARAMETERS, SIDES, UBotParameters
+from dexmo.ubot.variation import PhysicsVariation
 
 WHEELS = ("left_wheel", "right_wheel")
 KNUCKLES = ("left_knuckle", "right_knuckle")
@@ -138,6 +139,8 @@ class UBotPhysics:
             np.zeros((0, 3)),
             np.zeros(0),
         )
+        self.variation: PhysicsVariation | None = None
+        """The randomized robot and floor (:meth:`vary`); None: the nominal ones."""
         self.on_step: Callable[[UBotPhysics], None] | None = None
         """Called after every physics step when set (a video recorder, a probe); None: steps
         run in batches without Python in between."""
@@ -204,6 +207,14 @@ class UBotPhysics:
         self._zmp_parts: dict[tuple[str, ...], tuple[int, ...]] = {}
 
     # --- stepping -------------------------------------------------------------------------
+    def vary(self, variation: PhysicsVariation) -> None:
+        """Make this robot and floor the randomized ones of ``variation``
+        (:mod:`dexmo.ubot.variation`): its model is this physics' own copy. Call it before the
+        robot is posed."""
+        variation.apply(self.model, self.data)
+        self.variation = variation
+        self.forward()
+
     def forward(self) -> None:
         mujoco.mj_forward(self.model, self.data)
         self._stamp += 1

@@ -87,6 +87,7 @@ from dexmo.plants.mujoco.wheels import WheelServo
 from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
 from dexmo.ubot.physics import UBotPhysics
 from dexmo.ubot.posing import pose
+from dexmo.ubot.variation import PhysicsVariation
 
 INITIAL_NOISE = 0.01
 """Std (rad) of the seeded perturbation of the initial arm angles."""
@@ -109,6 +110,7 @@ class MuJoCoPlant:
         reel_kg: float = 0.0,
         tables: KnuckleTables | None = None,
         definitions: Sequence[BaseMotion] = (),
+        randomize: float = 0.0,
     ) -> None:
         if seed < 0:
             raise ValueError(f"MuJoCoPlant: seed must be >= 0, got {seed}")
@@ -118,6 +120,8 @@ class MuJoCoPlant:
         self.definitions = tuple(definitions)
         params.check_standing_reel(reel_kg)
         self.physics = UBotPhysics(params, reel_kg=reel_kg)
+        if randomize > 0.0:  # the seed's randomized robot and floor (dexmo.ubot.variation)
+            self.physics.vary(PhysicsVariation.sample(self.physics.model, seed, randomize))
         self.hold = StanceHold(self.physics)
         """The servo references each controller's tracker hands on to the next."""
         self.config = config
@@ -145,6 +149,9 @@ class MuJoCoPlant:
             for joint, noise in zip(("shoulder_pitch", "elbow"), noises, strict=True):
                 name = f"{side}_{joint}"
                 p.set_control(name, p.joint_angle(name) + float(noise))
+        if p.variation is not None:  # the randomized robot's initial posture
+            for name, offset in p.variation.posture_offset_rad.items():
+                p.set_control(name, float(p.data.ctrl[p.model.actuator(name).id]) + offset)
         WheelServo(p).apply()
         p.step(int(SETTLE_S / p.timestep))
         self.stance = "quadruped"
