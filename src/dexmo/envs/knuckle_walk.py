@@ -71,6 +71,7 @@ plant the seed's quadruped (arm set-points perturbed, settled, stabilized), buil
 | ``plant`` | ``"quasistatic"`` | ``"quasistatic"``, ``"mujoco"`` (:class:`~dexmo.plants.mujoco.plant.MuJoCoPlant`), or a zero-argument callable returning a :class:`~dexmo.knuckle.plant.Plant` |
 | ``render_mode`` | ``None`` | ``"rgb_array"``: the ground plane of Fig. 4 (quasi-static), the tracking camera (MuJoCo) |
 | ``reel_kg`` | ``0.0`` | the inertial reel of Fig. 9 (MuJoCo plant), 0 to 10 kg |
+| ``randomize`` | ``0.0`` | each seed's randomized robot and floor at this level (MuJoCo plant, :mod:`dexmo.ubot.variation`; 0: nominal, 1: the documented ranges, at most 3) |
 
 Each argument is checked by type and value: a wrong one is a :class:`TypeError` or
 :class:`ValueError` naming it.
@@ -120,7 +121,12 @@ class ValidActionSpace(spaces.Discrete):
 
 
 def _check_arguments(
-    task: object, concurrency: object, plant: object, render_mode: object, reel_kg: object
+    task: object,
+    concurrency: object,
+    plant: object,
+    render_mode: object,
+    reel_kg: object,
+    randomize: object = 0.0,
 ) -> None:
     """A :class:`TypeError` naming the keyword argument whose value is of the wrong type
     (``gymnasium.make`` passes whatever it is given)."""
@@ -139,6 +145,13 @@ def _check_arguments(
         raise TypeError(f"reel_kg must be a number of kilograms, got {reel_kg!r}")
     if not math.isfinite(float(reel_kg)):
         raise ValueError(f"reel_kg must be finite, got {reel_kg!r}")
+    if isinstance(randomize, bool) or not isinstance(
+        randomize, (int, float, np.integer, np.floating)
+    ):
+        raise TypeError(f"randomize must be a number (a level), got {randomize!r}")
+    from dexmo.ubot.variation import check_level
+
+    check_level(float(randomize))
 
 
 class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
@@ -161,8 +174,9 @@ class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
         plant: str | Callable[[], Plant] = "quasistatic",
         render_mode: str | None = None,
         reel_kg: float = 0.0,
+        randomize: float = 0.0,
     ) -> None:
-        _check_arguments(task, concurrency, plant, render_mode, reel_kg)
+        _check_arguments(task, concurrency, plant, render_mode, reel_kg, randomize)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
                 f"unknown render_mode {render_mode!r}; choose one of "
@@ -177,10 +191,12 @@ class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
                 raise ValueError(f"unknown plant {plant!r}; choose one of {', '.join(PLANTS)}")
             if reel_kg and plant != "mujoco":
                 raise ValueError(f"reel_kg={reel_kg}: the reel needs plant='mujoco'")
+            if randomize and plant != "mujoco":
+                raise ValueError(f"randomize={randomize}: randomized physics needs plant='mujoco'")
             if plant == "mujoco":
                 from dexmo.plants.mujoco import MuJoCoFactory
 
-                self._factory = MuJoCoFactory(reel_kg=float(reel_kg))
+                self._factory = MuJoCoFactory(reel_kg=float(reel_kg), randomize=float(randomize))
                 plant = partial(self._factory, 0)
             else:
                 plant = QuasiStaticPlant
