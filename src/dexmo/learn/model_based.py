@@ -51,6 +51,31 @@ SWEEP_THRESHOLD = 1e-4
 """Prioritized sweeping: a state's predecessors are queued when its value moves more than this."""
 
 
+def value_iteration(
+    q: np.ndarray,
+    pairs: tuple[np.ndarray, np.ndarray],
+    rewards: np.ndarray,
+    edges: tuple[np.ndarray, np.ndarray, np.ndarray],
+    gamma: float,
+    dead_end: np.ndarray | np.bool_,
+) -> None:
+    """Value iteration in place on ``q`` (states x actions, -inf where an action is not valid)
+    for the pairs ``(rows, cols)`` with mean ``rewards``, over the outcome ``edges`` (pair
+    index, next-state row, probability), to :data:`VI_TOLERANCE` or :data:`VI_MAX_SWEEPS`; a
+    ``dead_end`` state is worth 0."""
+    rows, cols = pairs
+    pair, target, weight = edges
+    for _ in range(VI_MAX_SWEEPS):
+        v = q.max(axis=1)
+        v[dead_end] = 0.0
+        future = np.bincount(pair, weight * v[target], minlength=len(rewards))
+        new = rewards + gamma * future
+        delta = float(np.max(np.abs(new - q[rows, cols])))
+        q[rows, cols] = new
+        if delta <= VI_TOLERANCE:
+            break
+
+
 @dataclass
 class _PairModel:
     """What one (state, action) pair has done: visit count, summed reward, next-state counts."""
@@ -127,15 +152,9 @@ class ModelBasedLearner(TabularLearner):
         edges, targets = np.array(e_pair), np.array(e_next)
         masked = np.where(valid, q, -np.inf)
         dead_end = ~valid.any(axis=1)  # a state with no valid action is worth 0 (state_value)
-        for _ in range(VI_MAX_SWEEPS):
-            v = masked.max(axis=1)
-            v[dead_end] = 0.0
-            future = np.bincount(edges, weights * v[targets], minlength=len(rewards))
-            new = rewards + self.gamma * future
-            delta = float(np.max(np.abs(new - masked[rows, cols])))
-            masked[rows, cols] = new
-            if delta <= VI_TOLERANCE:
-                break
+        value_iteration(
+            masked, (rows, cols), rewards, (edges, targets, weights), self.gamma, dead_end
+        )
         q = np.where(valid, masked, q)
         for s, i in index.items():
             self.q[s][:] = q[i]

@@ -13,7 +13,7 @@ in each configuration, and where the physics departs from the rules. So this lea
   has earned in any state; an action never tried anywhere, the best its member controllers have
   earned alone (when each has been tried alone); otherwise the best mean reward of any pair so
   far, 0 before any is positive (optimism in the face of uncertainty, as R-max);
-* **plans by value iteration** (:data:`~dexmo.learn.model_based.VI_TOLERANCE`) over the model's
+* **plans by value iteration** (:func:`~dexmo.learn.model_based.value_iteration`) over the model's
   reachable states and any the robot showed, after every step;
 * acts greedily on that plan (:attr:`epsilon` 0: optimism, not chance, explores), Q values
   within :data:`TIE_TOLERANCE` counting as equal, under the one convergence rule every learner
@@ -35,7 +35,7 @@ import numpy as np
 
 from dexmo.knuckle.actions import State
 from dexmo.knuckle.reachability import KnuckleMDP
-from dexmo.learn.model_based import VI_MAX_SWEEPS, VI_TOLERANCE, ModelBasedLearner
+from dexmo.learn.model_based import ModelBasedLearner, value_iteration
 
 TIE_TOLERANCE = 1e-3
 """Q values this close count as equal, the lowest action index winning: a (state, action)'s
@@ -130,15 +130,7 @@ class StructuredLearner(ModelBasedLearner):
         reward, weights = np.array(rewards), np.array(e_weight)
         edges, targets = np.array(e_pair), np.array(e_next)
         dead_end = np.isneginf(q).all(axis=1)
-        for _ in range(VI_MAX_SWEEPS):
-            v = q.max(axis=1)
-            v[dead_end] = 0.0
-            future = np.bincount(edges, weights * v[targets], minlength=len(reward))
-            new = reward + self.gamma * future
-            delta = float(np.max(np.abs(new - q[rows, cols])))
-            q[rows, cols] = new
-            if delta <= VI_TOLERANCE:
-                break
+        value_iteration(q, (rows, cols), reward, (edges, targets, weights), self.gamma, dead_end)
         for i, s in enumerate(states):
             valid = list(self.valid_of[s])
             self.values(s)[valid] = q[i, valid]
