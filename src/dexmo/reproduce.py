@@ -105,9 +105,10 @@ def best_gaits() -> dict[str, Any]:
 
 PHYSICS_RUNS = {False: 10, True: 1}
 """Learning runs per configuration in physics, full / ``--quick``: the paper's 10 (Sec. IV-C),
-40 runs in all, spread over :data:`PHYSICS_WORKERS` processes or a Ray cluster. A run learns
-for 18-25 CPU seconds on the machine of 2026-12-17 (it was about 100 when issue 29 was filed;
-that machine's speed drifts several times from day to day)."""
+for the paper's four configurations and the best learner's two (60 runs in all), spread over
+:data:`PHYSICS_WORKERS` processes or a Ray cluster. A run learns for 18-25 CPU seconds on the
+machine of 2026-12-17 (it was about 100 when issue 29 was filed; that machine's speed drifts
+several times from day to day)."""
 
 PHYSICS_RANDOM_TRIALS = {False: 10, True: 2}
 """Trials of the random policy in physics (Fig. 8), full / ``--quick``."""

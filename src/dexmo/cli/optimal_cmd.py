@@ -10,7 +10,8 @@ from dexmo.cli.choices import RULES, TASKS
 from dexmo.cli.paths import fail
 
 MAX_WIDTH = 100_000
-"""The widest beam the command takes: about 25 minutes a task on this machine."""
+"""The widest beam the command takes. Width 10,000 took 47-88 s a task here (2026-12-17), and
+the cost grows about linearly with the width."""
 
 
 def optimal(

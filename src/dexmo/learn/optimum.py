@@ -7,8 +7,8 @@ from the stable quadruped, the measure a greedy policy is evaluated by.
 
 **Why not value iteration on the 144 states.** The reward of a (state, action) pair depends on
 the configuration behind the 11 bits (where the knuckles stand, where each ZMP was registered):
-under random play 252 of the 549 pairs seen gave different forward rewards. So the search runs
-over the plant's configurations, with :meth:`QuasiStaticPlant.outcome
+under random play 252 of the 549 pairs seen gave different forward rewards (issue 28). So the
+search runs over the plant's configurations, with :meth:`QuasiStaticPlant.outcome
 <dexmo.plants.quasistatic.QuasiStaticPlant.outcome>`, a pure function of (configuration,
 action), as its model.
 
@@ -45,14 +45,14 @@ from dexmo.plants.quasistatic.config import Configuration
 
 DEFAULT_WIDTH = 300
 """Configurations kept per depth. On the default rules every task's optimum found is the same
-at widths 100, 300 and 1000 (:attr:`Optimum.widths`; docs/optimum.md)."""
+at widths 100, 300, 1,000, 3,000 and 10,000, with and without concurrency (docs/learners.md)."""
 
 WIDTH_LADDER = (100,)
+"""Narrower widths searched before the requested one, to show whether widening still pays."""
 
 MEMO_LIMIT = 500_000
 """Transitions the search lets the plant memoise before it clears the memo: a gait's
 configurations recur every cycle, so the memo saves work, but a wide beam would fill memory."""
-"""Narrower widths searched before the requested one, to show whether widening still pays."""
 
 
 @dataclass(frozen=True)
@@ -305,7 +305,8 @@ def optimal_return(
 
 def optimality(greedy_return: float, optimum_return: float) -> float:
     """A greedy policy's 50-action return over the optimum's (1 = as good as the best gait found;
-    it can exceed 1 only if the beam missed a better one, and is negative for a losing policy)."""
+    above 1 where the beam missed a better gait or, in physics, where the robot does better
+    than the quasi-static plant; negative for a losing policy)."""
     if optimum_return <= 0.0:
         raise ValueError(f"optimality: the optimum's return must be positive, got {optimum_return}")
     return greedy_return / optimum_return
