@@ -92,3 +92,20 @@ def test_a_physics_sweep_gives_the_same_rows_on_both_backends(tmp_path):
     local, ray = read_rows(tmp_path / "local.csv"), read_rows(tmp_path / "ray.csv")
     assert local == ray
     assert [r["plant"] for r in local] == ["mujoco"]
+
+
+def test_walk_reports_each_actions_slip_and_time_at_force_limits():
+    result = runner.invoke(app, ["walk", "--task", "rotate", "--actions", "12", "--json"])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    slips = [a["slip_m"] for a in data["actions"]]
+    assert all(isinstance(s, float) and 0.0 <= s < 0.02 for s in slips), slips
+    assert data["worst_slip_m"] == max(slips)
+    totals: dict[str, float] = {}
+    for a in data["actions"]:
+        assert all(0.0 < s <= a["duration_s"] for s in a["saturated_s"].values())
+        for name, s in a["saturated_s"].items():
+            totals[name] = totals.get(name, 0.0) + s
+    assert data["saturated_s"] == pytest.approx(totals, abs=1e-3)
+    # the rotate gait as walked holds a shoulder at its 16 N m limit (issue 31)
+    assert data["saturated_s"].get("left_shoulder_pitch", 0.0) > 0.0

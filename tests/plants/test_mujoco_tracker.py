@@ -137,3 +137,24 @@ def test_a_monitors_peaks_are_every_steps_largest_force_in_any_grouping_of_steps
     assert monitor.peak_dict()["left_elbow"] == expected[stepped.model.actuator("left_elbow").id]
     with pytest.raises(ValueError, match="PhaseMonitor.advance: steps must be >= 0"):
         monitor.advance(-1)
+
+
+def test_a_monitor_counts_the_time_each_actuator_spends_at_its_force_limit():
+    stepped, monitored = _quadruped(), _quadruped()
+    monitor = PhaseMonitor(monitored)
+    elbow = stepped.model.actuator("left_elbow").id
+    limit = stepped.model.actuator_forcerange[elbow, 1]
+    at_limit = 0
+    # the left elbow's set-point far off its angle: its servo pushes at the force limit; the
+    # grouping crosses a buffer fill and a batch longer than the buffer
+    for physics in (stepped, monitored):
+        physics.data.ctrl[elbow] = physics.data.ctrl[elbow] - 1.0
+    for steps in (5, PhaseMonitor.ROWS + 3, 2 * PhaseMonitor.ROWS + 1, 7):
+        for _ in range(steps):
+            stepped.step()
+            at_limit += abs(stepped.data.actuator_force[elbow]) >= limit * PhaseMonitor.SATURATION
+        monitor.advance(steps)
+    saturated = monitor.saturated_s
+    assert at_limit > 0
+    assert saturated["left_elbow"] == pytest.approx(at_limit * stepped.timestep)
+    assert saturated["right_elbow"] == 0.0  # its servo holds, under its limit

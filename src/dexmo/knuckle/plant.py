@@ -24,6 +24,15 @@ PLACE_OFFSET_KEY = "place_offset_m."
 far (m) each knuckle its place controller put down now lies from that place's target:
 ``place_offset_m.<side>`` (the place predicate's error, read with the state)."""
 
+SATURATED_KEY = "saturated_s."
+"""Prefix of the :attr:`StepResult.info` keys in which a plant that measures torques reports,
+per actuator, the simulated time (s) the action spent at its force limit:
+``saturated_s.<actuator>``."""
+
+SLIP_KEY = "slip_m"
+"""The :attr:`StepResult.info` key of the largest slide (m) of a loaded knuckle over its
+contact in any phase of the action, from a plant that measures it."""
+
 FALLEN: State = (0,) * N_CONTROLLERS
 """The state a learner is shown after a fall: no controller converged, so no action is valid
 (a dead end, :func:`dexmo.knuckle.validity.is_stable`); the episode ends and the plant is reset."""

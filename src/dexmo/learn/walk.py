@@ -18,6 +18,8 @@ from dexmo.knuckle.plant import (
     PEAK_TORQUE_KEY,
     PLACE_MISS_KEY,
     PLACE_OFFSET_KEY,
+    SATURATED_KEY,
+    SLIP_KEY,
     Plant,
     StepResult,
     plant_name,
@@ -51,6 +53,11 @@ class WalkStep:
     place_offset_m: dict[str, float] = field(default_factory=dict)
     """Per knuckle a place put down (and no raise since), how far (m) it lies from that place's
     target after the action: its place bit is 1 only within the tolerance."""
+    slip_m: float | None = None
+    """The largest slide (m) of a loaded knuckle over its contact during the action (None on a
+    plant that does not measure it)."""
+    saturated_s: dict[str, float] = field(default_factory=dict)
+    """Per actuator that reached its force limit, the simulated time (s) it spent there."""
 
 
 @dataclass
@@ -85,6 +92,14 @@ class WalkResult:
                 peaks[name] = max(peaks.get(name, 0.0), value)
         return peaks
 
+    def saturated_s(self) -> dict[str, float]:
+        """Per drive that reached its force limit, the simulated time (s) it spent there."""
+        total: dict[str, float] = {}
+        for step in self.steps:
+            for name, seconds in step.saturated_s.items():
+                total[name] = round(total.get(name, 0.0) + seconds, 4)
+        return total
+
     def to_dict(self) -> dict[str, Any]:
         return {
             "task": self.task,
@@ -96,6 +111,8 @@ class WalkResult:
             "falls": self.falls,
             "simulated_s": sum(s.duration_s for s in self.steps),
             "peak_torques_nm": self.peak_torques_nm(),
+            "saturated_s": self.saturated_s(),
+            "worst_slip_m": max((s.slip_m or 0.0 for s in self.steps), default=0.0),
             "actions": [asdict(s) for s in self.steps],
         }
 
@@ -128,9 +145,9 @@ def walk(
                 for k, v in info.items()
                 if k.startswith(PEAK_TORQUE_KEY)
             }
-            misses, offsets = (
+            misses, offsets, saturated = (
                 {k[len(key) :]: round(v, 4) for k, v in info.items() if k.startswith(key)}
-                for key in (PLACE_MISS_KEY, PLACE_OFFSET_KEY)
+                for key in (PLACE_MISS_KEY, PLACE_OFFSET_KEY, SATURATED_KEY)
             )
             step = WalkStep(
                 action.label,
@@ -143,6 +160,8 @@ def walk(
                 place_miss_m=misses,
                 converged=action_plan(action).converged(result.state),
                 place_offset_m=offsets,
+                slip_m=round(info[SLIP_KEY], 4) if SLIP_KEY in info else None,
+                saturated_s={k: v for k, v in saturated.items() if v > 0.0},
             )
         steps.append(step)
         if on_step is not None:

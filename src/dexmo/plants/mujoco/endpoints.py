@@ -230,6 +230,7 @@ def _endpoint_phase(
         monitor.elapsed,
         com_zmp_distance_m=distance,
         peak_torques_nm=monitor.peak_dict(),
+        saturated_s=monitor.saturated_s,
         fell=physics.body_on_floor(),
         note="; ".join(failures) or note,
         slip_m=monitor.slip,

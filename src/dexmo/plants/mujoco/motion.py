@@ -127,6 +127,7 @@ def run_motion(
         monitor.elapsed,
         com_zmp_distance_m=float(np.linalg.norm(physics.com_ground() - zmp)),
         peak_torques_nm=monitor.peak_dict(),
+        saturated_s=monitor.saturated_s,
         fell=physics.body_on_floor(),
         note="; ".join([*failures, f"stopped: {stop}" if stop else "", watch.summary]).strip("; "),
         slip_m=monitor.slip,

@@ -42,6 +42,10 @@ class Phase:
     static_torques_nm: dict[str, float] = field(default_factory=dict)
     """The torques that hold the configuration the phase ended in
     (:func:`dexmo.ubot.statics.static_torques`), where the route records them."""
+    saturated_s: dict[str, float] = field(default_factory=dict)
+    """Per actuator, the simulated time (s) it spent at its force limit during the phase
+    (:attr:`PhaseMonitor.saturated_s`), where the phase measures it (the knuckle-walking
+    controllers)."""
 
 
 class KnuckleSlip:
@@ -88,6 +92,10 @@ class PhaseMonitor:
     ROWS = 64
     """Steps buffered before they are folded into the peaks; a longer batch folds its own."""
 
+    SATURATION = 1.0 - 1e-6
+    """An actuator is at its force limit when |force| reaches this fraction of it (MuJoCo clamps
+    the force to the limit exactly)."""
+
     def __init__(self, physics: UBotPhysics, held: tuple[str, ...] = ()) -> None:
         self.physics = physics
         self.start = physics.time
@@ -95,6 +103,10 @@ class PhaseMonitor:
         self._rows = np.zeros((self.ROWS, physics.model.nu))
         self._pending = 0
         self._slip = KnuckleSlip(physics, held)
+        m = physics.model
+        limited = m.actuator_forcelimited.astype(bool)
+        self._limits = np.where(limited, m.actuator_forcerange[:, 1] * self.SATURATION, np.inf)
+        self._saturated = np.zeros(m.nu, dtype=int)
 
     @property
     def peaks(self) -> np.ndarray:
@@ -106,16 +118,26 @@ class PhaseMonitor:
         n = self._pending
         if n:
             rows = self._rows[:n]
-            np.maximum(self._peaks, np.abs(rows).max(axis=0), out=self._peaks)
+            self._fold_rows(rows)
             rows[:] = 0.0  # a row a faulted batch never reached counts as no force
             self._pending = 0
+
+    def _fold_rows(self, rows: np.ndarray) -> None:
+        magnitude = np.abs(rows)
+        np.maximum(self._peaks, magnitude.max(axis=0), out=self._peaks)
+        self._saturated += (magnitude >= self._limits).sum(axis=0)
 
     def advance(self, steps: int = 1) -> None:
         """Run ``steps`` physics steps, each one's |actuator force| folded into the peaks."""
         if steps < 0:
             raise ValueError(f"PhaseMonitor.advance: steps must be >= 0, got {steps}")
         if steps > self.ROWS:
-            self.physics.step(steps, self.peaks)
+            self._fold()
+            rows = np.zeros((steps, self.physics.model.nu))
+            try:
+                self.physics.record_steps(rows)
+            finally:
+                self._fold_rows(rows)  # rows a fault never reached count as no force
             return
         if self._pending + steps > self.ROWS:
             self._fold()
@@ -142,3 +164,10 @@ class PhaseMonitor:
     def peak_dict(self) -> dict[str, float]:
         m = self.physics.model
         return {m.actuator(i).name: float(v) for i, v in enumerate(self.peaks)}
+
+    @property
+    def saturated_s(self) -> dict[str, float]:
+        """Per actuator, the simulated time (s) at its force limit so far."""
+        self._fold()
+        m, dt = self.physics.model, self.physics.timestep
+        return {m.actuator(i).name: float(n * dt) for i, n in enumerate(self._saturated)}

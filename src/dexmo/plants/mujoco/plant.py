@@ -59,7 +59,14 @@ from dexmo.controllers import BaseMotion, check_definitions, forward_axis, to_ba
 from dexmo.controllers.actions import Stage, action_plan
 from dexmo.knuckle.actions import Action, State
 from dexmo.knuckle.exceptions import PlantFault
-from dexmo.knuckle.plant import PEAK_TORQUE_KEY, PLACE_MISS_KEY, PLACE_OFFSET_KEY, StepResult
+from dexmo.knuckle.plant import (
+    PEAK_TORQUE_KEY,
+    PLACE_MISS_KEY,
+    PLACE_OFFSET_KEY,
+    SATURATED_KEY,
+    SLIP_KEY,
+    StepResult,
+)
 from dexmo.knuckle.tables import STABILITY, KnuckleTables
 from dexmo.knuckle.transitions import DEFAULT_RULES, TransitionRules
 from dexmo.knuckle.vocabulary import (
@@ -276,8 +283,10 @@ class MuJoCoPlant:
 
     def _action_info(self, phases: list[Phase]) -> dict[str, float]:
         """An action's simulated duration (s), per actuator its peak |torque| (N m) under
-        ``peak_nm.<actuator>``, per place it ran the miss (m) under ``place_miss_m.<side>``,
-        and per placed knuckle its offset from its target now under ``place_offset_m.<side>``."""
+        ``peak_nm.<actuator>`` and its time at its force limit (s) under
+        ``saturated_s.<actuator>``, the largest knuckle slip of its phases (m) under ``slip_m``,
+        per place it ran the miss (m) under ``place_miss_m.<side>``, and per placed knuckle its
+        offset from its target now under ``place_offset_m.<side>``."""
         info = {"simulated_s": sum(ph.duration_s for ph in phases)}
         for side, miss in self._misses.items():
             info[PLACE_MISS_KEY + side] = miss
@@ -287,6 +296,11 @@ class MuJoCoPlant:
             for name, value in (ph.peak_torques_nm or {}).items():
                 key = PEAK_TORQUE_KEY + name
                 info[key] = max(info.get(key, 0.0), float(value))
+            for name, seconds in ph.saturated_s.items():
+                key = SATURATED_KEY + name
+                info[key] = info.get(key, 0.0) + seconds
+            if ph.slip_m is not None:
+                info[SLIP_KEY] = max(info.get(SLIP_KEY, 0.0), ph.slip_m)
         return info
 
     def _register(self, stance: str) -> np.ndarray:

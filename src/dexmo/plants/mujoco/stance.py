@@ -191,6 +191,7 @@ def stabilize(
         theta1_error_rad=abs(physics.body_tilt() - config.stance_tilt),
         com_zmp_distance_m=float(np.linalg.norm(physics.com_ground() - zmp)),
         peak_torques_nm=monitor.peak_dict(),
+        saturated_s=monitor.saturated_s,
         fell=physics.body_on_floor(),
         note="; ".join([*failures, watch.summary]).strip("; "),
         slip_m=monitor.slip,
