@@ -23,6 +23,11 @@ def torques(
         100, min=1, max=MAX_CYCLES, help="Gait cycles to heat the drives' windings over."
     ),
     seed: int = typer.Option(0, min=0, help="Seed of the Q-learning that fixes the gait."),
+    plant: str = typer.Option(
+        "quasistatic",
+        help="quasistatic: static torques of its converged configurations; mujoco: the torques "
+        "of the gait as the simulated robot walks it (50 actions, dexmo.analysis.walked).",
+    ),
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
     out: Path | None = typer.Option(
         None, "--out", help="Also write torques.json and a per-joint torque plot here."
@@ -33,9 +38,16 @@ def torques(
     specification (dexmo.analysis.gait)."""
     if task not in TASKS:
         raise fail(f"--task {task!r}: choose one of {', '.join(TASKS)}")
+    if plant not in ("quasistatic", "mujoco"):
+        raise fail(f"--plant {plant!r}: choose one of quasistatic, mujoco")
     check_reel(reel_kg)
     if out is not None:
+        if plant == "mujoco":
+            raise fail("--out: the walked analysis prints its numbers (--json); drop --out")
         check_output_dir(out, "--out")
+    if plant == "mujoco":
+        _walked(task, seed, reel_kg, cycles, as_json)
+        return
     from dexmo.analysis.gait import analyze_gait
 
     analysis = analyze_gait(task, seed=seed, reel_kg=reel_kg, cycles=cycles)
@@ -51,6 +63,33 @@ def torques(
 
         write_text(out / "torques.json", json.dumps(result, indent=1))
         torque_figure([analysis], out / "torques.png")
+
+
+def _walked(task: str, seed: int, reel_kg: float, repeats: int, as_json: bool) -> None:
+    """``--plant mujoco``: the walked gait's torques (:mod:`dexmo.analysis.walked`)."""
+    from dexmo.analysis.walked import walked_torques
+
+    result = walked_torques(task, seed=seed, reel_kg=reel_kg, repeats=repeats).to_dict()
+    if as_json:
+        typer.echo(json.dumps(result))
+        return
+    typer.echo(
+        f"{task} gait as walked in physics (seed {seed}, reel {reel_kg:g} kg): "
+        f"{len(result['actions'])} actions, {result['simulated_s']:.1f} s, "
+        f"{result['falls']} falls; winding after {repeats} walks"
+    )
+    typer.echo(
+        f"{'joint':<26} {'rms':>6} {'peak':>6} {'cont':>5} {'limit':>6} {'rms/cont':>8} "
+        f"{'winding':>8} {'at limit':>9}"
+    )
+    for d in result["drives"]:
+        typer.echo(
+            f"{d['name']:<26} {d['rms_nm']:6.2f} {d['peak_nm']:6.2f} "
+            f"{d['continuous_rating_nm']:5.1f} {d['peak_rating_nm']:6.1f} "
+            f"{d['thermal_fraction']:8.2f} {d['final_winding_c']:6.0f} C "
+            f"{100 * d['saturated_fraction']:7.1f} %" + ("  NEAR LIMIT" if d["near_limit"] else "")
+        )
+    typer.echo(f"saturated: {', '.join(result['saturated']) or 'none'}")
 
 
 def _print_analysis(
