@@ -25,6 +25,7 @@ SECTIONS = (
     "postural tour in physics",
     "joint torques of the forward gait",
     "knuckle walking in physics",
+    "randomized robots and floors",
     "report",
 )
 """The sections of a reproduction, in order, as its progress reports them."""
@@ -109,6 +110,14 @@ for the paper's four configurations and the best learner's two (60 runs in all),
 :data:`PHYSICS_WORKERS` processes or a Ray cluster. A run learns for 18-25 CPU seconds on the
 machine of 2026-12-17 (it was about 100 when issue 29 was filed; that machine's speed drifts
 several times from day to day)."""
+
+ROBUSTNESS_SEEDS = {False: (40, 20), True: (4, 2)}
+"""Seeds of the randomized tour and walks per level, full / ``--quick``
+(:mod:`dexmo.analysis.robustness`; ``benchmarks/robustness.py`` runs 100 and 50)."""
+
+ROBUSTNESS_SEED_BASE = 5000
+"""The randomized runs' seeds start this far above the reproduction's seed: seeds no tuning
+used."""
 
 PHYSICS_RANDOM_TRIALS = {False: 10, True: 2}
 """Trials of the random policy in physics (Fig. 8), full / ``--quick``."""
@@ -365,5 +374,23 @@ def run_reproduction(
         physics_run,
     )
     step(SECTIONS[8])
+    from dexmo.analysis.robustness import (
+        draw_success,
+        quasistatic_policies,
+        success_against_level,
+    )
+
+    n_tour, n_walk = ROBUSTNESS_SEEDS[quick]
+    first = seed + ROBUSTNESS_SEED_BASE
+    results["robustness"] = success_against_level(
+        range(first, first + n_tour),
+        range(first, first + n_walk),
+        policies=quasistatic_policies(seed),
+        workers=PHYSICS_WORKERS,
+        backend=backend,
+        address=address,
+    )
+    media["robustness"] = draw_success(results["robustness"], out / "robustness.png")
+    step(SECTIONS[9])
     write_report(out, results, media)
     return results

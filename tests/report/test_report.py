@@ -37,6 +37,11 @@ def test_results_are_reproducible_for_the_same_seed(quick_report, tmp_path):
     assert set(physics["learning"]) == set(first["knuckle_learning"])  # the same 4 configurations
     assert all(d["plant"] == "mujoco" for d in physics["learning"].values())
     assert all(len(d["falls"]) == 1 for d in physics["learning"].values())
+    robust = first["robustness"]  # the randomized robots: every behaviour at every level
+    assert set(robust["success"]) == {"tour", "forward walk", "rotate walk"}
+    assert all(set(v) == {"0", "0.5", "1", "1.5"} for v in robust["success"].values())
+    assert robust["success"]["tour"]["0"] == 1.0  # level 0 is the nominal robot
+    assert min(robust["tour_seeds"]) >= 5000  # seeds no tuning used
 
 
 def test_report_opens_in_chromium_with_table_figures_video_and_no_console_errors(
@@ -47,10 +52,19 @@ def test_report_opens_in_chromium_with_table_figures_video_and_no_console_errors
     check = inspect_page(out / "report.html", tmp_path / "report.png")
     assert 'data-ready="1"' in check.dom  # the page's script ran
     assert 'id="paper-vs-dexmo"' in check.dom and "<td>144</td>" in check.dom
-    for figure in ("fig2", "fig6", "fig7", "fig8", "fig5-strip", "fig8-mujoco"):
+    for figure in (
+        "fig2",
+        "fig6",
+        "fig7",
+        "fig8",
+        "fig5-strip",
+        "fig8-mujoco",
+        "robustness-figure",
+    ):
         assert f'id="{figure}"' in check.dom, figure
     assert "<video" in check.dom
     assert 'id="plants"' in check.dom  # both plants side by side
+    assert 'id="robustness"' in check.dom and "level 1.5" in check.dom
     assert 'id="walk-forward-video"' in check.dom and 'id="walk-rotate-video"' in check.dom
     assert check.dom.count("<video") == 3
     assert 'id="tour"' in check.dom and "push-up to quadruped" in check.dom

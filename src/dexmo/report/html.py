@@ -245,6 +245,35 @@ def _physics_section(results: dict[str, Any], media: dict[str, Path]) -> str:
 """
 
 
+def _robustness_section(results: dict[str, Any], media: dict[str, Path]) -> str:
+    data = results.get("robustness")
+    if not data:
+        return ""
+    levels = [f"{v:g}" for v in data["levels"]]
+    head = "".join(f"<th>level {v}</th>" for v in levels)
+    rows = "".join(
+        f"<tr><td>{html.escape(name)}</td>"
+        + "".join(f"<td>{100 * by_level[v]:.0f} %</td>" for v in levels)
+        + "</tr>"
+        for name, by_level in data["success"].items()
+    )
+    figure = (
+        _figure(
+            media["robustness"],
+            "Success against the randomization level: the tour, and the walks of the gaits "
+            "learned on the quasi-static plant.",
+            "robustness-figure",
+        )
+        if "robustness" in media
+        else ""
+    )
+    return f"""<h2>Randomized robots and floors</h2>
+<p>Each seed's robot and floor drawn within the level times the documented ranges (dexmo.ubot.variation: friction, masses and centres of mass, servo stiffness and damping, initial posture, floor tilt); the tour on {len(data["tour_seeds"])} seeds and each walk on {len(data["walk_seeds"])}, none used for tuning.</p>
+<table id="robustness"><thead><tr><th>behaviour</th>{head}</tr></thead><tbody>{rows}</tbody></table>
+{figure}
+"""
+
+
 def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> Path:
     """Write ``out/report.html`` from ``results`` (the results.json dictionary) and media files."""
     table = [_row(row) for row in comparison_rows(results)]
@@ -343,6 +372,7 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
 {_figure(out / results["figures"]["files"]["fig8"], "Fig. 8 reproduction: cumulative translation and rotation against number of actions.", "fig8")}
 
 {_physics_section(results, media)}
+{_robustness_section(results, media)}
 
 <h2>Environment</h2>
 <table id="environment"><tbody>

@@ -63,7 +63,29 @@ def results_markdown(results: dict[str, Any]) -> str:
     lines += _physics(results)
     lines += _tour(results)
     lines += _torques(results)
+    lines += _robustness(results)
     return "\n".join(lines) + "\n"
+
+
+def _robustness(results: dict[str, Any]) -> list[str]:
+    data = results.get("robustness")
+    if not data:
+        return []
+    levels = [f"{v:g}" for v in data["levels"]]
+    rows = [
+        (name, *(f"{100 * by_level[v]:.0f} %" for v in levels))
+        for name, by_level in data["success"].items()
+    ]
+    return [
+        "",
+        "## Randomized robots and floors (issue 31)",
+        "",
+        f"Success at each randomization level (dexmo.ubot.variation; 1 = the documented ranges): "
+        f"the tour on {len(data['tour_seeds'])} seeds, the walks of the quasi-static plant's "
+        f"policies on {len(data['walk_seeds'])}, from seed {data['tour_seeds'][0]} on.",
+        "",
+        *_table(("behaviour", *(f"level {v}" for v in levels)), rows),
+    ]
 
 
 def _physics(results: dict[str, Any]) -> list[str]:
