@@ -129,3 +129,16 @@ def test_the_environment_takes_a_level_and_refuses_a_bad_one():
         gym.make("dexmo/KnuckleWalk-v0", randomize=1.0)
     with pytest.raises(TypeError, match="randomize must be a number"):
         gym.make("dexmo/KnuckleWalk-v0", randomize="high")
+
+
+def test_a_randomized_walk_reports_the_robot_it_walked_on():
+    result = CliRunner().invoke(app, ["walk", "--randomize", "1", "--actions", "3", "--json"])
+    assert result.exit_code == 0, result.output
+    import json
+
+    drawn = json.loads(result.stdout)["randomized"]
+    assert drawn["level"] == 1.0 and drawn["seed"] == 0
+    assert set(drawn["friction_scale"]) == set(FRICTION_PARTS)
+    assert abs(drawn["floor_tilt_deg"][0]) <= 2.0
+    nominal = CliRunner().invoke(app, ["walk", "--actions", "1", "--json"])
+    assert json.loads(nominal.stdout)["randomized"] is None

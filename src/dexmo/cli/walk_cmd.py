@@ -101,6 +101,8 @@ def walk_cmd(
         "seed": chosen.seed,
         "states_not_in_policy": chosen.unseen,
     }
+    variation = getattr(getattr(robot, "physics", None), "variation", None)
+    data["randomized"] = None if variation is None else variation.to_dict()
     if as_json:
         typer.echo(json.dumps(data))
     else:
