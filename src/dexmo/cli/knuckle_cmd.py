@@ -14,27 +14,15 @@ from dexmo.cli.limits import MAX_RUNS, MAX_STEPS
 from dexmo.cli.paths import (
     check_output_dir,
     check_output_file,
-    fail,
     interrupted_exit_code,
     interruption,
 )
-from dexmo.cli.plant_choice import RANDOMIZE_HELP
+from dexmo.cli.plant_choice import RANDOMIZE_HELP, checked_rules
 
 if TYPE_CHECKING:
     from collections.abc import Callable
 
-    from dexmo.knuckle.transitions import TransitionRules
     from dexmo.learn.runner import Summary
-
-
-def _rules(name: str) -> TransitionRules:
-    """The named transition rules, or exit 2 naming the choices."""
-    from dexmo.knuckle.transitions import get_rules
-
-    try:
-        return get_rules(name)
-    except ValueError as exc:
-        raise fail(str(exc)) from None
 
 
 def states(
@@ -52,7 +40,7 @@ def states(
     )
     from dexmo.knuckle.transitions import PAPER_COUNT_RULES
 
-    chosen = _rules(rules)
+    chosen = checked_rules(rules)
     mdp = KnuckleMDP(rules=chosen, concurrency=not no_concurrency)
     paper_variant = KnuckleMDP(rules=PAPER_COUNT_RULES, concurrency=not no_concurrency)
     data = {
@@ -131,7 +119,7 @@ def learn_cmd(
         check_output_file(save_policy, "--save-policy", (".json",))
     from dexmo.learn.runner import run_experiments
 
-    chosen = _rules(rules)
+    chosen = checked_rules(rules)
     factory = plant_factory(plant, chosen, reel_kg, randomize)
 
     def learn_runs(on_step: Callable[[int], None] | None) -> Summary:

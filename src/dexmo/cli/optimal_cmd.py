@@ -8,6 +8,7 @@ import typer
 
 from dexmo.cli.choices import RULES, TASKS
 from dexmo.cli.paths import fail
+from dexmo.cli.plant_choice import checked_rules
 
 MAX_WIDTH = 100_000
 """The widest beam the command takes. Width 10,000 took 47-88 s a task here (2026-12-17), and
@@ -31,14 +32,10 @@ def optimal(
     bound is proven."""
     if task not in TASKS:
         raise fail(f"unknown task {task!r}; choose one of {', '.join(TASKS)}")
-    from dexmo.knuckle.transitions import get_rules
+    chosen = checked_rules(rules)
     from dexmo.learn.optimum import optimum
     from dexmo.plants.quasistatic import QuasiStaticConfig
 
-    try:
-        chosen = get_rules(rules)
-    except ValueError as exc:
-        raise fail(str(exc)) from None
     result = optimum(
         task,
         concurrency=not no_concurrency,

@@ -14,6 +14,16 @@ if TYPE_CHECKING:
     from dexmo.knuckle.transitions import TransitionRules
 
 
+def checked_rules(name: str) -> TransitionRules:
+    """The named transition rules (``--rules``), or exit 2 naming the choices."""
+    from dexmo.knuckle.transitions import get_rules
+
+    try:
+        return get_rules(name)
+    except ValueError as exc:
+        raise fail(str(exc)) from None
+
+
 RANDOMIZE_HELP = (
     "Randomize each seed's robot and floor at this level (0: nominal; 1: the documented "
     "ranges of dexmo.ubot.variation; at most 3)."

@@ -234,6 +234,7 @@ YARDSTICK_WIDTH = DEFAULT_WIDTH
 """The beam width of the optimum every learned policy's :func:`optimality` is measured against."""
 
 
+@functools.lru_cache(maxsize=1)
 def _source_digest() -> str:
     """A digest of dexmo's own Python source: a cached optimum is reused only by the code that
     computed it."""

@@ -34,11 +34,6 @@ def mean_optimality(d: dict[str, Any]) -> float | None:
     return sum(values) / len(values) if values else None
 
 
-def optimality_text(d: dict[str, Any]) -> str:
-    value = mean_optimality(d)
-    return "" if value is None else f"optimality {value:.2f}"
-
-
 def _optimality_note(conc: dict[str, Any], single: dict[str, Any]) -> str:
     """``; optimality 0.51 (single controllers 0.99)``: each against its own action set's best."""
     a, b = mean_optimality(conc), mean_optimality(single)
@@ -138,6 +133,7 @@ def _learner_rows(results: dict[str, Any]) -> list[ComparisonRow]:
         runs = {k.removesuffix(f"_{task}"): d for k, d in learners.items() if d["task"] == task}
         best = min(runs, key=lambda k: runs[k]["mean"])
         d = runs[best]
+        quality = mean_optimality(d)
         ratio = d["mean"] / d["paper_mean"]
         others = ", ".join(
             f"{name} {r['mean']:.0f} ({successes(r)})" for name, r in runs.items() if name != best
@@ -147,7 +143,7 @@ def _learner_rows(results: dict[str, Any]) -> list[ComparisonRow]:
                 f"{task}: steps to a fixed policy, best model-based learner ({best})",
                 f"{d['paper_mean']} (Q-learning)",
                 f"{d['mean']:.1f} ± {d['std']:.1f}, {successes(d)} succeed"
-                + (f", {optimality_text(d)}" if optimality_text(d) else ""),
+                + ("" if quality is None else f", optimality {quality:.2f}"),
                 None,
                 f"{ratio:.2f} times the paper's steps, learning its model on-line in the same "
                 f"single trial (target 0.5); others: {others}",
