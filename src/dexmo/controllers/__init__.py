@@ -5,6 +5,14 @@ them. Their shared numbers live in :mod:`dexmo.controllers.parameters`."""
 
 from dexmo.controllers.context import ArmContext, StanceContext
 from dexmo.controllers.frames import forward_axis, to_base, to_world
+from dexmo.controllers.moment_residual import (
+    SurfaceContact,
+    balancing_forces,
+    equilibrium_polygon,
+    moment_residual,
+    moment_residual_stabilizer,
+    registered_balance_point,
+)
 from dexmo.controllers.motion import (
     DIRECTION,
     MOTIONS,
@@ -43,6 +51,12 @@ __all__ = [
     "check_definitions",
     "MotionPredicate",
     "StanceContext",
+    "SurfaceContact",
+    "balancing_forces",
+    "equilibrium_polygon",
+    "moment_residual",
+    "moment_residual_stabilizer",
+    "registered_balance_point",
     "forward_axis",
     "height_controller",
     "limited_base_step",
