@@ -14,6 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from dexmo.ubot.params import DEFAULT_PARAMETERS, SIDES, UBotParameters
+from dexmo.ubot.terrain import FLAT, Terrain
 
 ASSETS = Path(__file__).parent / "assets"
 ROBOT_XML = ASSETS / "ubot5.xml"
@@ -36,6 +37,23 @@ POSITION_GAINS = {
     "elbow": 80.0,
 }
 """Proportional gains (N m / rad) of the position servos; torque-limited by the parameter set."""
+
+SERVO_DAMPING_RATIO = 0.6
+"""The damping ratio the arm servos' velocity feedback is sized for (issue 31: at least 0.5;
+geared servos are damped far more than position-only ones)."""
+
+VELOCITY_GAINS = {
+    "shoulder_pitch": 3.4,
+    "shoulder_roll": 1.9,
+    "upper_arm_rotation": 0.0,
+    "elbow": 1.1,
+}
+"""Velocity feedback kv (N m s / rad) of the arm servos: ``2 zeta sqrt(kp I) - b`` for
+:data:`SERVO_DAMPING_RATIO`, with ``I`` each joint's own inertia (the mass matrix's diagonal) in
+the posed quadruped and ``b`` its joint damping (1 N m s / rad), rounded to 0.1. The upper-arm
+rotation is damped to 0.62 by its joint damping alone. Position-only, the ratios were 0.14
+(shoulder pitch), 0.21 (roll) and 0.29 (elbow); ``tests/ubot/test_servo_damping.py`` checks
+the ratios from the compiled model. The trunk drive (0.03) is left as it is."""
 
 WHEEL_SERVO_GAINS = (40.0, 2.0)
 """(kp N m / rad, kd N m s / rad) of the wheels' position mode. The wheel actuators are torque
@@ -119,6 +137,7 @@ def robot_xml(p: UBotParameters = DEFAULT_PARAMETERS, reel_kg: float = 0.0) -> s
             limit = getattr(tq, joint)
             actuators.append(
                 f'    <position name="{side}_{joint}" joint="{side}_{joint}" kp="{_f(POSITION_GAINS[joint])}" '
+                f'kv="{_f(VELOCITY_GAINS[joint])}" '
                 f'ctrlrange="{_f(lo)} {_f(hi)}" forcerange="{_f(-limit)} {_f(limit)}"/>'
             )
     sensors = [
@@ -231,6 +250,21 @@ SCENE = """<!-- The uBot-5 on a floor, with a light and cameras. -->
   </sensor>
 </mujoco>
 """
+
+
+def scene_xml(
+    terrain: Terrain = FLAT, contacts: dict[str, tuple[float, float]] | None = None
+) -> str:
+    """:data:`SCENE` with ``terrain``'s geoms (:mod:`dexmo.ubot.terrain`), placed from the
+    knuckles' first ``contacts``; the ground contact sensors then read every world geom, not
+    the floor alone. The flat scene is :data:`SCENE` itself."""
+    if terrain.flat:
+        return SCENE
+    if contacts is None:
+        raise ValueError(f"scene_xml: terrain {terrain.spec} needs the knuckles' first contacts")
+    floor = '    <geom name="floor" type="plane" size="0 0 0.05" material="floor" contype="1" conaffinity="1"/>\n'
+    scene = SCENE.replace(floor, floor + terrain.geoms_xml(contacts))
+    return scene.replace('geom1="floor"', 'body1="world"')
 
 
 def write_assets(params: UBotParameters = DEFAULT_PARAMETERS, directory: Path = ASSETS) -> None:

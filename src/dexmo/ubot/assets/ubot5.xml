@@ -79,14 +79,14 @@
     <general name="left_wheel" joint="left_wheel" gainprm="1" biastype="affine" biasprm="0 0 0" forcerange="-10 10"/>
     <general name="right_wheel" joint="right_wheel" gainprm="1" biastype="affine" biasprm="0 0 0" forcerange="-10 10"/>
     <position name="trunk_rotation" joint="trunk_rotation" kp="300" ctrlrange="-1.5 1.5" forcerange="-20 20"/>
-    <position name="left_shoulder_pitch" joint="left_shoulder_pitch" kp="120" ctrlrange="-6.2 0.6" forcerange="-16 16"/>
-    <position name="left_shoulder_roll" joint="left_shoulder_roll" kp="60" ctrlrange="-0.6 0.6" forcerange="-10 10"/>
-    <position name="left_upper_arm_rotation" joint="left_upper_arm_rotation" kp="20" ctrlrange="-1.6 1.6" forcerange="-5 5"/>
-    <position name="left_elbow" joint="left_elbow" kp="80" ctrlrange="-0.3 2.8" forcerange="-8 8"/>
-    <position name="right_shoulder_pitch" joint="right_shoulder_pitch" kp="120" ctrlrange="-6.2 0.6" forcerange="-16 16"/>
-    <position name="right_shoulder_roll" joint="right_shoulder_roll" kp="60" ctrlrange="-0.6 0.6" forcerange="-10 10"/>
-    <position name="right_upper_arm_rotation" joint="right_upper_arm_rotation" kp="20" ctrlrange="-1.6 1.6" forcerange="-5 5"/>
-    <position name="right_elbow" joint="right_elbow" kp="80" ctrlrange="-0.3 2.8" forcerange="-8 8"/>
+    <position name="left_shoulder_pitch" joint="left_shoulder_pitch" kp="120" kv="3.4" ctrlrange="-6.2 0.6" forcerange="-16 16"/>
+    <position name="left_shoulder_roll" joint="left_shoulder_roll" kp="60" kv="1.9" ctrlrange="-0.6 0.6" forcerange="-10 10"/>
+    <position name="left_upper_arm_rotation" joint="left_upper_arm_rotation" kp="20" kv="0" ctrlrange="-1.6 1.6" forcerange="-5 5"/>
+    <position name="left_elbow" joint="left_elbow" kp="80" kv="1.1" ctrlrange="-0.3 2.8" forcerange="-8 8"/>
+    <position name="right_shoulder_pitch" joint="right_shoulder_pitch" kp="120" kv="3.4" ctrlrange="-6.2 0.6" forcerange="-16 16"/>
+    <position name="right_shoulder_roll" joint="right_shoulder_roll" kp="60" kv="1.9" ctrlrange="-0.6 0.6" forcerange="-10 10"/>
+    <position name="right_upper_arm_rotation" joint="right_upper_arm_rotation" kp="20" kv="0" ctrlrange="-1.6 1.6" forcerange="-5 5"/>
+    <position name="right_elbow" joint="right_elbow" kp="80" kv="1.1" ctrlrange="-0.3 2.8" forcerange="-8 8"/>
   </actuator>
 
   <sensor>
