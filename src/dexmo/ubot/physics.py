@@ -24,8 +24,9 @@ from typing import NamedTuple
 import mujoco
 import numpy as np
 
-from dexmo.ubot.mjcf import ACTUATED_JOINTS, SCENE, WHEEL_SERVO_GAINS, robot_xml
+from dexmo.ubot.mjcf import ACTUATED_JOINTS, WHEEL_SERVO_GAINS, robot_xml, scene_xml
 from dexmo.ubot.params import DEFAULT_PARAMETERS, SIDES, UBotParameters
+from dexmo.ubot.terrain import FLAT, Terrain, first_contacts
 from dexmo.ubot.variation import PhysicsVariation
 
 WHEELS = ("left_wheel", "right_wheel")
@@ -65,19 +66,26 @@ class Contact:
     normal_force: float
 
 
-def load_model(params: UBotParameters = DEFAULT_PARAMETERS, reel_kg: float = 0.0) -> mujoco.MjModel:
+def load_model(
+    params: UBotParameters = DEFAULT_PARAMETERS, reel_kg: float = 0.0, terrain: Terrain = FLAT
+) -> mujoco.MjModel:
     """Compile ``scene.xml`` with the robot written from ``params`` (and the inertial reel
-    carrying ``reel_kg``, :func:`dexmo.ubot.mjcf.reel_gravcomp`): a model of its own, which the
-    caller may change (a copy of the one compiled model per parameter set and reel)."""
-    return copy.copy(_compiled_model(params, reel_kg))
+    carrying ``reel_kg``, :func:`dexmo.ubot.mjcf.reel_gravcomp`) on ``terrain``
+    (:mod:`dexmo.ubot.terrain`): a model of its own, which the caller may change (a copy of the
+    one compiled model per parameter set, reel and terrain)."""
+    return copy.copy(_compiled_model(params, reel_kg, terrain))
 
 
 @lru_cache(maxsize=8)
-def _compiled_model(params: UBotParameters, reel_kg: float) -> mujoco.MjModel:
+def _compiled_model(params: UBotParameters, reel_kg: float, terrain: Terrain) -> mujoco.MjModel:
     """The compiled model, never handed out itself: ``copy.copy`` of an ``MjModel`` copies all
     of it (``mj_copyModel``), a tenth of the cost of compiling the XML again."""
     xml = robot_xml(params, reel_kg).encode()
-    return mujoco.MjModel.from_xml_string(SCENE, assets={"ubot5.xml": xml})
+    contacts = None if terrain.flat else first_contacts(params)
+    model = mujoco.MjModel.from_xml_string(scene_xml(terrain, contacts), assets={"ubot5.xml": xml})
+    if terrain.slope_rad != 0.0:
+        model.opt.gravity[:] = terrain.gravity(float(np.linalg.norm(model.opt.gravity)))
+    return model
 
 
 Point2 = tuple[float, float]
@@ -112,22 +120,36 @@ class PaperVariables(NamedTuple):
 class UBotPhysics:
     """MuJoCo model and data of the uBot-5 scene, with named accessors."""
 
-    def __init__(self, params: UBotParameters = DEFAULT_PARAMETERS, reel_kg: float = 0.0) -> None:
+    def __init__(
+        self,
+        params: UBotParameters = DEFAULT_PARAMETERS,
+        reel_kg: float = 0.0,
+        terrain: Terrain = FLAT,
+    ) -> None:
         self.params = params
         self.reel_kg = reel_kg
         """Weight (kg) the inertial reel of Fig. 9 carries; 0: no reel."""
-        self.model = load_model(params, reel_kg)
+        self.terrain = terrain
+        """The ground under the robot (:mod:`dexmo.ubot.terrain`): the floor and any block,
+        platform or wall, which all count as floor contacts here."""
+        self.model = load_model(params, reel_kg, terrain)
         self.data = mujoco.MjData(self.model)
         m = self.model
         self._root = m.body("lower_body").id
-        self._floor = m.geom("floor").id
+        self._ground = frozenset(
+            g for g in range(m.ngeom) if m.geom_bodyid[g] == 0 and m.geom_contype[g] != 0
+        )
+        """The ground's geoms: the world body's colliding ones."""
+        self._terrain_contacts = None if terrain.flat else first_contacts(params)
+        self._gravity_lean: tuple[float, float] | None = None
         self._qadr = {j: int(m.jnt_qposadr[m.joint(j).id]) for j in ACTUATED_JOINTS}
         self._act = {j: m.actuator(j).id for j in ACTUATED_JOINTS}
         body_code = PARTS.index("body")
         self._geom_part = np.full(m.ngeom, body_code, dtype=int)
         for code, name in enumerate(QUADRUPED_SUPPORT):
             self._geom_part[m.geom(name).id] = code
-        self._geom_part[self._floor] = -1
+        for g in self._ground:
+            self._geom_part[g] = -1
         self._geom_part_list: list[int] = self._geom_part.tolist()
         self._stamp = 0
         self._warning_counts = self.data.warning.number  # a live view of MuJoCo's counters
@@ -468,10 +490,71 @@ class UBotPhysics:
         return np.array((s[a], s[a + 1], s[a + 2]))
 
     def com_ground(self) -> np.ndarray:
-        """COM projected on the floor (x, y)."""
+        """COM projected on the floor (x, y): along the floor's normal (the paper's flat-floor
+        assumption), or, with :attr:`balance_along_gravity`, along gravity, where the weight's
+        line meets the floor (the two differ where gravity is tilted: a ramp)."""
         a = self._com_adr
         s = self._fresh()
-        return np.array((s[a], s[a + 1]))
+        if self._gravity_lean is None:
+            return np.array((s[a], s[a + 1]))
+        lx, ly = self._gravity_lean
+        z = s[a + 2]
+        return np.array((s[a] + z * lx, s[a + 1] + z * ly))
+
+    @property
+    def balance_along_gravity(self) -> bool:
+        """Does :meth:`com_ground` project the COM along gravity (the moment-residual
+        stabilizer's view, :mod:`dexmo.controllers.moment_residual`)? False: along the floor
+        normal. The same on a floor under level gravity."""
+        return self._gravity_lean is not None
+
+    @balance_along_gravity.setter
+    def balance_along_gravity(self, value: bool) -> None:
+        g = self.model.opt.gravity
+        tilted = bool(g[0] != 0.0 or g[1] != 0.0)
+        # the floor offset per metre of height of the weight's line: g_xy / -g_z
+        self._gravity_lean = (
+            (float(g[0]) / -float(g[2]), float(g[1]) / -float(g[2])) if value and tilted else None
+        )
+
+    def gravity_frame(self) -> np.ndarray:
+        """The rotation from world to a frame whose z points against gravity (identity under
+        level gravity), x as near world x as it can be."""
+        g = np.asarray(self.model.opt.gravity, dtype=float)
+        up = -g / float(np.linalg.norm(g))
+        x = np.array([1.0, 0.0, 0.0]) - up[0] * up
+        x /= float(np.linalg.norm(x))
+        return np.vstack([x, np.cross(up, x), up])
+
+    def ground_height(self, x: float, y: float) -> float:
+        """Height (m) of the ground's top under world ``(x, y)`` above the floor: a block's or a
+        platform's (:meth:`dexmo.ubot.terrain.Terrain.surface_height`), else 0."""
+        if self._terrain_contacts is None:
+            return 0.0
+        return self.terrain.surface_height(x, y, self._terrain_contacts)
+
+    def ground_contact_frames(
+        self,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Robot-ground contacts with their frames: part codes (as :meth:`contact_arrays`),
+        positions (n x 3), unit normals pointing into the robot (n x 3), friction coefficients
+        and normal forces (N)."""
+        codes, positions, forces = self.contact_arrays()
+        d = self.data
+        normals, friction = [], []
+        for i in range(d.ncon):
+            g1, g2 = int(d.contact.geom[i, 0]), int(d.contact.geom[i, 1])
+            if g1 in self._ground or g2 in self._ground:
+                n = d.contact.frame[i, :3]  # from geom1 to geom2
+                normals.append(n if g1 in self._ground else -n)
+                friction.append(float(d.contact.friction[i, 0]))
+        return (
+            codes,
+            positions,
+            np.array(normals).reshape(-1, 3),
+            np.array(friction),
+            forces,
+        )
 
     def total_mass(self) -> float:
         return float(self.model.body_subtreemass[self._root])
@@ -492,16 +575,16 @@ class UBotPhysics:
             # the contact list is short (a few to a few dozen): a loop over Python ints and
             # floats costs a fifth of the NumPy masks and fancy indexing it replaces
             contact = d.contact
-            floor, part_of = self._floor, self._geom_part_list
+            ground, part_of = self._ground, self._geom_part_list
             efc = d.efc_force
             last = efc.shape[0] - 1  # -1: no constraint rows at all
             rows, parts, forces = [], [], []
             for i, ((g1, g2), a) in enumerate(
                 zip(contact.geom.tolist(), contact.efc_address.tolist(), strict=True)
             ):
-                if g1 == floor or g2 == floor:
+                if g1 in ground or g2 in ground:
                     rows.append(i)
-                    parts.append(part_of[g1 + g2 - floor])
+                    parts.append(part_of[g2 if g1 in ground else g1])
                     # no active constraint yet (a contact within its margin): no force
                     forces.append(abs(float(efc[min(a, last)])) if a >= 0 and last >= 0 else 0.0)
             result = (np.array(parts, dtype=int), contact.pos[rows], np.array(forces))
@@ -524,7 +607,7 @@ class UBotPhysics:
         force = np.zeros(6)
         for i in range(self.data.ncon):
             c = self.data.contact[i]
-            if self._floor in (c.geom1, c.geom2):
+            if c.geom1 in self._ground or c.geom2 in self._ground:
                 mujoco.mj_contactForce(self.model, self.data, i, force)
                 slow.append(abs(force[0]))
         return float(np.max(np.abs(fast - np.asarray(slow)))) if slow else 0.0
@@ -673,6 +756,7 @@ class UBotPhysics:
         dists = [
             float(self.data.contact[i].dist)
             for i in range(self.data.ncon)
-            if self._floor in (self.data.contact[i].geom1, self.data.contact[i].geom2)
+            if self.data.contact[i].geom1 in self._ground
+            or self.data.contact[i].geom2 in self._ground
         ]
         return min(dists) if dists else math.inf

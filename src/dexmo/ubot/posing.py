@@ -57,7 +57,41 @@ def pose(
         tilt = 0.0
         shoulder, elbow = UPRIGHT_ARMS
     set_sagittal(physics, tilt, shoulder, elbow, heading=heading, xy=xy)
+    if posture == "quadruped" and not physics.terrain.flat:
+        _knuckles_onto_ground(physics)
     _settle_height(physics)
+
+
+def _knuckles_onto_ground(physics: UBotPhysics) -> None:
+    """Bend each arm whose knuckle's floor point lies on a raised surface of the terrain (a
+    block, a platform) so that the knuckle rests on it, at the same floor point: Gauss-Newton on
+    its shoulder pitch and elbow (the joints' angles and servo targets)."""
+    from dexmo.ubot.terrain import first_contacts
+
+    contacts = first_contacts(physics.params)
+    m, d = physics.model, physics.data
+    for side in ("left", "right"):
+        site = m.site(f"{side}_knuckle").id
+        start = d.site_xpos[site].copy()
+        rise = physics.terrain.surface_height(float(start[0]), float(start[1]), contacts)
+        if rise <= 0.0:
+            continue
+        goal = start + np.array([0.0, 0.0, rise])
+        joints = [f"{side}_shoulder_pitch", f"{side}_elbow"]
+        dofs = [int(m.jnt_dofadr[m.joint(j).id]) for j in joints]
+        jac = np.zeros((3, m.nv))
+        for _ in range(50):
+            error = goal - d.site_xpos[site]
+            if float(np.linalg.norm(error)) < 1e-9:
+                break
+            mujoco.mj_jacSite(m, d, jac, None, site)
+            rows = jac[[0, 2]][:, dofs]  # forward and up: the arm's sagittal plane
+            step = np.linalg.lstsq(rows, error[[0, 2]], rcond=None)[0]
+            for j, dq in zip(joints, step, strict=True):
+                physics.set_joint_angle(j, physics.joint_angle(j) + float(dq))
+            physics.forward()
+        for j in joints:
+            physics.set_control(j, physics.joint_angle(j))
 
 
 def set_sagittal(
@@ -93,9 +127,8 @@ def _settle_height(physics: UBotPhysics) -> None:
         physics.forward()
         lowest = math.inf
         m, d = physics.model, physics.data
-        floor = m.geom("floor").id
         for g in range(m.ngeom):
-            if g == floor or m.geom_conaffinity[g] == 0:
+            if m.geom_bodyid[g] == 0 or m.geom_conaffinity[g] == 0:  # the ground, or no contact
                 continue
             lowest = min(lowest, _geom_bottom(m, d, g))
         d.qpos[2] -= lowest

@@ -168,7 +168,9 @@ class PhysicsVariation:
         for name, scale in self.damping_scale.items():
             model.dof_damping[model.jnt_dofadr[model.joint(name).id]] *= scale
         roll, pitch = self.floor_tilt_rad
-        weight = float(np.linalg.norm(model.opt.gravity))
+        g = model.opt.gravity
+        weight = float(np.linalg.norm(g))
+        pitch += math.atan2(-float(g[0]), -float(g[2]))  # a ramp's slope (dexmo.ubot.terrain)
         # gravity in the world of a floor tilted by roll (about x), then pitch (about y)
         model.opt.gravity[:] = (
             -weight * math.sin(pitch) * math.cos(roll),
