@@ -42,7 +42,6 @@ from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
-from scipy.optimize import linprog
 
 from dexmo.basis import (
     Controller,
@@ -178,6 +177,8 @@ class _Wrenches:
 
 def _support(w: _Wrenches, direction: np.ndarray) -> np.ndarray | None:
     """The equilibrium region's farthest COM point in ``direction`` (None: no equilibrium)."""
+    from scipy.optimize import linprog  # here: the quasi-static learner never needs scipy
+
     a, b = w.equilibrium()
     k = w.force.shape[1]
     cost = np.zeros(k + 2)
@@ -279,6 +280,8 @@ def balancing_forces(
     at ``balance_point``, choosing the distribution whose smallest normal force is largest (the
     most robust to a contact's loss of load; Kerr & Roth 1986). Raises ``ValueError`` when none
     holds it there."""
+    from scipy.optimize import linprog
+
     w = _Wrenches.of(contacts, edges)
     a, b = w.equilibrium()
     k = w.force.shape[1]

@@ -8,6 +8,9 @@ from dataclasses import dataclass
 
 from dexmo.controllers import DEFAULT_CONTROL
 
+STABILIZERS = ("auto", "zmp", "moment_residual")
+"""The values of :attr:`MuJoCoConfig.stabilizer`."""
+
 
 @dataclass(frozen=True)
 class MuJoCoConfig:
@@ -67,7 +70,20 @@ class MuJoCoConfig:
     max_turn_rate: float = 0.25
     """Largest commanded turning rate (rad/s) of a stabilizer or motion."""
 
+    stabilizer: str = "auto"
+    """Which stance stabilizer runs: ``zmp`` (Sec. III-B, the paper's, for coplanar contacts),
+    ``moment_residual`` (:mod:`dexmo.controllers.moment_residual`: the balance point from the
+    contacts' 3-D positions, normals and friction, the COM along gravity), or ``auto``: the
+    ZMP stabilizer on the flat floor, the moment-residual one on any other terrain. On the flat
+    floor the two agree to 1e-9 (tested), but not bit for bit, so ``auto`` keeps the paper's
+    there."""
+
     def __post_init__(self) -> None:
+        if self.stabilizer not in STABILIZERS:
+            raise ValueError(
+                f"MuJoCoConfig.stabilizer {self.stabilizer!r}: choose one of "
+                f"{', '.join(STABILIZERS)}"
+            )
         for name in (
             "allowable_distance",
             "stabilizer_tolerance",

@@ -8,6 +8,7 @@ from dexmo.knuckle.transitions import DEFAULT_RULES, TransitionRules
 from dexmo.plants.mujoco.config import DEFAULT_MUJOCO, MuJoCoConfig
 from dexmo.plants.mujoco.plant import MuJoCoPlant
 from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
+from dexmo.ubot.terrain import FLAT, Terrain
 from dexmo.ubot.variation import check_level
 
 
@@ -22,6 +23,8 @@ class MuJoCoFactory:
     randomize: float = 0.0
     """The level of each seed's randomized robot and floor (:mod:`dexmo.ubot.variation`; 0:
     nominal, 1: the documented ranges)."""
+    terrain: Terrain = FLAT
+    """The ground under the robot (:mod:`dexmo.ubot.terrain`)."""
     params: UBotParameters = field(default=DEFAULT_PARAMETERS, repr=False)
     config: MuJoCoConfig = field(default=DEFAULT_MUJOCO, repr=False)
     name: str = "mujoco"
@@ -32,5 +35,11 @@ class MuJoCoFactory:
 
     def __call__(self, seed: int) -> MuJoCoPlant:
         return MuJoCoPlant(
-            seed, self.params, self.config, self.rules, self.reel_kg, randomize=self.randomize
+            seed,
+            self.params,
+            self.config,
+            self.rules,
+            self.reel_kg,
+            randomize=self.randomize,
+            terrain=self.terrain,
         )

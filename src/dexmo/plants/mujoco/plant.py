@@ -88,12 +88,14 @@ from dexmo.plants.mujoco.stance import (
     stabilize,
     stance_parts,
     stance_zmp,
+    uses_moment_residual,
 )
 from dexmo.plants.mujoco.tracker import StanceHold
 from dexmo.plants.mujoco.wheels import WheelServo
 from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
 from dexmo.ubot.physics import UBotPhysics
 from dexmo.ubot.posing import pose
+from dexmo.ubot.terrain import FLAT, Terrain
 from dexmo.ubot.variation import PhysicsVariation
 
 INITIAL_NOISE = 0.01
@@ -118,6 +120,7 @@ class MuJoCoPlant:
         tables: KnuckleTables | None = None,
         definitions: Sequence[BaseMotion] = (),
         randomize: float = 0.0,
+        terrain: Terrain = FLAT,
     ) -> None:
         if seed < 0:
             raise ValueError(f"MuJoCoPlant: seed must be >= 0, got {seed}")
@@ -126,9 +129,11 @@ class MuJoCoPlant:
         check_definitions(self.tables, definitions)
         self.definitions = tuple(definitions)
         params.check_standing_reel(reel_kg)
-        self.physics = UBotPhysics(params, reel_kg=reel_kg)
+        self.physics = UBotPhysics(params, reel_kg=reel_kg, terrain=terrain)
         if randomize > 0.0:  # the seed's randomized robot and floor (dexmo.ubot.variation)
             self.physics.vary(PhysicsVariation.sample(self.physics.model, seed, randomize))
+        # the moment-residual stabilizer sees the COM where its weight's line meets the floor
+        self.physics.balance_along_gravity = uses_moment_residual(self.physics, config)
         self.hold = StanceHold(self.physics)
         """The servo references each controller's tracker hands on to the next."""
         self.config = config
@@ -166,7 +171,7 @@ class MuJoCoPlant:
         self.place_targets: dict[str, np.ndarray] = {}
         """Per side whose place controller ran (and no raise since), its world floor target."""
         try:
-            self.zmp = stance_zmp(p, "quadruped", self.config.zmp_margin)
+            self.zmp = stance_zmp(p, "quadruped", self.config.zmp_margin, self.config)
         except ValueError as exc:  # fewer than three loaded supports: no polygon, no ZMP
             raise PlantFault(f"MuJoCoPlant: the initial quadruped does not stand: {exc}") from None
         phase = stabilize(self.hold, "quadruped", config=self.config, zmp=self.zmp)
@@ -306,7 +311,7 @@ class MuJoCoPlant:
     def _register(self, stance: str) -> np.ndarray:
         """Register ``stance``'s ZMP now; a stance without three loaded contacts has none."""
         try:
-            return stance_zmp(self.physics, stance, self.config.zmp_margin)
+            return stance_zmp(self.physics, stance, self.config.zmp_margin, self.config)
         except ValueError as exc:
             loads = {k: round(v) for k, v in self.physics.support_forces().items()}
             raise PlantFault(
@@ -364,7 +369,9 @@ class MuJoCoPlant:
             bits[m - 1] = 1
         for side in SIDES:
             raise_id, place_id = RAISE_OF[side], PLACE_OF[side]
-            height = float(p.knuckle_position(side)[2]) - p.params.knuckle_radius
+            knuckle = p.knuckle_position(side)
+            ground = p.ground_height(float(knuckle[0]), float(knuckle[1]))
+            height = float(knuckle[2]) - p.params.knuckle_radius - ground
             bits[raise_id - 1] = int(height >= c.raised_height / 2)
             bits[place_id - 1] = int(self._placed(side))
         return tuple(bits)

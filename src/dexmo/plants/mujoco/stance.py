@@ -25,7 +25,10 @@ import numpy as np
 
 from dexmo.basis import Controller
 from dexmo.controllers import (
+    SurfaceContact,
     limited_base_step,
+    moment_residual_stabilizer,
+    registered_balance_point,
     registered_zmp,
     stance_stabilizer,
     to_base,
@@ -73,13 +76,79 @@ def stance_parts(stance: str) -> tuple[str, ...]:
     return ("left_wheel", "right_wheel", *(f"{s}_knuckle" for s in STANCE_SIDES[stance]))
 
 
-def stance_zmp(physics: UBotPhysics, stance: str, margin: float | None = None) -> np.ndarray:
+def stance_zmp(
+    physics: UBotPhysics,
+    stance: str,
+    margin: float | None = None,
+    config: MuJoCoConfig = DEFAULT_MUJOCO,
+) -> np.ndarray:
     """The ZMP a stabilizer registers (world floor point), by
     :func:`dexmo.controllers.registered_zmp`: with ``margin`` None (the tour) equal load shares
     over the stance's contacts (module docstring); with a margin, as in the quasi-static plant,
-    the point nearest the COM that far inside the stance's polygon (the knuckle-walking plant)."""
+    the point nearest the COM that far inside the stance's polygon (the knuckle-walking plant).
+    Where ``config`` runs the moment-residual stabilizer (:func:`uses_moment_residual`) and
+    a margin is given, the balance point of :func:`stance_balance_point` instead."""
+    if margin is not None and uses_moment_residual(physics, config):
+        return stance_balance_point(physics, stance, margin)
     points = contact_points(physics, stance_parts(stance))
     return registered_zmp(physics.com_ground(), points, margin)
+
+
+def uses_moment_residual(physics: UBotPhysics, config: MuJoCoConfig) -> bool:
+    """Does ``config`` stabilize stances by their moment residual on this robot's terrain
+    (:attr:`~dexmo.plants.mujoco.config.MuJoCoConfig.stabilizer`)?"""
+    if config.stabilizer == "auto":
+        return not physics.terrain.flat
+    return config.stabilizer == "moment_residual"
+
+
+def surface_contacts(physics: UBotPhysics, parts: tuple[str, ...]) -> list[SurfaceContact]:
+    """One :class:`~dexmo.controllers.moment_residual.SurfaceContact` per loaded part of
+    ``parts`` (the mean of its contacts' points and normals), in the gravity frame
+    (:meth:`~dexmo.ubot.physics.UBotPhysics.gravity_frame`)."""
+    codes, positions, normals, friction, forces = physics.ground_contact_frames()
+    rotation = physics.gravity_frame()
+    contacts = []
+    for part in parts:
+        rows = [i for i, k in enumerate(codes.tolist()) if PARTS[k] == part and forces[i] > 1e-6]
+        if rows:
+            normal = normals[rows].mean(axis=0)
+            contacts.append(
+                SurfaceContact(
+                    part,
+                    rotation @ positions[rows].mean(axis=0),
+                    rotation @ normal,
+                    float(friction[rows].mean()),
+                )
+            )
+    return contacts
+
+
+def stance_balance_point(physics: UBotPhysics, stance: str, margin: float) -> np.ndarray:
+    """The moment-residual stabilizer's registered balance point, as a world floor point: the
+    point nearest the COM ``margin`` inside the region where the stance's contacts hold the
+    robot (:func:`~dexmo.controllers.moment_residual.registered_balance_point`, in the gravity
+    frame), carried along gravity down to the floor."""
+    rotation = physics.gravity_frame()
+    com = rotation @ physics.com()
+    contacts = surface_contacts(physics, stance_parts(stance))
+    point = registered_balance_point(com[:2], contacts, margin)
+    # the weight's line through the point: world w = R^T (x, y, t), on the floor where w_z = 0
+    back = rotation.T
+    t = -float(back[2, :2] @ point) / float(back[2, 2])
+    world = back[:, :2] @ point + t * back[:, 2]
+    return np.asarray(world[:2], dtype=float)
+
+
+def stance_controller(
+    physics: UBotPhysics, stance: str, config: MuJoCoConfig = DEFAULT_MUJOCO
+) -> Controller:
+    """The stance's stabilizer that ``config`` runs on this robot: Table I's ZMP stabilizer, or
+    the moment-residual one (:func:`uses_moment_residual`)."""
+    tolerance, gain = config.stabilizer_tolerance, config.stabilizer_gain
+    if uses_moment_residual(physics, config):
+        return moment_residual_stabilizer(stance, tolerance, gain)
+    return stance_stabilizer(stance, tolerance, gain)
 
 
 def loaded_knuckles(physics: UBotPhysics, config: MuJoCoConfig = DEFAULT_MUJOCO) -> tuple[str, ...]:
@@ -156,15 +225,16 @@ def stabilize(
     max_time: float = 12.0,
     config: MuJoCoConfig = DEFAULT_MUJOCO,
     zmp: np.ndarray | None = None,
+    settle_s: float = SETTLE_S,
 ) -> Phase:
     """Run the stance's stabilizer until |COM - ZMP| < ``config.stabilizer_tolerance`` (or
-    ``max_time`` passes), hold it :data:`SETTLE_S`, and check that the stance holds. ``zmp`` is
+    ``max_time`` passes), hold it ``settle_s``, and check that the stance holds. ``zmp`` is
     the stance's registered world ZMP; by default it is registered now (:func:`stance_zmp`).
     ``hold`` is the robot's :class:`~dexmo.plants.mujoco.tracker.StanceHold`."""
     physics = hold.physics
     zmp = stance_zmp(physics, stance) if zmp is None else np.asarray(zmp, dtype=float)
     context = PhysicsStance(physics, zmp)
-    controller = stance_stabilizer(stance, config.stabilizer_tolerance, config.stabilizer_gain)
+    controller = stance_controller(physics, stance, config)
     tracker = hold.tracker(config.stance_tilt)
     monitor = PhaseMonitor(physics, held=tuple(tracker.targets))
     watch = NearFallWatch(physics, config)
@@ -173,7 +243,7 @@ def stabilize(
     fall = end.why if end.kind == "fault" else None
     if fall is None:
         tracker.command()
-        tracker.advance(monitor, int(SETTLE_S / physics.timestep))
+        tracker.advance(monitor, int(settle_s / physics.timestep))
         monitor.sample_slip()
     failures = (
         []
