@@ -17,7 +17,7 @@ from dexmo.cli.paths import (
     interrupted_exit_code,
     interruption,
 )
-from dexmo.cli.plant_choice import RANDOMIZE_HELP, checked_rules
+from dexmo.cli.plant_choice import RANDOMIZE_HELP, STABILIZER_HELP, TERRAIN_HELP, checked_rules
 
 if TYPE_CHECKING:
     from collections.abc import Callable
@@ -93,6 +93,8 @@ def learn_cmd(
         0.0, "--reel-kg", min=0.0, help="Weight (kg) the inertial reel of Fig. 9 carries (mujoco)."
     ),
     randomize: float = typer.Option(0.0, "--randomize", help=RANDOMIZE_HELP),
+    terrain: str = typer.Option("flat", "--terrain", help=TERRAIN_HELP),
+    stabilizer: str = typer.Option("auto", "--stabilizer", help=STABILIZER_HELP),
     save_policy: Path | None = typer.Option(
         None, "--save-policy", help="Write the first run's greedy policy here (JSON, for walk)."
     ),
@@ -112,15 +114,22 @@ def learn_cmd(
             f"error: unknown learner {learner!r}; choose one of {', '.join(LEARNERS)}", err=True
         )
         raise typer.Exit(2)
-    from dexmo.cli.plant_choice import check_plant, plant_factory
+    from dexmo.cli.plant_choice import (
+        check_plant,
+        checked_stabilizer,
+        checked_terrain,
+        plant_factory,
+    )
 
     check_plant(plant, reel_kg, randomize)
+    ground = checked_terrain(terrain, plant)
+    stance_stabilizer = checked_stabilizer(stabilizer)
     if save_policy is not None:
         check_output_file(save_policy, "--save-policy", (".json",))
     from dexmo.learn.runner import run_experiments
 
     chosen = checked_rules(rules)
-    factory = plant_factory(plant, chosen, reel_kg, randomize)
+    factory = plant_factory(plant, chosen, reel_kg, randomize, ground, stance_stabilizer)
 
     def learn_runs(on_step: Callable[[int], None] | None) -> Summary:
         return run_experiments(

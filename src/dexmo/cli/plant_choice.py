@@ -1,5 +1,5 @@
-"""``--plant``, ``--reel-kg`` and ``--randomize``: which plant an experiment runs on, checked
-before any work."""
+"""``--plant``, ``--reel-kg``, ``--randomize``, ``--terrain`` and ``--stabilizer``: which
+plant an experiment runs on, checked before any work."""
 
 from __future__ import annotations
 
@@ -12,6 +12,7 @@ from dexmo.cli.paths import fail
 if TYPE_CHECKING:
     from dexmo.knuckle.plant import PlantFactory
     from dexmo.knuckle.transitions import TransitionRules
+    from dexmo.ubot.terrain import Terrain
 
 
 def checked_rules(name: str) -> TransitionRules:
@@ -40,6 +41,47 @@ def check_randomize(randomize: float) -> None:
         raise fail(str(exc)) from None
 
 
+TERRAIN_HELP = (
+    "Ground under the robot: flat, block:H (a box H m high under the left knuckle), "
+    "platform:H (a raised floor 0.15 m ahead), ramp:DEG (uphill along the heading) or "
+    "wall:D (a wall D m to the left); dexmo.ubot.terrain."
+)
+
+STABILIZER_HELP = (
+    "Stance stabilizer: auto (the paper's ZMP stabilizer on the flat floor, the moment-residual "
+    "one elsewhere), zmp or moment-residual."
+)
+
+
+def checked_terrain(text: str, plant: str = "mujoco") -> Terrain:
+    """The ``--terrain`` named by ``text``, or exit 2 naming what is wrong with it; a terrain
+    other than the flat floor only on the simulated robot."""
+    from dexmo.ubot.terrain import Terrain
+
+    try:
+        terrain = Terrain.parse(text)
+    except ValueError as exc:
+        raise fail(f"--terrain: {exc}") from None
+    if not terrain.flat and plant != "mujoco":
+        raise fail(
+            f"--terrain {terrain.spec}: terrain needs --plant mujoco (the {plant} plant's "
+            "geometry is the flat floor of Fig. 4)"
+        )
+    return terrain
+
+
+def checked_stabilizer(name: str) -> str:
+    """The :attr:`~dexmo.plants.mujoco.config.MuJoCoConfig.stabilizer` that ``--stabilizer``
+    names (``moment-residual`` is ``moment_residual``), or exit 2 naming the choices."""
+    from dexmo.plants.mujoco.config import STABILIZERS
+
+    value = name.replace("-", "_")
+    if value not in STABILIZERS:
+        choices = ", ".join(s.replace("_", "-") for s in STABILIZERS)
+        raise fail(f"--stabilizer {name!r}: choose one of {choices}")
+    return value
+
+
 def check_plant(plant: str, reel_kg: float, randomize: float = 0.0) -> None:
     """``plant`` must be one of :data:`PLANTS`; a reel, or a randomized robot, only on the
     simulated robot."""
@@ -59,14 +101,27 @@ def check_plant(plant: str, reel_kg: float, randomize: float = 0.0) -> None:
 
 
 def plant_factory(
-    plant: str, rules: TransitionRules, reel_kg: float = 0.0, randomize: float = 0.0
+    plant: str,
+    rules: TransitionRules,
+    reel_kg: float = 0.0,
+    randomize: float = 0.0,
+    terrain: Terrain | None = None,
+    stabilizer: str = "auto",
 ) -> PlantFactory:
-    """The :class:`~dexmo.knuckle.plant.PlantFactory` of a checked ``--plant``."""
+    """The :class:`~dexmo.knuckle.plant.PlantFactory` of a checked ``--plant`` (``terrain``
+    None: the flat floor)."""
     check_plant(plant, reel_kg, randomize)
     if plant == "mujoco":
-        from dexmo.plants.mujoco import MuJoCoFactory
+        from dexmo.plants.mujoco import MuJoCoConfig, MuJoCoFactory
+        from dexmo.ubot.terrain import FLAT
 
-        return MuJoCoFactory(reel_kg=reel_kg, rules=rules, randomize=randomize)
+        return MuJoCoFactory(
+            reel_kg=reel_kg,
+            rules=rules,
+            randomize=randomize,
+            terrain=terrain or FLAT,
+            config=MuJoCoConfig(stabilizer=stabilizer),
+        )
     from dexmo.plants.quasistatic import QuasiStaticConfig, QuasiStaticFactory
 
     return QuasiStaticFactory(QuasiStaticConfig(rules=rules))

@@ -9,7 +9,7 @@ import typer
 
 from dexmo.cli.limits import MAX_RUNS, MAX_STEPS
 from dexmo.cli.paths import check_output_file, interrupted_exit_code
-from dexmo.cli.plant_choice import RANDOMIZE_HELP
+from dexmo.cli.plant_choice import RANDOMIZE_HELP, STABILIZER_HELP, TERRAIN_HELP
 
 
 def sweep_cmd(
@@ -25,15 +25,24 @@ def sweep_cmd(
         0.0, "--reel-kg", min=0.0, help="Weight (kg) the inertial reel of Fig. 9 carries (mujoco)."
     ),
     randomize: float = typer.Option(0.0, "--randomize", help=RANDOMIZE_HELP),
+    terrain: str = typer.Option("flat", "--terrain", help=TERRAIN_HELP),
+    stabilizer: str = typer.Option("auto", "--stabilizer", help=STABILIZER_HELP),
     steps: int = typer.Option(
         0, min=0, max=MAX_STEPS, help="Learn exactly N steps (0: stop at convergence)."
     ),
     out: Path = typer.Option(Path("sweep.csv"), help="CSV of one row per run."),
 ) -> None:
     """Run independent learning experiments and write one row per run plus a summary."""
-    from dexmo.cli.plant_choice import check_plant, plant_factory
+    from dexmo.cli.plant_choice import (
+        check_plant,
+        checked_stabilizer,
+        checked_terrain,
+        plant_factory,
+    )
 
     check_plant(plant, reel_kg, randomize)
+    ground = checked_terrain(terrain, plant)
+    stance_stabilizer = checked_stabilizer(stabilizer)
     check_output_file(out, "--out", (".csv",))
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
@@ -47,7 +56,7 @@ def sweep_cmd(
         sweep,
     )
 
-    factory = plant_factory(plant, DEFAULT_RULES, reel_kg, randomize)
+    factory = plant_factory(plant, DEFAULT_RULES, reel_kg, randomize, ground, stance_stabilizer)
     try:
         check_inputs(task, backend, out)
         with Progress(

@@ -9,7 +9,12 @@ import typer
 
 from dexmo.cli.limits import check_reel
 from dexmo.cli.paths import check_output_file, fail
-from dexmo.cli.plant_choice import RANDOMIZE_HELP, check_randomize
+from dexmo.cli.plant_choice import (
+    RANDOMIZE_HELP,
+    TERRAIN_HELP,
+    check_randomize,
+    checked_terrain,
+)
 
 
 def tour(
@@ -20,10 +25,12 @@ def tour(
         0.0, "--reel-kg", min=0.0, help="Weight (kg) the inertial reel of Fig. 9 carries."
     ),
     randomize: float = typer.Option(0.0, "--randomize", help=RANDOMIZE_HELP),
+    terrain: str = typer.Option("flat", "--terrain", help=TERRAIN_HELP),
 ) -> None:
     """The Fig. 2 tour in MuJoCo: prone, quadruped, both tripods, balancing, back to prone."""
     check_reel(reel_kg, knuckle_walking=False)  # the tour reports a phase that fails
     check_randomize(randomize)
+    ground = checked_terrain(terrain)
     if video is not None:
         check_output_file(video, "--video", (".mp4",))
     from dexmo.posture.tour import run_tour, tour_summary
@@ -33,12 +40,12 @@ def tour(
         from dexmo.ubot.render import RenderingUnavailable
 
         try:
-            summary = record_tour(seed, video, reel_kg=reel_kg, randomize=randomize)
+            summary = record_tour(seed, video, reel_kg=reel_kg, randomize=randomize, terrain=ground)
         except RenderingUnavailable as exc:
             typer.echo(f"error: {exc}", err=True)
             raise typer.Exit(3) from exc
     else:
-        summary = tour_summary(run_tour(seed, reel_kg=reel_kg, randomize=randomize))
+        summary = tour_summary(run_tour(seed, reel_kg=reel_kg, randomize=randomize, terrain=ground))
     if as_json:
         typer.echo(json.dumps(summary))
     else:

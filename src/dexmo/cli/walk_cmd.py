@@ -11,7 +11,14 @@ import typer
 from dexmo.atomic import WriteError
 from dexmo.cli.choices import TASKS
 from dexmo.cli.paths import check_output_file, fail
-from dexmo.cli.plant_choice import RANDOMIZE_HELP, check_plant
+from dexmo.cli.plant_choice import (
+    RANDOMIZE_HELP,
+    STABILIZER_HELP,
+    TERRAIN_HELP,
+    check_plant,
+    checked_stabilizer,
+    checked_terrain,
+)
 
 MAX_ACTIONS = 10_000
 """Actions one walk may ask for (about two hours of simulated walking)."""
@@ -54,6 +61,8 @@ def walk_cmd(
         0.0, "--reel-kg", min=0.0, help="Weight (kg) the inertial reel of Fig. 9 carries."
     ),
     randomize: float = typer.Option(0.0, "--randomize", help=RANDOMIZE_HELP),
+    terrain: str = typer.Option("flat", "--terrain", help=TERRAIN_HELP),
+    stabilizer: str = typer.Option("auto", "--stabilizer", help=STABILIZER_HELP),
     video: Path | None = typer.Option(None, "--video", help="Also record an MP4 here."),
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ) -> None:
@@ -61,6 +70,8 @@ def walk_cmd(
     if task is not None and task not in TASKS:
         raise fail(f"--task {task!r}: choose one of {', '.join(TASKS)}")
     check_plant(plant, reel_kg, randomize)
+    ground = checked_terrain(terrain, plant)
+    stance_stabilizer = checked_stabilizer(stabilizer)
     if video is not None:
         if plant != "mujoco":
             raise fail("--video needs --plant mujoco")
@@ -71,7 +82,9 @@ def walk_cmd(
     from dexmo.learn.walk import walk
 
     mdp = chosen.mdp()
-    robot = plant_factory(plant, get_rules(chosen.rules), reel_kg, randomize)(seed)
+    robot = plant_factory(
+        plant, get_rules(chosen.rules), reel_kg, randomize, ground, stance_stabilizer
+    )(seed)
 
     def run() -> Any:
         return walk(robot, mdp, chosen.chooser(mdp), actions, task=chosen.task, seed=seed)
@@ -103,6 +116,8 @@ def walk_cmd(
     }
     variation = getattr(getattr(robot, "physics", None), "variation", None)
     data["randomized"] = None if variation is None else variation.to_dict()
+    data["terrain"] = ground.spec
+    data["stabilizer"] = stance_stabilizer
     if as_json:
         typer.echo(json.dumps(data))
     else:

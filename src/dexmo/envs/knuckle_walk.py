@@ -72,6 +72,7 @@ plant the seed's quadruped (arm set-points perturbed, settled, stabilized), buil
 | ``render_mode`` | ``None`` | ``"rgb_array"``: the ground plane of Fig. 4 (quasi-static), the tracking camera (MuJoCo) |
 | ``reel_kg`` | ``0.0`` | the inertial reel of Fig. 9 (MuJoCo plant), 0 to 10 kg |
 | ``randomize`` | ``0.0`` | each seed's randomized robot and floor at this level (MuJoCo plant, :mod:`dexmo.ubot.variation`; 0: nominal, 1: the documented ranges, at most 3) |
+| ``terrain`` | ``"flat"`` | the ground (MuJoCo plant, :mod:`dexmo.ubot.terrain`): ``"block:H"``, ``"platform:H"``, ``"ramp:DEG"``, ``"wall:D"``, or a :class:`~dexmo.ubot.terrain.Terrain` |
 
 Each argument is checked by type and value: a wrong one is a :class:`TypeError` or
 :class:`ValueError` naming it.
@@ -127,6 +128,7 @@ def _check_arguments(
     render_mode: object,
     reel_kg: object,
     randomize: object = 0.0,
+    terrain: object = "flat",
 ) -> None:
     """A :class:`TypeError` naming the keyword argument whose value is of the wrong type
     (``gymnasium.make`` passes whatever it is given)."""
@@ -152,6 +154,12 @@ def _check_arguments(
     from dexmo.ubot.variation import check_level
 
     check_level(float(randomize))
+    from dexmo.ubot.terrain import Terrain
+
+    if not isinstance(terrain, (str, Terrain)):
+        raise TypeError(
+            f"terrain must be a string such as 'block:0.05' or a Terrain, got {terrain!r}"
+        )
 
 
 class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
@@ -175,8 +183,12 @@ class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
         render_mode: str | None = None,
         reel_kg: float = 0.0,
         randomize: float = 0.0,
+        terrain: Any = "flat",
     ) -> None:
-        _check_arguments(task, concurrency, plant, render_mode, reel_kg, randomize)
+        _check_arguments(task, concurrency, plant, render_mode, reel_kg, randomize, terrain)
+        from dexmo.ubot.terrain import Terrain
+
+        ground = terrain if isinstance(terrain, Terrain) else Terrain.parse(terrain)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
                 f"unknown render_mode {render_mode!r}; choose one of "
@@ -193,10 +205,14 @@ class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
                 raise ValueError(f"reel_kg={reel_kg}: the reel needs plant='mujoco'")
             if randomize and plant != "mujoco":
                 raise ValueError(f"randomize={randomize}: randomized physics needs plant='mujoco'")
+            if not ground.flat and plant != "mujoco":
+                raise ValueError(f"terrain={ground.spec!r}: terrain needs plant='mujoco'")
             if plant == "mujoco":
                 from dexmo.plants.mujoco import MuJoCoFactory
 
-                self._factory = MuJoCoFactory(reel_kg=float(reel_kg), randomize=float(randomize))
+                self._factory = MuJoCoFactory(
+                    reel_kg=float(reel_kg), randomize=float(randomize), terrain=ground
+                )
                 plant = partial(self._factory, 0)
             else:
                 plant = QuasiStaticPlant

@@ -28,6 +28,7 @@ from dexmo.posture.pushup_physics import arms_to_pushup
 from dexmo.ubot.physics import UBotPhysics
 from dexmo.ubot.posing import pose
 from dexmo.ubot.statics import static_torques
+from dexmo.ubot.terrain import FLAT, Terrain
 from dexmo.ubot.variation import PhysicsVariation
 
 EdgeRunner = Callable[[StanceHold, np.random.Generator], list[Phase]]
@@ -160,13 +161,15 @@ def run_tour(
     on_step: Callable[[UBotPhysics], None] | None = None,
     reel_kg: float = 0.0,
     randomize: float = 0.0,
+    terrain: Terrain = FLAT,
 ) -> list[Phase]:
     """Run :data:`TOUR_ROUTE` from a seeded, slightly perturbed prone start (with the inertial
     reel of Fig. 9 carrying ``reel_kg``, :func:`dexmo.ubot.mjcf.reel_gravcomp`); ``randomize``
     > 0 makes the robot and floor the seed's randomized ones at that level
-    (:mod:`dexmo.ubot.variation`), its arms starting off the prone posture by their offsets."""
+    (:mod:`dexmo.ubot.variation`), its arms starting off the prone posture by their offsets;
+    ``terrain`` is the ground it tours on (:mod:`dexmo.ubot.terrain`)."""
     rng = np.random.default_rng(seed)
-    physics = UBotPhysics(reel_kg=reel_kg)
+    physics = UBotPhysics(reel_kg=reel_kg, terrain=terrain)
     if randomize > 0.0:
         physics.vary(PhysicsVariation.sample(physics.model, seed, randomize))
     pose(physics, "prone")

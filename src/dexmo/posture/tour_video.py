@@ -9,6 +9,7 @@ import numpy as np
 
 from dexmo.posture.tour import run_tour, tour_summary
 from dexmo.ubot.physics import UBotPhysics
+from dexmo.ubot.terrain import FLAT, Terrain
 
 
 def record_tour(
@@ -19,6 +20,7 @@ def record_tour(
     strip_frames: int = 6,
     reel_kg: float = 0.0,
     randomize: float = 0.0,
+    terrain: Terrain = FLAT,
 ) -> dict[str, Any]:
     """Run the tour while recording an MP4 (and, optionally, a Fig. 5 style strip of frames).
     A file that cannot be written (a full disk) leaves its target as it was and is named in the
@@ -39,7 +41,7 @@ def record_tour(
 
     try:
         summary = tour_summary(
-            run_tour(seed, on_step=capture, reel_kg=reel_kg, randomize=randomize)
+            run_tour(seed, on_step=capture, reel_kg=reel_kg, randomize=randomize, terrain=terrain)
         )
     except BaseException:
         if "r" in recorder:

@@ -61,6 +61,12 @@ class MuJoCoConfig:
     Chosen from 0.08 and 0.10 on seed 0; the knuckles stay 0.16 m apart. The quasi-static plant
     keeps the shoulder line
     (:attr:`dexmo.plants.quasistatic.QuasiStaticConfig.place_lateral` says why)."""
+    place_reach: float = 0.95
+    """A place target lies at most this fraction of the arm's length (l2 + l3) from its
+    shoulder (:func:`~dexmo.plants.mujoco.endpoints.within_reach`): 0.95 keeps the elbow bent
+    about 0.6 rad. On a 5 degree downhill ramp the moment-residual stabilizer's COM, read along
+    gravity, sent a place 7.5 cm further ahead; the arm set the knuckle down straight (elbow
+    -0.08 rad) and it carried 4 N, then none (seed 6000)."""
     support_load: float = 1.0
     """A contact supports the robot when it carries more than this normal force (N)."""
     control_period_steps: int = 10

@@ -186,8 +186,30 @@ def place_target_world(
     wheels = [
         to_base(w, origin, forward) for w in contact_points(physics, ("left_wheel", "right_wheel"))
     ]
-    target = place_target(SIDE_SIGN[side], com, wheels, config.place_lateral)
-    return to_world(target, origin, forward)
+    target = to_world(
+        place_target(SIDE_SIGN[side], com, wheels, config.place_lateral), origin, forward
+    )
+    return within_reach(physics, side, target, config.place_reach)
+
+
+def within_reach(physics: UBotPhysics, side: str, target: np.ndarray, reach: float) -> np.ndarray:
+    """``target`` (world floor point), pulled in towards the ``side`` shoulder until the knuckle
+    set down there lies at most ``reach`` of the arm's length (l2 + l3) from the shoulder: an
+    arm stretched straighter cannot carry load (the quasi-static plant clamps its places to the
+    arm's floor workspace too)."""
+    p = physics.params
+    shoulder = physics.data.xpos[physics.model.body(f"{side}_shoulder").id]
+    ground = physics.ground_height(float(target[0]), float(target[1]))
+    drop = float(shoulder[2]) - (ground + p.knuckle_radius)
+    longest = reach * (p.l2 + p.l3)
+    if drop >= longest:
+        return target
+    horizontal = np.asarray(target, dtype=float) - shoulder[:2]
+    distance = float(np.linalg.norm(horizontal))
+    allowed = math.sqrt(longest**2 - drop**2)
+    if distance <= allowed:
+        return target
+    return np.asarray(shoulder[:2] + horizontal * (allowed / distance), dtype=float)
 
 
 def place_endpoint(

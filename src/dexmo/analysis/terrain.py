@@ -1,0 +1,74 @@
+"""Stances and gaits on terrain (issue 32): what the moment-residual stabilizer holds, beside
+the paper's flat-floor ZMP stabilizer on the same ground.
+
+* :func:`stance_job`: from the seed's quadruped on the terrain, reach a stance (the quadruped,
+  or a tripod by raising the other knuckle subject to it, Table I's ``2+9`` and ``3+8``) and hold
+  it :data:`HOLD_S` with its stabilizer running; success when every check of the stance holds
+  (:func:`dexmo.plants.mujoco.checks.stance_failures`: no wheel lifted, every support loaded, the
+  body tilt and COM within bounds).
+* :func:`walk_job`: a 50-action greedy walk of a policy on the terrain: its gain and falls.
+
+``benchmarks/terrain.py`` runs both over unseen seeds.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from dexmo.knuckle.actions import Action
+from dexmo.knuckle.exceptions import PlantFault
+from dexmo.learn.policy_file import PolicyFile
+from dexmo.learn.walk import walk
+from dexmo.plants.mujoco import MuJoCoConfig, MuJoCoFactory
+from dexmo.plants.mujoco.stance import stabilize
+from dexmo.ubot.terrain import Terrain
+
+HOLD_S = 5.0
+"""How long a stance must hold (issue 32)."""
+
+STANCE_ACTIONS = {"quadruped": (1,), "left_tripod": (2, 9), "right_tripod": (3, 8)}
+"""The action that reaches each stance from the quadruped: its stabilizer, with the other
+knuckle raised subject to it for a tripod."""
+
+WALK_ACTIONS = 50
+
+
+def _plant(terrain: str, stabilizer: str, seed: int, randomize: float = 0.0) -> Any:
+    config = MuJoCoConfig(stabilizer=stabilizer)
+    factory = MuJoCoFactory(terrain=Terrain.parse(terrain), config=config, randomize=randomize)
+    return factory(seed)
+
+
+def stance_job(job: tuple[str, str, str, int, float]) -> tuple[bool, str]:
+    """``(terrain, stabilizer, stance, seed, randomize)``: does the stance hold :data:`HOLD_S`
+    on the seed's robot (randomized at level ``randomize``, :mod:`dexmo.ubot.variation`), and
+    if not its first failure."""
+    terrain, stabilizer, stance, seed, randomize = job
+    try:
+        plant = _plant(terrain, stabilizer, seed, randomize)
+        plant.execute(Action(STANCE_ACTIONS[stance]))
+    except PlantFault as exc:
+        return False, str(exc)[:80]
+    phase = stabilize(plant.hold, stance, config=plant.config, zmp=plant.zmp, settle_s=HOLD_S)
+    if phase.success:
+        return True, ""
+    return False, (phase.failures[0] if phase.failures else phase.note)[:80]
+
+
+def walk_job(job: tuple[PolicyFile, str, str, int, float]) -> dict[str, Any]:
+    """``(policy, terrain, stabilizer, seed, randomize)``: a :data:`WALK_ACTIONS`-action
+    walk's forward gain (m), turn (rad), falls and first fault."""
+    policy, terrain, stabilizer, seed, randomize = job
+    mdp = policy.mdp()
+    try:
+        plant = _plant(terrain, stabilizer, seed, randomize)
+    except PlantFault as exc:
+        return {"forward_m": 0.0, "rotation_rad": 0.0, "falls": 1, "fault": str(exc)[:80]}
+    result = walk(plant, mdp, policy.chooser(mdp), WALK_ACTIONS, task=policy.task, seed=seed)
+    faults = [s.fault for s in result.steps if s.fell]
+    return {
+        "forward_m": float(result.trace.forward[-1]),
+        "rotation_rad": float(result.trace.rotation[-1]),
+        "falls": int(result.trace.falls),
+        "fault": faults[0][:80] if faults else "",
+    }
