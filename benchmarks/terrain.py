@@ -6,8 +6,11 @@ paper's; ``moment_residual``):
 
 1. the quadruped and both tripods held 5 s (:func:`dexmo.analysis.terrain.stance_job`);
 2. the forward policy of the paper's Q-learning on the quasi-static plant (seed 0) walked 50
-   actions (:func:`dexmo.analysis.terrain.walk_job`): success is a gain of at least
+   actions (``--actions``) (:func:`dexmo.analysis.terrain.walk_job`): success is a gain of at least
    ``--min-gain`` m (0.3) with no fall.
+
+On a platform a walk also succeeds "onto the platform" when both knuckles come to rest on it and
+the walk then gains ``--platform-gain`` m more (0.2) before its first fall.
 
 ``--terrains flat,block:0.05`` and ``--stance-seeds A:B`` / ``--walk-seeds A:B`` change the sets;
 ``--no-walks`` / ``--no-stances`` skip a part; ``--randomize LEVEL`` runs each seed's randomized
@@ -43,6 +46,8 @@ def main() -> None:
     parser.add_argument("--walk-seeds", default="6000:6010")
     parser.add_argument("--min-gain", type=float, default=0.3)
     parser.add_argument("--randomize", type=float, default=0.0)
+    parser.add_argument("--platform-gain", type=float, default=0.2)
+    parser.add_argument("--actions", type=int, default=50)
     parser.add_argument("--no-walks", action="store_true")
     parser.add_argument("--no-stances", action="store_true")
     args = parser.parse_args()
@@ -67,7 +72,7 @@ def main() -> None:
                             line.append(f"  [{n}x {w}]")
                 if policy is not None:
                     jobs = [
-                        (policy, terrain, stabilizer, s, args.randomize)
+                        (policy, terrain, stabilizer, s, args.randomize, args.actions)
                         for s in seeds(args.walk_seeds)
                     ]
                     walks = pool.map(walk_job, jobs)
@@ -75,6 +80,11 @@ def main() -> None:
                     gains = sorted(round(w["forward_m"], 2) for w in walks)
                     falls = sum(w["falls"] for w in walks)
                     line.append(f"walks {good}/{len(walks)} (gains {gains}, {falls} falls)")
+                    if terrain.startswith("platform"):
+                        after = [w["gain_after_raised_m"] for w in walks]
+                        onto = sum(a is not None and a >= args.platform_gain for a in after)
+                        shown = [None if a is None else round(a, 2) for a in after]
+                        line.append(f"onto the platform {onto}/{len(walks)} (then {shown})")
                     faults = Counter(w["fault"] for w in walks if w["fault"])
                     for w, n in faults.most_common(1):
                         line.append(f"  [{n}x {w}]")

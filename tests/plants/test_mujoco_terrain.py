@@ -108,3 +108,14 @@ def test_the_environment_takes_a_terrain_and_refuses_a_bad_one():
         gym.make("dexmo/KnuckleWalk-v0", terrain=0.05)
     with pytest.raises(ValueError, match="unknown terrain"):
         gym.make("dexmo/KnuckleWalk-v0", plant="mujoco", terrain="stairs")
+
+
+def test_the_platform_gain_counts_from_both_knuckles_up_to_the_first_fall():
+    from dexmo.analysis.terrain import gain_after_raised
+
+    trail = [(0.1, False, False), (0.2, True, False), (0.35, False, False), (0.5, True, False)]
+    assert gain_after_raised(trail) == pytest.approx(0.3)
+    assert gain_after_raised([*trail[:3], (0.6, False, True), (0.9, True, False)]) == (
+        pytest.approx(0.15)
+    )
+    assert gain_after_raised(trail[:1]) is None

@@ -533,6 +533,16 @@ class UBotPhysics:
             return 0.0
         return self.terrain.surface_height(x, y, self._terrain_contacts)
 
+    def clear_of_edges(self, point: np.ndarray, clearance: float) -> np.ndarray:
+        """World floor ``point`` moved off any raised surface's edge by ``clearance``
+        (:meth:`dexmo.ubot.terrain.Terrain.clear_of_edges`); itself on the flat floor."""
+        if self._terrain_contacts is None:
+            return point
+        x, y = self.terrain.clear_of_edges(
+            float(point[0]), float(point[1]), clearance, self._terrain_contacts
+        )
+        return np.array([x, y])
+
     def ground_contact_frames(
         self,
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

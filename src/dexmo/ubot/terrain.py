@@ -155,6 +155,33 @@ class Terrain:
             return self.value if on else 0.0
         return 0.0
 
+    def clear_of_edges(
+        self, x: float, y: float, clearance: float, contacts: dict[str, tuple[float, float]]
+    ) -> tuple[float, float]:
+        """World ``(x, y)`` moved, if it lies within ``clearance`` of a raised surface's edge,
+        to ``clearance`` from that edge on whichever side it lies (a knuckle set down on an
+        edge rests on the corner, on a slanted normal, and takes no load). Unchanged on the
+        flat floor, a ramp or beside a wall."""
+        if self.kind == "platform":
+            start = max(cx for cx, _ in contacts.values()) + PLATFORM_GAP
+            x = _off_edge(x, start, clearance)
+        elif self.kind == "block":
+            cx, cy = contacts["left"]
+            if abs(y - cy) <= BLOCK_HALF_SIDE + clearance:
+                x = _off_edge(x, cx - BLOCK_HALF_SIDE, clearance)
+                x = _off_edge(x, cx + BLOCK_HALF_SIDE, clearance)
+            if abs(x - cx) <= BLOCK_HALF_SIDE + clearance:
+                y = _off_edge(y, cy - BLOCK_HALF_SIDE, clearance)
+                y = _off_edge(y, cy + BLOCK_HALF_SIDE, clearance)
+        return x, y
+
+
+def _off_edge(value: float, edge: float, clearance: float) -> float:
+    """``value`` moved to ``clearance`` from ``edge`` on its own side, if it is closer."""
+    if abs(value - edge) >= clearance:
+        return value
+    return edge + clearance if value >= edge else edge - clearance
+
 
 _FORMS = ("flat", "block:H", "platform:H", "ramp:DEG", "wall:D")
 

@@ -41,6 +41,11 @@ CARRY_MIN = 0.005
 """A place target closer than this (m) to the raised knuckle's ground point is reached by a
 straight descent, without a carry."""
 
+EDGE_CLEARANCE = 0.01
+"""How far (m) beyond its radius a place keeps the knuckle ball from a raised surface's edge
+(a platform's, a block's): set down on the edge, the ball rests on the corner and takes no load
+(platform:0.05, seed 6000: the gait raised and placed the same knuckle 20 times there)."""
+
 PRESS = 0.005
 """A placed knuckle aims this far (m) below the floor, so that it takes load."""
 
@@ -189,7 +194,10 @@ def place_target_world(
     target = to_world(
         place_target(SIDE_SIGN[side], com, wheels, config.place_lateral), origin, forward
     )
-    return within_reach(physics, side, target, config.place_reach)
+    clearance = physics.params.knuckle_radius + EDGE_CLEARANCE
+    return within_reach(
+        physics, side, physics.clear_of_edges(target, clearance), config.place_reach
+    )
 
 
 def within_reach(physics: UBotPhysics, side: str, target: np.ndarray, reach: float) -> np.ndarray:
