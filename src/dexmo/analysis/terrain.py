@@ -21,7 +21,8 @@ from dexmo.knuckle.exceptions import PlantFault
 from dexmo.learn.policy_file import PolicyFile
 from dexmo.learn.walk import WalkStep, walk
 from dexmo.plants.mujoco import MuJoCoConfig, MuJoCoFactory
-from dexmo.plants.mujoco.stance import stabilize
+from dexmo.plants.mujoco.stance import loaded_knuckles, stabilize
+from dexmo.ubot.params import SIDES
 from dexmo.ubot.physics import UBotPhysics
 from dexmo.ubot.terrain import Terrain
 
@@ -107,9 +108,9 @@ def gain_after_raised(trail: list[tuple[float, bool, bool]]) -> float | None:
 
 def both_knuckles_raised_ground(physics: UBotPhysics) -> bool:
     """Do both knuckles carry load on raised ground (a block's or platform's top) now?"""
-    loads = physics.support_forces()
-    for side in ("left", "right"):
+    loaded = loaded_knuckles(physics)
+    for side in SIDES:
         k = physics.knuckle_position(side)
-        if loads.get(f"{side}_knuckle", 0.0) <= 1.0 or physics.ground_height(k[0], k[1]) <= 0.0:
+        if side not in loaded or physics.ground_height(float(k[0]), float(k[1])) <= 0.0:
             return False
     return True

@@ -114,22 +114,15 @@ def learn_cmd(
             f"error: unknown learner {learner!r}; choose one of {', '.join(LEARNERS)}", err=True
         )
         raise typer.Exit(2)
-    from dexmo.cli.plant_choice import (
-        check_plant,
-        checked_stabilizer,
-        checked_terrain,
-        plant_factory,
-    )
+    from dexmo.cli.plant_choice import checked_plant
 
-    check_plant(plant, reel_kg, randomize)
-    ground = checked_terrain(terrain, plant)
-    stance_stabilizer = checked_stabilizer(stabilizer)
+    choice = checked_plant(plant, reel_kg, randomize, terrain, stabilizer)
     if save_policy is not None:
         check_output_file(save_policy, "--save-policy", (".json",))
     from dexmo.learn.runner import run_experiments
 
     chosen = checked_rules(rules)
-    factory = plant_factory(plant, chosen, reel_kg, randomize, ground, stance_stabilizer)
+    factory = choice.factory(chosen)
 
     def learn_runs(on_step: Callable[[int], None] | None) -> Summary:
         return run_experiments(

@@ -3,6 +3,7 @@ plant an experiment runs on, checked before any work."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from dexmo.cli.choices import PLANTS
@@ -100,28 +101,44 @@ def check_plant(plant: str, reel_kg: float, randomize: float = 0.0) -> None:
         )
 
 
-def plant_factory(
+@dataclass(frozen=True)
+class PlantChoice:
+    """A checked ``--plant`` with its ``--reel-kg``, ``--randomize``, ``--terrain`` and
+    ``--stabilizer`` (:func:`checked_plant`)."""
+
+    plant: str
+    reel_kg: float
+    randomize: float
+    terrain: Terrain
+    stabilizer: str
+
+    def factory(self, rules: TransitionRules) -> PlantFactory:
+        """The :class:`~dexmo.knuckle.plant.PlantFactory` of this choice, under ``rules``."""
+        if self.plant == "mujoco":
+            from dexmo.plants.mujoco import MuJoCoConfig, MuJoCoFactory
+
+            return MuJoCoFactory(
+                reel_kg=self.reel_kg,
+                rules=rules,
+                randomize=self.randomize,
+                terrain=self.terrain,
+                config=MuJoCoConfig(stabilizer=self.stabilizer),
+            )
+        from dexmo.plants.quasistatic import QuasiStaticConfig, QuasiStaticFactory
+
+        return QuasiStaticFactory(QuasiStaticConfig(rules=rules))
+
+
+def checked_plant(
     plant: str,
-    rules: TransitionRules,
-    reel_kg: float = 0.0,
+    reel_kg: float,
     randomize: float = 0.0,
-    terrain: Terrain | None = None,
+    terrain: str = "flat",
     stabilizer: str = "auto",
-) -> PlantFactory:
-    """The :class:`~dexmo.knuckle.plant.PlantFactory` of a checked ``--plant`` (``terrain``
-    None: the flat floor)."""
+) -> PlantChoice:
+    """The plant the options name, each checked (:func:`check_plant`, :func:`checked_terrain`,
+    :func:`checked_stabilizer`): exit 2 naming the first that is wrong."""
     check_plant(plant, reel_kg, randomize)
-    if plant == "mujoco":
-        from dexmo.plants.mujoco import MuJoCoConfig, MuJoCoFactory
-        from dexmo.ubot.terrain import FLAT
-
-        return MuJoCoFactory(
-            reel_kg=reel_kg,
-            rules=rules,
-            randomize=randomize,
-            terrain=terrain or FLAT,
-            config=MuJoCoConfig(stabilizer=stabilizer),
-        )
-    from dexmo.plants.quasistatic import QuasiStaticConfig, QuasiStaticFactory
-
-    return QuasiStaticFactory(QuasiStaticConfig(rules=rules))
+    return PlantChoice(
+        plant, reel_kg, randomize, checked_terrain(terrain, plant), checked_stabilizer(stabilizer)
+    )

@@ -33,16 +33,9 @@ def sweep_cmd(
     out: Path = typer.Option(Path("sweep.csv"), help="CSV of one row per run."),
 ) -> None:
     """Run independent learning experiments and write one row per run plus a summary."""
-    from dexmo.cli.plant_choice import (
-        check_plant,
-        checked_stabilizer,
-        checked_terrain,
-        plant_factory,
-    )
+    from dexmo.cli.plant_choice import checked_plant
 
-    check_plant(plant, reel_kg, randomize)
-    ground = checked_terrain(terrain, plant)
-    stance_stabilizer = checked_stabilizer(stabilizer)
+    choice = checked_plant(plant, reel_kg, randomize, terrain, stabilizer)
     check_output_file(out, "--out", (".csv",))
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
@@ -56,7 +49,7 @@ def sweep_cmd(
         sweep,
     )
 
-    factory = plant_factory(plant, DEFAULT_RULES, reel_kg, randomize, ground, stance_stabilizer)
+    factory = choice.factory(DEFAULT_RULES)
     try:
         check_inputs(task, backend, out)
         with Progress(

@@ -11,14 +11,7 @@ import typer
 from dexmo.atomic import WriteError
 from dexmo.cli.choices import TASKS
 from dexmo.cli.paths import check_output_file, fail
-from dexmo.cli.plant_choice import (
-    RANDOMIZE_HELP,
-    STABILIZER_HELP,
-    TERRAIN_HELP,
-    check_plant,
-    checked_stabilizer,
-    checked_terrain,
-)
+from dexmo.cli.plant_choice import RANDOMIZE_HELP, STABILIZER_HELP, TERRAIN_HELP, checked_plant
 
 MAX_ACTIONS = 10_000
 """Actions one walk may ask for (about two hours of simulated walking)."""
@@ -69,22 +62,17 @@ def walk_cmd(
     """Run a greedy gait from the stable quadruped and report every action; exit 1 if it fell."""
     if task is not None and task not in TASKS:
         raise fail(f"--task {task!r}: choose one of {', '.join(TASKS)}")
-    check_plant(plant, reel_kg, randomize)
-    ground = checked_terrain(terrain, plant)
-    stance_stabilizer = checked_stabilizer(stabilizer)
+    choice = checked_plant(plant, reel_kg, randomize, terrain, stabilizer)
     if video is not None:
         if plant != "mujoco":
             raise fail("--video needs --plant mujoco")
         check_output_file(video, "--video", (".mp4",))
     chosen = _policy(policy, task, seed)
-    from dexmo.cli.plant_choice import plant_factory
     from dexmo.knuckle.transitions import get_rules
     from dexmo.learn.walk import walk
 
     mdp = chosen.mdp()
-    robot = plant_factory(
-        plant, get_rules(chosen.rules), reel_kg, randomize, ground, stance_stabilizer
-    )(seed)
+    robot = choice.factory(get_rules(chosen.rules))(seed)
 
     def run() -> Any:
         return walk(robot, mdp, chosen.chooser(mdp), actions, task=chosen.task, seed=seed)
@@ -116,8 +104,8 @@ def walk_cmd(
     }
     variation = getattr(getattr(robot, "physics", None), "variation", None)
     data["randomized"] = None if variation is None else variation.to_dict()
-    data["terrain"] = ground.spec
-    data["stabilizer"] = stance_stabilizer
+    data["terrain"] = choice.terrain.spec
+    data["stabilizer"] = choice.stabilizer
     if as_json:
         typer.echo(json.dumps(data))
     else:

@@ -533,6 +533,12 @@ class UBotPhysics:
             return 0.0
         return self.terrain.surface_height(x, y, self._terrain_contacts)
 
+    def knuckle_height(self, side: str) -> float:
+        """Height (m) of the ``side`` knuckle's centre above the ground under it
+        (:meth:`ground_height`): its knuckle radius when it rests on the floor or a block."""
+        k = self.knuckle_position(side)
+        return float(k[2]) - self.ground_height(float(k[0]), float(k[1]))
+
     def clear_of_edges(self, point: np.ndarray, clearance: float) -> np.ndarray:
         """World floor ``point`` moved off any raised surface's edge by ``clearance``
         (:meth:`dexmo.ubot.terrain.Terrain.clear_of_edges`); itself on the flat floor."""

@@ -129,7 +129,7 @@ class Terrain:
             size = f"{BLOCK_HALF_SIDE:g} {BLOCK_HALF_SIDE:g} {h:g}"
             return _box("terrain_block", size, f"{x:.6g} {y:.6g} {h:g}")
         if self.kind == "platform":
-            start = max(x for x, _ in contacts.values()) + PLATFORM_GAP
+            start = _platform_start(contacts)
             h = self.value / 2
             size = f"{PLATFORM_LENGTH / 2:g} {PLATFORM_HALF_WIDTH:g} {h:g}"
             return _box("terrain_platform", size, f"{start + PLATFORM_LENGTH / 2:.6g} 0 {h:g}")
@@ -150,7 +150,7 @@ class Terrain:
             inside = abs(x - cx) <= BLOCK_HALF_SIDE and abs(y - cy) <= BLOCK_HALF_SIDE
             return self.value if inside else 0.0
         if self.kind == "platform":
-            start = max(cx for cx, _ in contacts.values()) + PLATFORM_GAP
+            start = _platform_start(contacts)
             on = start <= x <= start + PLATFORM_LENGTH and abs(y) <= PLATFORM_HALF_WIDTH
             return self.value if on else 0.0
         return 0.0
@@ -163,7 +163,7 @@ class Terrain:
         edge rests on the corner, on a slanted normal, and takes no load). Unchanged on the
         flat floor, a ramp or beside a wall."""
         if self.kind == "platform":
-            start = max(cx for cx, _ in contacts.values()) + PLATFORM_GAP
+            start = _platform_start(contacts)
             x = _off_edge(x, start, clearance)
         elif self.kind == "block":
             cx, cy = contacts["left"]
@@ -174,6 +174,12 @@ class Terrain:
                 y = _off_edge(y, cy - BLOCK_HALF_SIDE, clearance)
                 y = _off_edge(y, cy + BLOCK_HALF_SIDE, clearance)
         return x, y
+
+
+def _platform_start(contacts: dict[str, tuple[float, float]]) -> float:
+    """World x (m) where the platform starts: :data:`PLATFORM_GAP` ahead of the foremost first
+    contact."""
+    return max(x for x, _ in contacts.values()) + PLATFORM_GAP
 
 
 def _off_edge(value: float, edge: float, clearance: float) -> float:

@@ -172,9 +172,7 @@ def raise_endpoint(
     start = physics.knuckle_position(side)
     top = start + np.array([0.0, 0.0, config.raised_height])
     monitor, fall = _move_knuckle(hold, side, [start, top], hold_s, name, config, True)
-    knuckle = physics.knuckle_position(side)
-    ground = physics.ground_height(float(knuckle[0]), float(knuckle[1]))
-    height = float(knuckle[2]) - ground
+    height = physics.knuckle_height(side)
     failures = [] if fall is None else [fall]
     if height < physics.params.knuckle_radius + config.raised_height / 2:
         failures.append(f"{name}: knuckle centre only {height:.3f} m up")

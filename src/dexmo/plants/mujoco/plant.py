@@ -369,9 +369,7 @@ class MuJoCoPlant:
             bits[m - 1] = 1
         for side in SIDES:
             raise_id, place_id = RAISE_OF[side], PLACE_OF[side]
-            knuckle = p.knuckle_position(side)
-            ground = p.ground_height(float(knuckle[0]), float(knuckle[1]))
-            height = float(knuckle[2]) - p.params.knuckle_radius - ground
+            height = p.knuckle_height(side) - p.params.knuckle_radius
             bits[raise_id - 1] = int(height >= c.raised_height / 2)
             bits[place_id - 1] = int(self._placed(side))
         return tuple(bits)
