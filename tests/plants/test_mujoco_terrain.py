@@ -121,22 +121,16 @@ def test_the_platform_gain_counts_from_both_knuckles_up_to_the_first_fall():
     assert gain_after_raised(trail[:1]) is None
 
 
-def test_downhill_the_flat_floor_stabilizer_lets_a_tripod_slide_and_the_moment_residual_holds():
+def test_downhill_only_the_moment_residual_stabilizer_walks_the_forward_gait():
     # the ZMP stabilizer balances the COM's projection along the floor's normal, 2.4 cm behind
-    # the weight's line on a 5 degree slope (docs/terrain.md)
-    for seed in (7000, 7001):
-        ok, why = stance_job(("ramp:-5", "zmp", "left_tripod", seed, 0.0))
-        assert not ok and "slid" in why, why
-        ok, why = stance_job(("ramp:-5", "moment_residual", "left_tripod", seed, 0.0))
-        assert ok, f"seed {seed}: {why}"
-
-
-def test_uphill_only_the_moment_residual_stabilizer_walks_the_forward_gait():
+    # the weight's line on a 5 degree slope (docs/terrain.md): its raises leave no stance
+    # converged and the walk falls again and again
     from dexmo.analysis.robustness import quasistatic_policies
     from dexmo.analysis.terrain import walk_job
 
     policy = quasistatic_policies(0)["forward"]
-    zmp = walk_job((policy, "ramp:5", "zmp", 7000, 0.0, 50))
-    residual = walk_job((policy, "ramp:5", "moment_residual", 7000, 0.0, 50))
+    zmp = walk_job((policy, "ramp:-5", "zmp", 7000, 0.0, 50))
+    residual = walk_job((policy, "ramp:-5", "moment_residual", 7000, 0.0, 50))
     assert residual["falls"] == 0 and residual["forward_m"] >= 0.3
-    assert zmp["forward_m"] < 0.3
+    assert zmp["falls"] > 0 and zmp["forward_m"] < 0.3
+    assert "no stability controller converged" in zmp["fault"]

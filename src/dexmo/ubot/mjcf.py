@@ -55,6 +55,15 @@ rotation is damped to 0.62 by its joint damping alone. Position-only, the ratios
 (shoulder pitch), 0.21 (roll) and 0.29 (elbow); ``tests/ubot/test_servo_damping.py`` checks
 the ratios from the compiled model. The trunk drive (0.03) is left as it is."""
 
+IMPRATIO = 10.0
+"""MuJoCo's ratio of the frictional to the normal constraints' impedance (``option impratio``).
+At MuJoCo's default of 1 friction is as soft as the normal force, and a contact well inside its
+friction cone still creeps under a sustained tangential load: a tripod held 5 s slid its stance
+knuckle 1.0 cm, a knuckle braced on a wall with 25 N slid 2-2.7 cm down and along it (10 of 10
+randomized seeds), and downhill tripods slid 2.1-2.2 cm. At 10 the same contacts stay within
+0.3-0.8 cm, and the rotate walk at randomization level 1 went from 66 to 96 of 100 seeds. MuJoCo
+Menagerie's legged robots set it too (the Unitree quadrupeds: 100), for the same reason."""
+
 WHEEL_SERVO_GAINS = (40.0, 2.0)
 """(kp N m / rad, kd N m s / rad) of the wheels' position mode. The wheel actuators are torque
 motors (the LQR needs torque); while the knuckles are on the floor they track position
@@ -162,7 +171,7 @@ def robot_xml(p: UBotParameters = DEFAULT_PARAMETERS, reel_kg: float = 0.0) -> s
      dexmo.ubot.params; edit the parameters, not this file. Parameters: src/dexmo/ubot/README.md -->
 <mujoco model="ubot5">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="0.002" integrator="implicitfast" cone="elliptic"/>
+  <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="{_f(IMPRATIO)}"/>
 
   <default>
     <default class="ubot">

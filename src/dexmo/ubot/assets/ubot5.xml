@@ -2,7 +2,7 @@
      dexmo.ubot.params; edit the parameters, not this file. Parameters: src/dexmo/ubot/README.md -->
 <mujoco model="ubot5">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="0.002" integrator="implicitfast" cone="elliptic"/>
+  <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="10"/>
 
   <default>
     <default class="ubot">
