@@ -4,7 +4,8 @@
 6000-6009 for the walks, 2 processes), for each terrain and each stabilizer (``zmp``, the
 paper's; ``moment_residual``):
 
-1. the quadruped and both tripods held 5 s (:func:`dexmo.analysis.terrain.stance_job`);
+1. the quadruped and both tripods held 5 s (:func:`dexmo.analysis.terrain.stance_job`), and
+   beside a wall (``wall:D``) the right tripod with its left knuckle braced on the wall;
 2. the forward policy of the paper's Q-learning on the quasi-static plant (seed 0) walked 50
    actions (``--actions``) (:func:`dexmo.analysis.terrain.walk_job`): success is a gain of at least
    ``--min-gain`` m (0.3) with no fall.
@@ -12,7 +13,7 @@ paper's; ``moment_residual``):
 On a platform a walk also succeeds "onto the platform" when both knuckles come to rest on it and
 the walk then gains ``--platform-gain`` m more (0.2) before its first fall.
 
-``--terrains flat,block:0.05`` and ``--stance-seeds A:B`` / ``--walk-seeds A:B`` change the sets;
+``--terrains flat,wall:0.35`` and ``--stance-seeds A:B`` / ``--walk-seeds A:B`` change the sets;
 ``--no-walks`` / ``--no-stances`` skip a part; ``--randomize LEVEL`` runs each seed's randomized
 robot and floor (:mod:`dexmo.ubot.variation`), so that the seeds vary friction, masses and
 poses, not only the initial arm angles.
@@ -29,7 +30,12 @@ from multiprocessing import Pool
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from dexmo.analysis.robustness import quasistatic_policies  # noqa: E402
-from dexmo.analysis.terrain import STANCE_ACTIONS, stance_job, walk_job  # noqa: E402
+from dexmo.analysis.terrain import (  # noqa: E402
+    BRACED_STANCES,
+    STANCE_ACTIONS,
+    stance_job,
+    walk_job,
+)
 
 STABILIZERS = ("zmp", "moment_residual")
 
@@ -59,7 +65,10 @@ def main() -> None:
                 start = time.perf_counter()
                 line = [f"{terrain:<14} {stabilizer:<16}"]
                 if not args.no_stances:
-                    for stance in STANCE_ACTIONS:
+                    stances = [*STANCE_ACTIONS]
+                    if terrain.startswith("wall"):
+                        stances += [*BRACED_STANCES]
+                    for stance in stances:
                         jobs = [
                             (terrain, stabilizer, stance, s, args.randomize)
                             for s in seeds(args.stance_seeds)

@@ -5,7 +5,8 @@ the paper's flat-floor ZMP stabilizer on the same ground.
   or a tripod by raising the other knuckle subject to it, Table I's ``2+9`` and ``3+8``) and hold
   it :data:`HOLD_S` with its stabilizer running; success when every check of the stance holds
   (:func:`dexmo.plants.mujoco.checks.stance_failures`: no wheel lifted, every support loaded, the
-  body tilt and COM within bounds).
+  body tilt and COM within bounds). Beside a wall, a tripod whose raised knuckle is braced on
+  it (:data:`BRACED_STANCES`).
 * :func:`walk_job`: a 50-action greedy walk of a policy on the terrain: its gain and falls.
 
 ``benchmarks/terrain.py`` runs both over unseen seeds.
@@ -14,13 +15,17 @@ the paper's flat-floor ZMP stabilizer on the same ground.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
+
+import numpy as np
 
 from dexmo.knuckle.actions import Action
 from dexmo.knuckle.exceptions import PlantFault
 from dexmo.learn.policy_file import PolicyFile
 from dexmo.learn.walk import WalkStep, walk
 from dexmo.plants.mujoco import MuJoCoConfig, MuJoCoFactory
+from dexmo.plants.mujoco.brace import brace_endpoint, hold_braced
 from dexmo.plants.mujoco.stance import loaded_knuckles, stabilize
 from dexmo.ubot.params import SIDES
 from dexmo.ubot.physics import UBotPhysics
@@ -32,6 +37,11 @@ HOLD_S = 5.0
 STANCE_ACTIONS = {"quadruped": (1,), "left_tripod": (2, 9), "right_tripod": (3, 8)}
 """The action that reaches each stance from the quadruped: its stabilizer, with the other
 knuckle raised subject to it for a tripod."""
+
+BRACED_STANCES = {"right_tripod_braced": ("right_tripod", "left")}
+"""Stances braced on a wall (``wall:D`` terrain): the tripod the floor supports form and the
+knuckle braced on the wall (:mod:`dexmo.plants.mujoco.brace`), reached from the tripod's
+action by bracing its raised knuckle."""
 
 
 def _plant(terrain: str, stabilizer: str, seed: int, randomize: float = 0.0) -> Any:
@@ -45,15 +55,91 @@ def stance_job(job: tuple[str, str, str, int, float]) -> tuple[bool, str]:
     on the seed's robot (randomized at level ``randomize``, :mod:`dexmo.ubot.variation`), and
     if not its first failure."""
     terrain, stabilizer, stance, seed, randomize = job
+    floor, braced = BRACED_STANCES.get(stance, (stance, None))
     try:
         plant = _plant(terrain, stabilizer, seed, randomize)
-        plant.execute(Action(STANCE_ACTIONS[stance]))
+        plant.execute(Action(STANCE_ACTIONS[floor]))
     except PlantFault as exc:
         return False, str(exc)[:80]
+    if braced is not None:
+        return _braced_job(plant, floor, braced)
     phase = stabilize(plant.hold, stance, config=plant.config, zmp=plant.zmp, settle_s=HOLD_S)
     if phase.success:
         return True, ""
     return False, (phase.failures[0] if phase.failures else phase.note)[:80]
+
+
+def _braced_job(plant: Any, stance: str, side: str) -> tuple[bool, str]:
+    """Brace the raised ``side`` knuckle on the wall and hold the braced ``stance``
+    :data:`HOLD_S` (:func:`~dexmo.plants.mujoco.brace.hold_braced`)."""
+    phase, brace = brace_endpoint(plant.hold, side, plant.config)
+    if brace is None or not phase.success:
+        return False, (phase.failures[0] if phase.failures else phase.note)[:80]
+    held = hold_braced(plant.hold, stance, brace, plant.config, hold_s=HOLD_S)
+    if held.success:
+        return True, ""
+    return False, (held.failures[0] if held.failures else held.note)[:80]
+
+
+@dataclass
+class BracedRun:
+    """One braced tripod, for the report: whether it held and why not, the floor supports'
+    polygon and the region of static balance with the brace (world floor points), the COM and
+    the brace's touch point at the end, and the hold's trace (time s, brace force N, slide m)."""
+
+    success: bool
+    note: str
+    floor_polygon: list[np.ndarray]
+    braced_region: list[np.ndarray]
+    com: np.ndarray
+    touch: np.ndarray
+    trace: list[tuple[float, float, float]]
+    image: np.ndarray | None = None
+
+
+def braced_run(
+    seed: int = 0,
+    randomize: float = 0.0,
+    terrain: str = "wall:0.35",
+    stabilizer: str = "auto",
+    camera: str | None = "front",
+) -> BracedRun:
+    """Brace the right tripod's left knuckle on the wall and hold it :data:`HOLD_S`, recording
+    what :class:`BracedRun` holds; with a ``camera``, an image of the end (MUJOCO_GL=egl)."""
+    from dexmo.controllers import equilibrium_polygon
+    from dexmo.plants.mujoco.brace import braced_contacts
+    from dexmo.plants.mujoco.stance import contact_points, stance_parts
+
+    plant = _plant(terrain, stabilizer, seed, randomize)
+    plant.execute(Action(STANCE_ACTIONS["right_tripod"]))
+    physics = plant.physics
+    phase, brace = brace_endpoint(plant.hold, "left", plant.config)
+    if brace is None or not phase.success:
+        raise PlantFault(f"braced_run seed {seed}: {phase.note}")
+    trace: list[tuple[float, float, float]] = []
+    held = hold_braced(plant.hold, "right_tripod", brace, plant.config, HOLD_S, trace=trace)
+    rotation = physics.gravity_frame()  # the identity off a ramp: gravity-frame xy = world xy
+    region = equilibrium_polygon(braced_contacts(physics, "right_tripod", brace))
+    floor = contact_points(physics, stance_parts("right_tripod"))
+    image = None
+    if camera is not None:
+        from dexmo.ubot.render import Camera
+
+        cam = Camera(physics, camera, 640, 480)
+        try:
+            image = cam.frame()
+        finally:
+            cam.close()
+    return BracedRun(
+        held.success,
+        held.note,
+        floor,
+        [rotation.T[:2, :2] @ p for p in region],
+        physics.com_ground(),
+        brace.touch,
+        trace,
+        image,
+    )
 
 
 def walk_job(job: tuple[PolicyFile, str, str, int, float, int]) -> dict[str, Any]:

@@ -141,6 +141,13 @@ class Terrain:
             return _box("terrain_wall", size, pos)
         return ""
 
+    def wall_face(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """The wall's face as a world point and its unit normal into the robot (None: no
+        wall). A floor-frame point: the wall stands on the floor, whatever gravity does."""
+        if self.kind != "wall":
+            return None
+        return np.array([0.0, self.value, 0.0]), np.array([0.0, -1.0, 0.0])
+
     def surface_height(self, x: float, y: float, contacts: dict[str, tuple[float, float]]) -> float:
         """Height (m) of the ground under world ``(x, y)`` in the floor's own frame (the ramp's
         floor is level in it), for the placement of :meth:`geoms_xml` from ``contacts``: the top
