@@ -59,4 +59,8 @@ def pushup(
 def register(app: typer.Typer) -> None:
     demo = typer.Typer(help="Small demonstrations of the control basis.", no_args_is_help=True)
     demo.command("pushup")(pushup)
+    from dexmo.cli.brace_cmd import brace_cmd
+    from dexmo.cli.paths import guarded
+
+    demo.command("brace")(guarded(brace_cmd))
     app.add_typer(demo, name="demo")

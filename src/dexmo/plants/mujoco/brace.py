@@ -27,6 +27,7 @@ from dexmo.basis import Controller
 from dexmo.controllers import SurfaceContact, limited_base_step, registered_zmp
 from dexmo.controllers.brace_endpoint import (
     BRACE_LOAD,
+    LOAD_TOLERANCE,
     MAX_PRESS,
     brace_point,
     press_controller,
@@ -83,12 +84,16 @@ class Brace:
 
     def regulate(self, physics: UBotPhysics, tracker: StanceTracker) -> bool:
         """One step of the press: the depth moves by the press's update for the measured
-        normal force, and the tracker's target for the knuckle follows. Converged?"""
-        out = self.press.step(wall_force(physics, self.side))
-        if not self.press.predicate.converged:
+        normal force, and the tracker's target for the knuckle follows. Has the press reached
+        its load? A press whose predicate reads converged because it stalled (no contact: the
+        wall out of reach; the depth at its limit) has not."""
+        force = wall_force(physics, self.side)
+        out = self.press.step(force)
+        loaded = abs(force - self.load) <= LOAD_TOLERANCE
+        if not loaded:
             self.depth = min(MAX_PRESS, max(0.0, self.depth + float(out.delta_tau[0])))
         tracker.targets[self.side] = self.reference
-        return self.press.predicate.converged
+        return loaded
 
 
 def wall_force(physics: UBotPhysics, side: str) -> float:
