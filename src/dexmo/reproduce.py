@@ -26,6 +26,7 @@ SECTIONS = (
     "joint torques of the forward gait",
     "knuckle walking in physics",
     "randomized robots and floors",
+    "terrain (beyond the paper)",
     "report",
 )
 """The sections of a reproduction, in order, as its progress reports them."""
@@ -117,6 +118,14 @@ ROBUSTNESS_SEEDS = {False: (40, 20), True: (4, 2)}
 
 ROBUSTNESS_SEED_BASE = 5000
 """The randomized runs' seeds start this far above the reproduction's seed: seeds no tuning
+used."""
+
+TERRAIN_SEEDS = {False: (10, 5), True: (1, 1)}
+"""Seeds of the terrain stances and walks per terrain and stabilizer, full / ``--quick``
+(:func:`dexmo.analysis.terrain.terrain_summary`; ``benchmarks/terrain.py`` runs 20 and 10)."""
+
+TERRAIN_SEED_BASE = 6000
+"""The terrain runs' seeds start this far above the reproduction's seed: seeds no tuning
 used."""
 
 PHYSICS_RANDOM_TRIALS = {False: 10, True: 2}
@@ -392,5 +401,46 @@ def run_reproduction(
     )
     media["robustness"] = draw_success(results["robustness"], out / "robustness.png")
     step(SECTIONS[9])
+    results["terrain"] = terrain(out, seed, quick, media, backend, address)
+    step(SECTIONS[10])
     write_report(out, results, media)
     return results
+
+
+def terrain(
+    out: Path,
+    seed: int,
+    quick: bool,
+    media: dict[str, Path],
+    backend: str = "local",
+    address: str | None = None,
+) -> dict[str, Any]:
+    """Beyond the paper (Sec. V-B, issue 32): stances and forward walks on each terrain with
+    the ZMP and the moment-residual stabilizers (:func:`dexmo.analysis.terrain.terrain_summary`),
+    the regions of static balance (figure) and a tripod braced on a wall (figure, with a
+    picture where rendering is available)."""
+    from dexmo.analysis.robustness import quasistatic_policies
+    from dexmo.analysis.terrain import braced_run, terrain_summary
+    from dexmo.report.balance_figure import draw_balance_regions
+    from dexmo.report.brace_figure import draw_braced_tripod
+    from dexmo.ubot.render import RenderingUnavailable
+
+    n_stance, n_walk = TERRAIN_SEEDS[quick]
+    first = seed + TERRAIN_SEED_BASE
+    summary = terrain_summary(
+        range(first, first + n_stance),
+        range(first, first + n_walk),
+        quasistatic_policies(seed)["forward"],
+        workers=PHYSICS_WORKERS,
+        backend=backend,
+        address=address,
+    )
+    media["balance_regions"] = draw_balance_regions(out / "balance_regions.png")
+    try:
+        run = braced_run(first, 1.0)
+    except RenderingUnavailable:
+        run = braced_run(first, 1.0, camera=None)
+    title = f"right tripod braced on a wall 0.35 m to the left (seed {first}, randomized robot)"
+    media["braced_tripod"] = draw_braced_tripod(run, out / "braced_tripod.png", title)
+    summary["braced_demo"] = {"seed": first, "held": run.success, "note": run.note}
+    return summary

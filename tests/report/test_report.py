@@ -42,6 +42,21 @@ def test_results_are_reproducible_for_the_same_seed(quick_report, tmp_path):
     assert all(set(v) == {"0", "0.5", "1", "1.5"} for v in robust["success"].values())
     assert robust["success"]["tour"]["0"] == 1.0  # level 0 is the nominal robot
     assert min(robust["tour_seeds"]) >= 5000  # seeds no tuning used
+    terrain = first["terrain"]  # beyond the paper: both stabilizers on every terrain
+    assert set(terrain["terrains"]) == {
+        "block:0.05",
+        "ramp:5",
+        "ramp:-5",
+        "platform:0.05",
+        "wall:0.35",
+    }
+    for by_stabilizer in terrain["terrains"].values():
+        assert set(by_stabilizer) == {"zmp", "moment_residual"}
+    assert (
+        "right_tripod_braced" in terrain["terrains"]["wall:0.35"]["moment_residual"]["stances_held"]
+    )
+    assert min(terrain["stance_seeds"]) >= 6000
+    assert terrain["braced_demo"]["held"], terrain["braced_demo"]["note"]
 
 
 def test_report_opens_in_chromium_with_table_figures_video_and_no_console_errors(
@@ -60,11 +75,14 @@ def test_report_opens_in_chromium_with_table_figures_video_and_no_console_errors
         "fig5-strip",
         "fig8-mujoco",
         "robustness-figure",
+        "balance-regions",
+        "braced-tripod",
     ):
         assert f'id="{figure}"' in check.dom, figure
     assert "<video" in check.dom
     assert 'id="plants"' in check.dom  # both plants side by side
     assert 'id="robustness"' in check.dom and "level 1.5" in check.dom
+    assert 'id="terrain"' in check.dom and "moment residual" in check.dom
     assert 'id="walk-forward-video"' in check.dom and 'id="walk-rotate-video"' in check.dom
     assert check.dom.count("<video") == 3
     assert 'id="tour"' in check.dom and "push-up to quadruped" in check.dom

@@ -200,3 +200,57 @@ def both_knuckles_raised_ground(physics: UBotPhysics) -> bool:
         if side not in loaded or physics.ground_height(float(k[0]), float(k[1])) <= 0.0:
             return False
     return True
+
+
+REPORT_TERRAINS = ("block:0.05", "ramp:5", "ramp:-5", "platform:0.05", "wall:0.35")
+"""The terrains the reproduction report measures (issue 32's demonstrations)."""
+
+STABILIZERS = ("zmp", "moment_residual")
+"""The paper's stance stabilizer and the moment-residual one, side by side."""
+
+
+def terrain_summary(
+    stance_seeds: range,
+    walk_seeds: range,
+    policy: PolicyFile,
+    terrains: tuple[str, ...] = REPORT_TERRAINS,
+    workers: int = 2,
+    backend: str = "local",
+    address: str | None = None,
+) -> dict[str, Any]:
+    """Per terrain and stabilizer, the stances held :data:`HOLD_S` (each stance of
+    :data:`STANCE_ACTIONS`, and beside a wall :data:`BRACED_STANCES`, on ``stance_seeds``) and
+    the 50-action forward walks of ``policy`` on ``walk_seeds``: how many succeed (at least
+    0.3 m, no fall), their mean gain and their falls. Jobs go through
+    :func:`dexmo.learn.backend.map_in_order` (a local pool, or Ray)."""
+    from dexmo.learn.backend import map_in_order
+
+    table: dict[str, Any] = {}
+    for terrain in terrains:
+        stances = [*STANCE_ACTIONS, *(BRACED_STANCES if terrain.startswith("wall") else ())]
+        for stabilizer in STABILIZERS:
+            jobs = [(terrain, stabilizer, st, s, 0.0) for st in stances for s in stance_seeds]
+            held = map_in_order(stance_job, jobs, backend=backend, workers=workers, address=address)
+            walks = map_in_order(
+                walk_job,
+                [(policy, terrain, stabilizer, s, 0.0, 50) for s in walk_seeds],
+                backend=backend,
+                workers=workers,
+                address=address,
+            )
+            n = len(stance_seeds)
+            table.setdefault(terrain, {})[stabilizer] = {
+                "stances_held": {
+                    st: sum(ok for ok, _ in held[i * n : (i + 1) * n])
+                    for i, st in enumerate(stances)
+                },
+                "walks_succeeded": sum(w["falls"] == 0 and w["forward_m"] >= 0.3 for w in walks),
+                "walk_gain_m": float(np.mean([w["forward_m"] for w in walks])),
+                "walk_falls": int(sum(w["falls"] for w in walks)),
+            }
+    return {
+        "stance_seeds": list(stance_seeds),
+        "walk_seeds": list(walk_seeds),
+        "hold_s": HOLD_S,
+        "terrains": table,
+    }

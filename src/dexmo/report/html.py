@@ -274,6 +274,41 @@ def _robustness_section(results: dict[str, Any], media: dict[str, Path]) -> str:
 """
 
 
+def _terrain_section(results: dict[str, Any], media: dict[str, Path]) -> str:
+    from dexmo.report.results_page import TERRAIN_COLUMNS, terrain_rows
+
+    data = results.get("terrain")
+    if not data:
+        return ""
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in TERRAIN_COLUMNS)
+    rows = "".join(
+        "<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>"
+        for row in terrain_rows(data)
+    )
+    figures = ""
+    if "balance_regions" in media:
+        figures += _figure(
+            media["balance_regions"],
+            "Where the robot can balance: the hull of the contacts (what the ZMP stabilizer "
+            "assumes) and the region of static balance of the moment-residual stabilizer, on the "
+            "flat floor, a block, beside a wall and on a slippery ramp.",
+            "balance-regions",
+        )
+    if "braced_tripod" in media:
+        demo = data.get("braced_demo", {})
+        figures += _figure(
+            media["braced_tripod"],
+            f"A tripod braced on a wall (seed {demo.get('seed')}): the robot at the end of its "
+            "5 s hold, the region the brace adds, and the brace's force and slide.",
+            "braced-tripod",
+        )
+    return f"""<h2>Beyond the paper: terrain</h2>
+<p>The paper's future work (Sec. V-B): stances on non-coplanar contacts with a moment-residual stabilizer. Each terrain with the paper's ZMP stabilizer and the moment-residual one: stances held 5 s on {len(data["stance_seeds"])} seeds, 50-action forward walks on {len(data["walk_seeds"])}, none used for tuning.</p>
+<table id="terrain"><thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>
+{figures}
+"""
+
+
 def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> Path:
     """Write ``out/report.html`` from ``results`` (the results.json dictionary) and media files."""
     table = [_row(row) for row in comparison_rows(results)]
@@ -372,7 +407,7 @@ def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> 
 {_figure(out / results["figures"]["files"]["fig8"], "Fig. 8 reproduction: cumulative translation and rotation against number of actions.", "fig8")}
 
 {_physics_section(results, media)}
-{_robustness_section(results, media)}
+{_robustness_section(results, media)}{_terrain_section(results, media)}
 
 <h2>Environment</h2>
 <table id="environment"><tbody>

@@ -64,6 +64,7 @@ def results_markdown(results: dict[str, Any]) -> str:
     lines += _tour(results)
     lines += _torques(results)
     lines += _robustness(results)
+    lines += _terrain(results)
     return "\n".join(lines) + "\n"
 
 
@@ -85,6 +86,63 @@ def _robustness(results: dict[str, Any]) -> list[str]:
         f"policies on {len(data['walk_seeds'])}, from seed {data['tour_seeds'][0]} on.",
         "",
         *_table(("behaviour", *(f"level {v}" for v in levels)), rows),
+    ]
+
+
+STABILIZER_NAMES = {"zmp": "ZMP (the paper's)", "moment_residual": "moment residual"}
+"""How the report names the two stance stabilizers."""
+
+
+def terrain_rows(data: dict[str, Any]) -> list[tuple[str, ...]]:
+    """One row per terrain and stabilizer of :func:`dexmo.analysis.terrain.terrain_summary`:
+    the stances held, the walks that succeed, their mean gain and falls."""
+    n_stance, n_walk = len(data["stance_seeds"]), len(data["walk_seeds"])
+    rows: list[tuple[str, ...]] = []
+    for terrain, by_stabilizer in data["terrains"].items():
+        for stabilizer, r in by_stabilizer.items():
+            held = ", ".join(
+                f"{name.replace('_', ' ')} {k}/{n_stance}" for name, k in r["stances_held"].items()
+            )
+            rows.append(
+                (
+                    terrain,
+                    STABILIZER_NAMES.get(stabilizer, stabilizer),
+                    held,
+                    f"{r['walks_succeeded']}/{n_walk}",
+                    f"{r['walk_gain_m']:+.2f} m",
+                    str(r["walk_falls"]),
+                )
+            )
+    return rows
+
+
+TERRAIN_COLUMNS = (
+    "terrain",
+    "stabilizer",
+    "stances held 5 s",
+    "forward walks",
+    "mean gain",
+    "falls",
+)
+
+
+def _terrain(results: dict[str, Any]) -> list[str]:
+    data = results.get("terrain")
+    if not data:
+        return []
+    demo = data.get("braced_demo", {})
+    held = "held" if demo.get("held") else "did not hold"
+    return [
+        "",
+        "## Beyond the paper: terrain (Sec. V-B, issue 32)",
+        "",
+        "The paper's ZMP stabilizer beside the moment-residual one (dexmo.controllers."
+        f"moment_residual) on each terrain: stances on {len(data['stance_seeds'])} seeds, "
+        f"50-action forward walks (at least 0.3 m, no fall) on {len(data['walk_seeds'])}, "
+        f"from seed {data['stance_seeds'][0]} on. The braced tripod of seed {demo.get('seed')} "
+        f"(randomized robot) {held}: {demo.get('note', '')}.",
+        "",
+        *_table(TERRAIN_COLUMNS, terrain_rows(data)),
     ]
 
 
