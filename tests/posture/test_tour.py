@@ -56,8 +56,8 @@ def test_every_phase_holds_from_seeded_initial_conditions(seed):
     assert not any(p["fell"] for p in phases)
     for phase in phases:
         assert phase["failures"] == []
-        if phase["name"].startswith(("stabilize", "raise", "place")):
-            assert phase["slip_m"] <= SLIP_LIMIT, phase["name"]
+        if phase["slip_m"] is not None and phase["name"] != SQUARING:
+            assert phase["slip_m"] <= SLIP_LIMIT, phase["name"]  # judged in every phase
         if phase["name"] in VERTICAL_START_PUSHUPS:
             assert phase["worst_forelimb_deviation_rad"] <= FORELIMB_BOUND, phase["name"]
         if phase["name"].startswith("stabilize"):
@@ -65,6 +65,26 @@ def test_every_phase_holds_from_seeded_initial_conditions(seed):
     balance = phases[TOUR_PHASES.index("upright balancing (LQR, 5 s, push)")]
     assert "push 40 N" in balance["note"]
     assert worst[0] <= MAX_SELF_PENETRATION  # arms collide with the wheels and trunk
+
+
+SQUARING = "square the quadruped (theta1_ref = pi/6)"
+"""The one phase whose knuckle slip is reported, not judged (dexmo.posture.tour says why)."""
+
+
+def test_a_push_up_that_slides_a_knuckle_past_the_limit_fails(monkeypatch):
+    from dexmo.posture import phases
+    from dexmo.posture.pushup_physics import PushupRun
+
+    def sliding(_physics, ref):
+        return PushupRun(ref, True, 1.0, 0.0, 0.0, {}, False, slip_m=SLIP_LIMIT + 0.005)
+
+    monkeypatch.setattr(phases, "run_pushup", sliding)
+    monkeypatch.setattr(phases, "com_zmp_distance", lambda _physics: None)
+    judged = phases.pushup_phase("push-up", None, 0.5)
+    assert not judged.success
+    assert judged.failures == ["a held knuckle slid 2.5 cm (limit 2 cm)"]
+    reported = phases.pushup_phase(SQUARING, None, 0.5, judge_slip=False)
+    assert reported.success and reported.slip_m == pytest.approx(SLIP_LIMIT + 0.005)
 
 
 def test_a_failed_phase_lists_the_phases_that_did_not_run():

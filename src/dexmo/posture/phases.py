@@ -11,6 +11,7 @@ import numpy as np
 
 from dexmo.knuckle.vocabulary import SIDES
 from dexmo.plants.mujoco import Phase
+from dexmo.plants.mujoco.checks import slip_failure
 from dexmo.plants.mujoco.phase import KnuckleSlip, PhaseMonitor
 from dexmo.posture.balance import BalanceController
 from dexmo.posture.pushup import VERTICAL_TILT
@@ -89,13 +90,14 @@ def move_arms(
     return monitor.peak_dict()
 
 
-def pushup_phase(name: str, physics: UBotPhysics, ref: float) -> Phase:
+def pushup_phase(name: str, physics: UBotPhysics, ref: float, judge_slip: bool = True) -> Phase:
+    """The push-up to body tilt ``ref`` as a tour phase, failed by a theta1 error, a fall, or
+    (``judge_slip``) a loaded knuckle sliding more than the slip limit."""
     run = run_pushup(physics, ref)
     failures = [] if run.success else [f"{name}: theta1 error {run.final_theta1_error_rad:.3f}"]
     failures += ["fell"] if run.fell else []
-    # slip is reported, not judged: the push-up moves the wheels against the knuckles by the
-    # closed-chain model (squaring slid them up to 2.9 cm, seeds 100-199), and rising to
-    # vertical unloads them gradually (up to 7 cm while lightly loaded)
+    if judge_slip:
+        failures += slip_failure(run.slip_m)
     return Phase(
         name,
         not failures,
@@ -201,6 +203,7 @@ def brace_phase(physics: UBotPhysics) -> Phase:
         slip.sample()
     failures = [] if braced else ["four-point brace: a knuckle does not take load"]
     failures += ["fell"] if body_down(physics) else []
+    failures += slip_failure(slip.slip)
     return Phase(
         "four-point brace, LQR off",
         not failures,
