@@ -118,7 +118,9 @@ def braced_run(
         raise PlantFault(f"braced_run seed {seed}: {phase.note}")
     trace: list[tuple[float, float, float]] = []
     held = hold_braced(plant.hold, "right_tripod", brace, plant.config, HOLD_S, trace=trace)
-    rotation = physics.gravity_frame()  # the identity off a ramp: gravity-frame xy = world xy
+    # gravity-frame xy to world xy: exact beside a wall on level gravity, within a few mm
+    # under the randomized floor tilt (at most 2 degrees at level 1)
+    rotation = physics.gravity_frame()
     region = equilibrium_polygon(braced_contacts(physics, "right_tripod", brace))
     floor = contact_points(physics, stance_parts("right_tripod"))
     image = None

@@ -36,7 +36,7 @@ from dexmo.controllers.brace_endpoint import (
 from dexmo.controllers.execution import StageEnd, converged, run_stage, timed_out
 from dexmo.plants.mujoco.checks import SLIP_LIMIT, NearFallWatch, slip_failure, stance_failures
 from dexmo.plants.mujoco.config import DEFAULT_MUJOCO, MuJoCoConfig
-from dexmo.plants.mujoco.endpoints import _move_knuckle
+from dexmo.plants.mujoco.endpoints import move_knuckle
 from dexmo.plants.mujoco.phase import Phase, PhaseMonitor
 from dexmo.plants.mujoco.stance import (
     PhysicsStance,
@@ -128,17 +128,15 @@ def braced_balance_point(
     brace: Brace,
     margin: float,
     config: MuJoCoConfig = DEFAULT_MUJOCO,
-    goal: np.ndarray | None = None,
 ) -> np.ndarray:
     """The balance point the ``config``'s stabilizer registers for the braced stance: the point
-    nearest ``goal`` (default the COM) ``margin`` inside the moment-residual region of the
-    floor supports and the brace, or, for the ZMP stabilizer, inside the support polygon with
-    the brace's contact taken as a floor point (module docstring)."""
+    nearest the COM ``margin`` inside the moment-residual region of the floor supports and the
+    brace, or, for the ZMP stabilizer, inside the support polygon with the brace's contact
+    taken as a floor point (module docstring)."""
     if uses_moment_residual(physics, config):
-        return balance_point(physics, braced_contacts(physics, stance, brace), margin, goal)
+        return balance_point(physics, braced_contacts(physics, stance, brace), margin)
     points = contact_points(physics, (*stance_parts(stance), f"{brace.side}_knuckle"))
-    target = physics.com_ground() if goal is None else np.asarray(goal, dtype=float)
-    return registered_zmp(target, points, margin)
+    return registered_zmp(physics.com_ground(), points, margin)
 
 
 def brace_endpoint(
@@ -161,7 +159,7 @@ def brace_endpoint(
     brace = Brace(side, touch, normal, load)
     off = touch + STANDOFF * normal
     approach = [start, np.array([start[0], start[1], touch[2]]), off, touch]
-    monitor, fall = _move_knuckle(hold, side, approach, 0.0, name, config)
+    monitor, fall = move_knuckle(hold, side, approach, 0.0, name, config)
     failures = [] if fall is None else [fall]
     if fall is None:
         tracker = hold.tracker(config.stance_tilt)
@@ -302,19 +300,18 @@ def hold_braced(
     brace: Brace,
     config: MuJoCoConfig = DEFAULT_MUJOCO,
     hold_s: float = 5.0,
-    goal: np.ndarray | None = None,
     max_time: float = 12.0,
     trace: list[tuple[float, float, float]] | None = None,
 ) -> Phase:
-    """Register the braced stance's balance point (nearest ``goal``, default the COM,
-    :func:`braced_balance_point`), stabilize to it and hold ``hold_s`` with the press running,
-    then judge the braced stance (module docstring). ``stance`` is the stance of the floor
+    """Register the braced stance's balance point (:func:`braced_balance_point`), stabilize to
+    it and hold ``hold_s`` with the press running, then judge the braced stance (module
+    docstring). ``stance`` is the stance of the floor
     supports (a tripod: ``right_tripod`` for a left brace). A ``trace`` list gets, per control
     period, (time s, brace force N, brace slide m)."""
     physics = hold.physics
     name = f"hold {stance.replace('_', ' ')} braced on the {brace.side} knuckle"
     try:
-        zmp = braced_balance_point(physics, stance, brace, config.zmp_margin, config, goal)
+        zmp = braced_balance_point(physics, stance, brace, config.zmp_margin, config)
     except ValueError as exc:
         why = f"{name}: {exc}"
         return Phase(name, False, 0.0, note=why, failures=[why])

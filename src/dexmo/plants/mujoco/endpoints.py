@@ -120,7 +120,7 @@ class _CarryLoop:
         return None
 
 
-def _move_knuckle(
+def move_knuckle(
     hold: StanceHold,
     side: str,
     path: list[np.ndarray],
@@ -171,7 +171,7 @@ def raise_endpoint(
         return Phase(name, False, 0.0, note=why, failures=[why])
     start = physics.knuckle_position(side)
     top = start + np.array([0.0, 0.0, config.raised_height])
-    monitor, fall = _move_knuckle(hold, side, [start, top], hold_s, name, config, True)
+    monitor, fall = move_knuckle(hold, side, [start, top], hold_s, name, config, True)
     height = physics.knuckle_height(side)
     failures = [] if fall is None else [fall]
     if height < physics.params.knuckle_radius + config.raised_height / 2:
@@ -236,7 +236,7 @@ def place_endpoint(
     down = np.array([ground[0], ground[1], physics.params.knuckle_radius - PRESS])
     carry = float(np.linalg.norm(above[:2] - start[:2])) > CARRY_MIN
     path = [start, above, down] if carry else [start, down]
-    monitor, fall = _move_knuckle(hold, side, path, 0.3, name, config, until_loaded=True)
+    monitor, fall = move_knuckle(hold, side, path, 0.3, name, config, until_loaded=True)
     failures = [] if fall is None else [fall]
     if side not in loaded_knuckles(physics, config):
         failures.append(f"{name}: the knuckle does not take load")

@@ -132,21 +132,15 @@ def stance_balance_point(physics: UBotPhysics, stance: str, margin: float) -> np
 
 
 def balance_point(
-    physics: UBotPhysics,
-    contacts: list[SurfaceContact],
-    margin: float,
-    goal: np.ndarray | None = None,
+    physics: UBotPhysics, contacts: list[SurfaceContact], margin: float
 ) -> np.ndarray:
-    """The point nearest ``goal`` (a world floor point; default the COM) ``margin`` inside the
-    region where ``contacts`` (gravity frame, :func:`surface_contacts`) hold the robot
+    """The point nearest the COM ``margin`` inside the region where ``contacts`` (gravity frame,
+    :func:`surface_contacts`) hold the robot
     (:func:`~dexmo.controllers.moment_residual.registered_balance_point`), as a world floor
     point: carried along gravity down to the floor."""
     rotation = physics.gravity_frame()
-    if goal is None:
-        target = (rotation @ physics.com())[:2]
-    else:
-        target = (rotation @ np.array([goal[0], goal[1], 0.0]))[:2]
-    point = registered_balance_point(target, contacts, margin)
+    com = rotation @ physics.com()
+    point = registered_balance_point(com[:2], contacts, margin)
     # the weight's line through the point: world w = R^T (x, y, t), on the floor where w_z = 0
     back = rotation.T
     t = -float(back[2, :2] @ point) / float(back[2, 2])
