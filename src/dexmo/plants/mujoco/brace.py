@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from dexmo.basis import Controller
-from dexmo.controllers import SurfaceContact, limited_base_step, registered_zmp
+from dexmo.controllers import SurfaceContact, registered_zmp
 from dexmo.controllers.brace_endpoint import (
     BRACE_LOAD,
     LOAD_TOLERANCE,
@@ -36,10 +36,11 @@ from dexmo.controllers.brace_endpoint import (
 from dexmo.controllers.execution import StageEnd, converged, run_stage, timed_out
 from dexmo.plants.mujoco.checks import SLIP_LIMIT, NearFallWatch, slip_failure, stance_failures
 from dexmo.plants.mujoco.config import DEFAULT_MUJOCO, MuJoCoConfig
-from dexmo.plants.mujoco.endpoints import move_knuckle
+from dexmo.plants.mujoco.endpoints import endpoint_phase, move_knuckle
 from dexmo.plants.mujoco.phase import Phase, PhaseMonitor
 from dexmo.plants.mujoco.stance import (
     PhysicsStance,
+    _StabilizerLoop,
     balance_point,
     contact_points,
     control_period,
@@ -72,6 +73,8 @@ class Brace:
     normal: np.ndarray
     load: float = BRACE_LOAD
     depth: float = 0.0
+    force: float = 0.0
+    """The wall's normal force (N) on the knuckle when the press last regulated."""
     press: Controller = field(init=False)
 
     def __post_init__(self) -> None:
@@ -87,7 +90,7 @@ class Brace:
         normal force, and the tracker's target for the knuckle follows. Has the press reached
         its load? A press whose predicate reads converged because it stalled (no contact: the
         wall out of reach; the depth at its limit) has not."""
-        force = wall_force(physics, self.side)
+        force = self.force = wall_force(physics, self.side)
         out = self.press.step(force)
         loaded = abs(force - self.load) <= LOAD_TOLERANCE
         if not loaded:
@@ -174,20 +177,9 @@ def brace_endpoint(
                 f"{name}: pressed {wall_force(physics, side):.0f} N of {load:.0f} N "
                 f"in {PRESS_S:.0f} s"
             )
-    failures += slip_failure(monitor.slip)
     force = wall_force(physics, side)
-    note = "; ".join(failures) or f"pressing {force:.0f} N, {brace.depth * 100:.1f} cm deep"
-    phase = Phase(
-        name,
-        not failures,
-        monitor.elapsed,
-        peak_torques_nm=monitor.peak_dict(),
-        saturated_s=monitor.saturated_s,
-        fell=physics.body_on_floor(),
-        note=note,
-        slip_m=monitor.slip,
-        failures=failures,
-    )
+    note = f"pressing {force:.0f} N, {brace.depth * 100:.1f} cm deep"
+    phase = endpoint_phase(physics, name, monitor, failures, note)
     return phase, brace
 
 
@@ -233,10 +225,10 @@ class _BraceSlip:
         self.slip = max(self.slip, float(np.linalg.norm(moved)))
 
 
-class _BracedLoop:
-    """The braced stance's :class:`~dexmo.controllers.execution.StageLoop`: while the
-    stabilizer has not converged, its update moves the desired base; every period the press
-    regulates the brace; after convergence the base stays and the hold runs ``hold_s``."""
+class _BracedLoop(_StabilizerLoop):
+    """The braced stance's :class:`~dexmo.controllers.execution.StageLoop`: the stabilizer's
+    loop (:class:`~dexmo.plants.mujoco.stance._StabilizerLoop`) until it converges, then the
+    base stays and the hold runs ``hold_s``; every period the press regulates the brace."""
 
     def __init__(
         self,
@@ -250,20 +242,11 @@ class _BracedLoop:
         max_time: float,
         hold_s: float,
     ) -> None:
-        self.controller, self.context, self.tracker, self.brace = (
-            controller,
-            context,
-            tracker,
-            brace,
-        )
-        self.monitor, self.watch, self.config = monitor, watch, config
-        self.max_time, self.hold_s = max_time, hold_s
-        self.period = config.control_period_steps
-        dt = self.period * tracker.physics.timestep
-        self.max_forward, self.max_turn = config.max_base_speed * dt, config.max_turn_rate * dt
+        super().__init__(controller, context, tracker, monitor, watch, config, max_time)
+        self.brace, self.hold_s = brace, hold_s
+        dt = config.control_period_steps * tracker.physics.timestep
         self.max_periods = math.ceil((max_time + hold_s) / dt) + 2
         self.slip = _BraceSlip(tracker.physics, brace.side)
-        self.step = (0.0, 0.0)
         self.converged_at: float | None = None
         self.forces: list[float] = []
         self.trace: list[tuple[float, float, float]] | None = None
@@ -272,26 +255,19 @@ class _BracedLoop:
     def update(self) -> StageEnd | None:
         physics, elapsed = self.tracker.physics, self.monitor.elapsed
         self.brace.regulate(physics, self.tracker)
-        self.forces.append(wall_force(physics, self.brace.side))
+        self.forces.append(self.brace.force)
         self.slip.sample()
         if self.trace is not None:
             self.trace.append((elapsed, self.forces[-1], self.slip.slip))
         if self.converged_at is None:
-            out = self.controller.step(self.context)
-            if self.controller.predicate.converged:
-                self.converged_at = elapsed
-                self.step = (0.0, 0.0)
-            elif elapsed >= self.max_time:
-                return timed_out(f"{self.max_time:.0f} s")
-            else:
-                self.step = limited_base_step(out.delta_tau, self.max_forward, self.max_turn)
-        if self.converged_at is not None and elapsed - self.converged_at >= self.hold_s:
+            end = super().update()  # sets the base step while the stabilizer runs
+            if end is None or end.kind != "converged":
+                return end
+            self.converged_at = elapsed
+            self.step = (0.0, 0.0)
+        if elapsed - self.converged_at >= self.hold_s:
             return converged("held")
         return None
-
-    def apply(self) -> str | None:
-        self.tracker.move_base(*self.step)
-        return control_period(self.tracker, self.monitor, self.watch, self.period)
 
 
 def hold_braced(

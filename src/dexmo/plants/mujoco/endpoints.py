@@ -177,7 +177,7 @@ def raise_endpoint(
     if height < physics.params.knuckle_radius + config.raised_height / 2:
         failures.append(f"{name}: knuckle centre only {height:.3f} m up")
     note = f"support margin {margin * 100:.1f} cm; knuckle centre {height:.3f} m up"
-    return _endpoint_phase(physics, name, monitor, failures, note)
+    return endpoint_phase(physics, name, monitor, failures, note)
 
 
 def place_target_world(
@@ -242,12 +242,12 @@ def place_endpoint(
         failures.append(f"{name}: the knuckle does not take load")
     miss = float(np.linalg.norm(physics.knuckle_position(side)[:2] - ground))
     note = f"placed {miss * 100:.1f} cm from its target"
-    phase = _endpoint_phase(physics, name, monitor, failures, note)
+    phase = endpoint_phase(physics, name, monitor, failures, note)
     phase.miss_m = miss
     return phase
 
 
-def _endpoint_phase(
+def endpoint_phase(
     physics: UBotPhysics, name: str, monitor: PhaseMonitor, failures: list[str], note: str
 ) -> Phase:
     """The phase of an endpoint move: its failures and the held knuckles' slip, or ``note``."""
