@@ -74,7 +74,8 @@ def test_on_a_ramp_the_balance_point_lies_where_the_weights_line_meets_the_floor
     [
         (["tour", "--terrain", "stairs:0.1"], "unknown terrain 'stairs:0.1'"),
         (["walk", "--terrain", "ramp:30"], "must lie in [-15, 15] deg"),
-        (["learn", "--terrain", "block:0.05"], "terrain needs --plant mujoco"),
+        (["learn", "--terrain", "wall:0.35"], "the quasi-static plant has no brace"),
+        (["walk", "--plant", "quasistatic", "--terrain", "block:0.1"], "cannot step onto"),
         (["sweep", "--plant", "mujoco", "--stabilizer", "lqr"], "choose one of auto, zmp"),
     ],
 )
@@ -102,8 +103,11 @@ def test_the_environment_takes_a_terrain_and_refuses_a_bad_one():
     env = gym.make("dexmo/KnuckleWalk-v0", plant="mujoco", terrain="block:0.05")
     assert env.unwrapped.plant.physics.terrain == BLOCK
     env.close()
-    with pytest.raises(ValueError, match="terrain needs plant='mujoco'"):
-        gym.make("dexmo/KnuckleWalk-v0", terrain="ramp:5")
+    with pytest.raises(ValueError, match="the quasi-static plant has no brace"):
+        gym.make("dexmo/KnuckleWalk-v0", terrain="wall:0.35")
+    env = gym.make("dexmo/KnuckleWalk-v0", terrain="ramp:5")
+    assert env.unwrapped.plant.config.terrain == Terrain("ramp", 5.0)
+    env.close()
     with pytest.raises(TypeError, match="terrain must be a string"):
         gym.make("dexmo/KnuckleWalk-v0", terrain=0.05)
     with pytest.raises(ValueError, match="unknown terrain"):

@@ -45,7 +45,7 @@ def check_randomize(randomize: float) -> None:
 TERRAIN_HELP = (
     "Ground under the robot: flat, block:H (a box H m high under the left knuckle), "
     "platform:H (a raised floor 0.15 m ahead), ramp:DEG (uphill along the heading) or "
-    "wall:D (a wall D m to the left); dexmo.ubot.terrain."
+    "wall:D (a wall D m to the left; MuJoCo plant only); dexmo.ubot.terrain."
 )
 
 STABILIZER_HELP = (
@@ -55,26 +55,29 @@ STABILIZER_HELP = (
 
 
 def checked_terrain(text: str, plant: str = "mujoco") -> Terrain:
-    """The ``--terrain`` named by ``text``, or exit 2 naming what is wrong with it; a terrain
-    other than the flat floor only on the simulated robot."""
+    """The ``--terrain`` named by ``text``, or exit 2 naming what is wrong with it; on the
+    quasi-static plant, only the terrains its geometry models
+    (:class:`~dexmo.plants.quasistatic.QuasiStaticConfig`: no wall)."""
     from dexmo.ubot.terrain import Terrain
 
     try:
         terrain = Terrain.parse(text)
     except ValueError as exc:
         raise fail(f"--terrain: {exc}") from None
-    if not terrain.flat and plant != "mujoco":
-        raise fail(
-            f"--terrain {terrain.spec}: terrain needs --plant mujoco (the {plant} plant's "
-            "geometry is the flat floor of Fig. 4)"
-        )
+    if plant == "quasistatic" and not terrain.flat:
+        from dexmo.plants.quasistatic import QuasiStaticConfig
+
+        try:
+            QuasiStaticConfig(terrain=terrain)
+        except ValueError as exc:
+            raise fail(f"--terrain {terrain.spec}: {exc}") from None
     return terrain
 
 
 def checked_stabilizer(name: str) -> str:
     """The :attr:`~dexmo.plants.mujoco.config.MuJoCoConfig.stabilizer` that ``--stabilizer``
     names (``moment-residual`` is ``moment_residual``), or exit 2 naming the choices."""
-    from dexmo.plants.mujoco.config import STABILIZERS
+    from dexmo.controllers import STABILIZERS
 
     value = name.replace("-", "_")
     if value not in STABILIZERS:
@@ -126,7 +129,9 @@ class PlantChoice:
             )
         from dexmo.plants.quasistatic import QuasiStaticConfig, QuasiStaticFactory
 
-        return QuasiStaticFactory(QuasiStaticConfig(rules=rules))
+        return QuasiStaticFactory(
+            QuasiStaticConfig(rules=rules, terrain=self.terrain, stabilizer=self.stabilizer)
+        )
 
 
 def checked_plant(

@@ -17,8 +17,9 @@ MAX_ACTIONS = 10_000
 """Actions one walk may ask for (about two hours of simulated walking)."""
 
 
-def _policy(path: Path | None, task: str | None, seed: int) -> Any:
-    """The policy file at ``path``, or the greedy policy learned now on the quasi-static plant."""
+def _policy(path: Path | None, task: str | None, seed: int, terrain: Any) -> Any:
+    """The policy file at ``path``, or the greedy policy learned now on the quasi-static plant,
+    on ``terrain`` where that plant models it (every terrain but the wall)."""
     from dexmo.learn.policy_file import PolicyFile, PolicyFileError
 
     if path is not None:
@@ -31,10 +32,13 @@ def _policy(path: Path | None, task: str | None, seed: int) -> Any:
         return policy
     from dexmo.knuckle.reachability import KnuckleMDP
     from dexmo.learn.experiment import learn
-    from dexmo.plants.quasistatic import QuasiStaticPlant
+    from dexmo.plants.quasistatic import QuasiStaticConfig, QuasiStaticPlant
+    from dexmo.ubot.terrain import FLAT
 
+    config = QuasiStaticConfig(terrain=terrain if terrain.kind != "wall" else FLAT)
     mdp = KnuckleMDP()
-    return PolicyFile.from_result(learn(QuasiStaticPlant(), task or "forward", seed=seed), mdp)
+    plant = QuasiStaticPlant(config=config)
+    return PolicyFile.from_result(learn(plant, task or "forward", seed=seed), mdp)
 
 
 def walk_cmd(
@@ -46,7 +50,7 @@ def walk_cmd(
         None,
         "--policy",
         help="Policy JSON (dexmo learn --save-policy); default: learn one now "
-        "on the quasi-static plant with --seed.",
+        "on the quasi-static plant with --seed, on --terrain (the flat floor for a wall).",
     ),
     actions: int = typer.Option(50, min=1, max=MAX_ACTIONS, help="Actions to run."),
     seed: int = typer.Option(0, min=0, help="Seed of the randomized initial quadruped."),
@@ -67,7 +71,7 @@ def walk_cmd(
         if plant != "mujoco":
             raise fail("--video needs --plant mujoco")
         check_output_file(video, "--video", (".mp4",))
-    chosen = _policy(policy, task, seed)
+    chosen = _policy(policy, task, seed, choice.terrain)
     from dexmo.knuckle.transitions import get_rules
     from dexmo.learn.walk import walk
 

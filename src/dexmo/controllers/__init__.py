@@ -6,12 +6,15 @@ them. Their shared numbers live in :mod:`dexmo.controllers.parameters`."""
 from dexmo.controllers.context import ArmContext, StanceContext
 from dexmo.controllers.frames import forward_axis, to_base, to_world
 from dexmo.controllers.moment_residual import (
+    STABILIZERS,
     SurfaceContact,
     balancing_forces,
     equilibrium_polygon,
+    floor_balance_point,
     moment_residual,
     moment_residual_stabilizer,
     registered_balance_point,
+    runs_moment_residual,
 )
 from dexmo.controllers.motion import (
     DIRECTION,
@@ -43,6 +46,7 @@ __all__ = [
     "DEFAULT_CONTROL",
     "DIRECTION",
     "MOTIONS",
+    "STABILIZERS",
     "STABILIZER_RESOURCE",
     "TABLE_I_MOTIONS",
     "ArmContext",
@@ -54,9 +58,11 @@ __all__ = [
     "SurfaceContact",
     "balancing_forces",
     "equilibrium_polygon",
+    "floor_balance_point",
     "moment_residual",
     "moment_residual_stabilizer",
     "registered_balance_point",
+    "runs_moment_residual",
     "forward_axis",
     "height_controller",
     "limited_base_step",

@@ -52,7 +52,7 @@ from dexmo.basis import (
 )
 from dexmo.controllers.stabilizer import zmp_sensitivity
 from dexmo.knuckle.vocabulary import STANCES
-from dexmo.ubot.support import convex_hull, nearest_safe_point
+from dexmo.ubot.support import convex_hull, gravity_frame, nearest_safe_point, to_floor
 
 CONE_EDGES = 8
 """Edges of the inner pyramid that stands for each friction cone. Eight edges keep
@@ -71,6 +71,23 @@ FORCE_LIMIT = 1e3
 
 ARM_JOINTS = 4
 """Joints per arm whose motion moves the COM (the arm resources of a free arm)."""
+
+STABILIZERS = ("auto", "zmp", "moment_residual")
+"""The stance stabilizers a plant can run: ``zmp`` (Sec. III-B, the paper's, for coplanar
+contacts), ``moment_residual`` (this module), or ``auto``: the ZMP stabilizer on the flat floor,
+the moment-residual one on any other terrain (:func:`runs_moment_residual`). Both plants'
+configs take these names."""
+
+
+def runs_moment_residual(stabilizer: str, flat: bool) -> bool:
+    """Does the ``stabilizer`` setting (one of :data:`STABILIZERS`) run the moment-residual
+    stabilizer on a terrain that is ``flat`` or not? On the flat floor the two agree to 1e-9
+    (tested), but not bit for bit, so ``auto`` keeps the paper's there."""
+    if stabilizer not in STABILIZERS:
+        raise ValueError(f"stabilizer {stabilizer!r}: choose one of {', '.join(STABILIZERS)}")
+    if stabilizer == "auto":
+        return not flat
+    return stabilizer == "moment_residual"
 
 
 @dataclass(frozen=True)
@@ -271,6 +288,30 @@ def registered_balance_point(
             f"moment residual: contacts {names} hold no point {margin} m inside their "
             "region of static balance"
         ) from None
+
+
+def floor_balance_point(
+    com: np.ndarray,
+    contacts: Sequence[SurfaceContact],
+    up: np.ndarray,
+    margin: float,
+    edges: int = CONE_EDGES,
+) -> np.ndarray:
+    """:func:`registered_balance_point` for a robot described in a floor frame (its ``z`` the
+    floor's normal) under gravity along ``-up`` (``up`` in that frame; a ramp tilts it): the 3-D
+    ``com`` and the ``contacts`` are turned into the gravity frame
+    (:func:`~dexmo.ubot.support.gravity_frame`), the point registered there and carried along
+    the weight's line back down to the floor (:func:`~dexmo.ubot.support.to_floor`): a floor
+    point (2,), which a COM read along gravity reaches when balanced."""
+    rotation = gravity_frame(up)
+    turned = [
+        SurfaceContact(c.name, rotation @ c.position, rotation @ c.normal, c.friction, c.max_normal)
+        for c in contacts
+    ]
+    point = registered_balance_point(
+        (rotation @ np.asarray(com, dtype=float))[:2], turned, margin, edges
+    )
+    return to_floor(point, rotation)
 
 
 def balancing_forces(

@@ -72,7 +72,7 @@ plant the seed's quadruped (arm set-points perturbed, settled, stabilized), buil
 | ``render_mode`` | ``None`` | ``"rgb_array"``: the ground plane of Fig. 4 (quasi-static), the tracking camera (MuJoCo) |
 | ``reel_kg`` | ``0.0`` | the inertial reel of Fig. 9 (MuJoCo plant), 0 to 10 kg |
 | ``randomize`` | ``0.0`` | each seed's randomized robot and floor at this level (MuJoCo plant, :mod:`dexmo.ubot.variation`; 0: nominal, 1: the documented ranges, at most 3) |
-| ``terrain`` | ``"flat"`` | the ground (MuJoCo plant, :mod:`dexmo.ubot.terrain`): ``"block:H"``, ``"platform:H"``, ``"ramp:DEG"``, ``"wall:D"``, or a :class:`~dexmo.ubot.terrain.Terrain` |
+| ``terrain`` | ``"flat"`` | the ground (:mod:`dexmo.ubot.terrain`; the quasi-static plant takes all but the wall): ``"block:H"``, ``"platform:H"``, ``"ramp:DEG"``, ``"wall:D"``, or a :class:`~dexmo.ubot.terrain.Terrain` |
 
 Each argument is checked by type and value: a wrong one is a :class:`TypeError` or
 :class:`ValueError` naming it.
@@ -100,7 +100,7 @@ from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.knuckle.tables import N_CONTROLLERS
 from dexmo.learn.experiment import FALL_REWARD
 from dexmo.learn.tasks import TASKS, get_task
-from dexmo.plants.quasistatic import QuasiStaticPlant
+from dexmo.plants.quasistatic import QuasiStaticConfig, QuasiStaticPlant
 
 PLANTS = ("quasistatic", "mujoco")
 """The plants ``plant=`` names."""
@@ -205,8 +205,6 @@ class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
                 raise ValueError(f"reel_kg={reel_kg}: the reel needs plant='mujoco'")
             if randomize and plant != "mujoco":
                 raise ValueError(f"randomize={randomize}: randomized physics needs plant='mujoco'")
-            if not ground.flat and plant != "mujoco":
-                raise ValueError(f"terrain={ground.spec!r}: terrain needs plant='mujoco'")
             if plant == "mujoco":
                 from dexmo.plants.mujoco import MuJoCoFactory
 
@@ -215,7 +213,7 @@ class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
                 )
                 plant = partial(self._factory, 0)
             else:
-                plant = QuasiStaticPlant
+                plant = partial(QuasiStaticPlant, config=QuasiStaticConfig(terrain=ground))
         self.plant = plant()
         self._camera: Any = None
         self.mdp = KnuckleMDP(concurrency=concurrency)

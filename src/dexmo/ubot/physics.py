@@ -26,6 +26,7 @@ import numpy as np
 
 from dexmo.ubot.mjcf import ACTUATED_JOINTS, WHEEL_SERVO_GAINS, robot_xml, scene_xml
 from dexmo.ubot.params import DEFAULT_PARAMETERS, SIDES, UBotParameters
+from dexmo.ubot.support import gravity_frame
 from dexmo.ubot.terrain import FLAT, Terrain, first_contacts
 from dexmo.ubot.variation import PhysicsVariation
 
@@ -521,10 +522,7 @@ class UBotPhysics:
         """The rotation from world to a frame whose z points against gravity (identity under
         level gravity), x as near world x as it can be."""
         g = np.asarray(self.model.opt.gravity, dtype=float)
-        up = -g / float(np.linalg.norm(g))
-        x = np.array([1.0, 0.0, 0.0]) - up[0] * up
-        x /= float(np.linalg.norm(x))
-        return np.vstack([x, np.cross(up, x), up])
+        return gravity_frame(-g)
 
     def ground_height(self, x: float, y: float) -> float:
         """Height (m) of the ground's top under world ``(x, y)`` above the floor: a block's or a

@@ -97,3 +97,25 @@ def nearest_safe_point(point: np.ndarray, support: list[np.ndarray], margin: flo
             f"nearest_safe_point: no point of the support is {margin} m from its edges"
         )
     return np.array(best)
+
+
+def gravity_frame(up: np.ndarray) -> np.ndarray:
+    """The rotation from a floor frame to a frame whose z is ``up`` (the unit vector against
+    gravity, in the floor frame), its x as near the floor's x as it can be: identity under
+    level gravity."""
+    u = np.asarray(up, dtype=float).reshape(3)
+    u = u / float(np.linalg.norm(u))
+    x = np.array([1.0, 0.0, 0.0]) - u[0] * u
+    x /= float(np.linalg.norm(x))
+    return np.vstack([x, np.cross(u, x), u])
+
+
+def to_floor(point: np.ndarray, rotation: np.ndarray) -> np.ndarray:
+    """Where the weight's line through the gravity-frame horizontal ``point`` meets the floor
+    (z = 0 of the floor frame that ``rotation``, :func:`gravity_frame`, maps from): the floor
+    point of a balance point."""
+    back = np.asarray(rotation, dtype=float).T
+    p = np.asarray(point, dtype=float)[:2]
+    t = -float(back[2, :2] @ p) / float(back[2, 2])
+    floor = back[:, :2] @ p + t * back[:, 2]
+    return np.asarray(floor[:2], dtype=float)

@@ -59,6 +59,12 @@ WALL_HALF_THICKNESS, WALL_HEIGHT, WALL_EXTENT = 0.025, 0.8, (-1.5, 3.0)
 """The wall (m): 5 cm thick, 80 cm high (above the trunk), from 1.5 m behind the axle to 3 m
 ahead of it."""
 
+EDGE_CLEARANCE = 0.01
+"""How far (m) beyond its radius a place keeps the knuckle ball from a raised surface's edge
+(a platform's, a block's), in both plants: set down on the edge, the ball rests on the corner
+and takes no load (MuJoCo, platform:0.05, seed 6000: the gait raised and placed the same knuckle
+20 times there)."""
+
 TERRAIN_RGBA = "0.55 0.60 0.52 1"
 
 

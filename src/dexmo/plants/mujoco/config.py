@@ -6,10 +6,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from dexmo.controllers import DEFAULT_CONTROL
-
-STABILIZERS = ("auto", "zmp", "moment_residual")
-"""The values of :attr:`MuJoCoConfig.stabilizer`."""
+from dexmo.controllers import DEFAULT_CONTROL, STABILIZERS
 
 
 @dataclass(frozen=True)

@@ -30,6 +30,7 @@ from dexmo.plants.mujoco.phase import Phase, PhaseMonitor
 from dexmo.plants.mujoco.stance import contact_points, loaded_knuckles
 from dexmo.plants.mujoco.tracker import StanceHold, StanceTracker
 from dexmo.ubot.physics import UBotPhysics
+from dexmo.ubot.terrain import EDGE_CLEARANCE
 
 HOLD_S = 1.0
 """How long the tour holds a raised endpoint up before replacing it (s)."""
@@ -40,11 +41,6 @@ MOVE_S = 0.6
 CARRY_MIN = 0.005
 """A place target closer than this (m) to the raised knuckle's ground point is reached by a
 straight descent, without a carry."""
-
-EDGE_CLEARANCE = 0.01
-"""How far (m) beyond its radius a place keeps the knuckle ball from a raised surface's edge
-(a platform's, a block's): set down on the edge, the ball rests on the corner and takes no load
-(platform:0.05, seed 6000: the gait raised and placed the same knuckle 20 times there)."""
 
 PRESS = 0.005
 """A placed knuckle aims this far (m) below the floor, so that it takes load."""

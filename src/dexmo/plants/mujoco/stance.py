@@ -30,6 +30,7 @@ from dexmo.controllers import (
     moment_residual_stabilizer,
     registered_balance_point,
     registered_zmp,
+    runs_moment_residual,
     stance_stabilizer,
     to_base,
 )
@@ -44,6 +45,7 @@ from dexmo.plants.mujoco.config import DEFAULT_MUJOCO, MuJoCoConfig
 from dexmo.plants.mujoco.phase import Phase, PhaseMonitor
 from dexmo.plants.mujoco.tracker import StanceHold, StanceTracker
 from dexmo.ubot.physics import PARTS, UBotPhysics
+from dexmo.ubot.support import to_floor
 
 SETTLE_S = 0.3
 """How long a converged stabilizer holds its stance before the phase ends (s)."""
@@ -97,9 +99,7 @@ def stance_zmp(
 def uses_moment_residual(physics: UBotPhysics, config: MuJoCoConfig) -> bool:
     """Does ``config`` stabilize stances by their moment residual on this robot's terrain
     (:attr:`~dexmo.plants.mujoco.config.MuJoCoConfig.stabilizer`)?"""
-    if config.stabilizer == "auto":
-        return not physics.terrain.flat
-    return config.stabilizer == "moment_residual"
+    return runs_moment_residual(config.stabilizer, physics.terrain.flat)
 
 
 def surface_contacts(physics: UBotPhysics, parts: tuple[str, ...]) -> list[SurfaceContact]:
@@ -140,12 +140,7 @@ def balance_point(
     point: carried along gravity down to the floor."""
     rotation = physics.gravity_frame()
     com = rotation @ physics.com()
-    point = registered_balance_point(com[:2], contacts, margin)
-    # the weight's line through the point: world w = R^T (x, y, t), on the floor where w_z = 0
-    back = rotation.T
-    t = -float(back[2, :2] @ point) / float(back[2, 2])
-    world = back[:, :2] @ point + t * back[:, 2]
-    return np.asarray(world[:2], dtype=float)
+    return to_floor(registered_balance_point(com[:2], contacts, margin), rotation)
 
 
 def stance_controller(

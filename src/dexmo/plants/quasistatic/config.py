@@ -9,12 +9,11 @@ from types import MappingProxyType
 
 import numpy as np
 
-from dexmo.controllers import (
-    DEFAULT_CONTROL,
-)
+from dexmo.controllers import DEFAULT_CONTROL, STABILIZERS, runs_moment_residual
 from dexmo.knuckle.transitions import DEFAULT_RULES, TransitionRules
 from dexmo.knuckle.vocabulary import LEFT, SIDE_SIGN, STANCE_OF, STANCE_SIDES
 from dexmo.ubot.params import DEFAULT_PARAMETERS
+from dexmo.ubot.terrain import FLAT, Terrain
 
 SNAP = 1e-4
 """Grid (m, rad) to which configurations are snapped after a transition: 0.1 mm, a tenth of
@@ -80,8 +79,42 @@ class QuasiStaticConfig:
     rules: TransitionRules = DEFAULT_RULES
     """The transition rules this plant implements physically (module docstring and
     :mod:`dexmo.knuckle.transitions`): the MDP that learns on it must use the same ones."""
+    terrain: Terrain = FLAT
+    """The ground (:mod:`dexmo.plants.quasistatic.ground`): the flat floor of Fig. 4, a block,
+    a platform or a ramp. A wall is refused: this plant has no brace, so it would change
+    nothing."""
+    stabilizer: str = "auto"
+    """Which stance stabilizer runs (:data:`dexmo.controllers.STABILIZERS`, as on the MuJoCo
+    plant): ``zmp``, ``moment_residual``, or ``auto``, the ZMP one on the flat floor and the
+    moment-residual one on any other terrain."""
+
+    @property
+    def moment_residual(self) -> bool:
+        """Does this plant run the moment-residual stabilizer (:attr:`stabilizer`)?"""
+        return runs_moment_residual(self.stabilizer, self.terrain.flat)
 
     def __post_init__(self) -> None:
+        if self.stabilizer not in STABILIZERS:
+            raise ValueError(
+                f"QuasiStaticConfig.stabilizer {self.stabilizer!r}: choose one of "
+                f"{', '.join(STABILIZERS)}"
+            )
+        if self.moment_residual and self.zmp_margin is None:
+            raise ValueError(
+                "QuasiStaticConfig: the moment-residual stabilizer registers its balance point "
+                "zmp_margin inside its region of balance, so zmp_margin cannot be None"
+            )
+        if self.terrain.kind == "wall":
+            raise ValueError(
+                f"QuasiStaticConfig: terrain {self.terrain.spec}: the quasi-static plant has no "
+                "brace, so a wall changes none of its stances (use the MuJoCo plant)"
+            )
+        if self.terrain.kind in ("block", "platform") and self.terrain.value >= self.raised_height:
+            raise ValueError(
+                f"QuasiStaticConfig: terrain {self.terrain.spec}: a raised knuckle is "
+                f"{self.raised_height} m up, so it cannot step onto a surface "
+                f"{self.terrain.value:g} m high"
+            )
         if self.zmp_margin is not None and self.zmp_margin < self.minimum_margin:
             raise ValueError(
                 f"QuasiStaticConfig: zmp_margin ({self.zmp_margin} m) must be at least "

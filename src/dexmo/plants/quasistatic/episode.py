@@ -20,8 +20,11 @@ from dexmo.basis import (
 from dexmo.controllers import (
     BaseMotion,
     MotionPredicate,
+    SurfaceContact,
+    floor_balance_point,
     height_controller,
     limited_base_step,
+    moment_residual_stabilizer,
     motion_direction,
     place_target,
     registered_zmp,
@@ -49,6 +52,8 @@ from dexmo.plants.quasistatic.config import (
     QuasiStaticConfig,
 )
 from dexmo.plants.quasistatic.geometry import StanceGeometry, stability_margin
+from dexmo.plants.quasistatic.ground import Ground, Pose, from_world, to_world
+from dexmo.ubot.params import UBotParameters
 
 
 class _HasGeometry(Protocol):
@@ -56,14 +61,26 @@ class _HasGeometry(Protocol):
     config: QuasiStaticConfig
     tables: KnuckleTables
     definitions: tuple[BaseMotion, ...]
+    params: UBotParameters
+    ground: Ground | None
+    moment_residual: bool
+
+
+ORIGIN: Pose = (0.0, 0.0, 0.0)
 
 
 class Episode:
     """The working state of one transition, in the start-of-action frame."""
 
-    def __init__(self, plant: _HasGeometry, config: Configuration) -> None:
+    def __init__(self, plant: _HasGeometry, config: Configuration, world: Pose = ORIGIN) -> None:
         self.geo = plant.geometry
         self.cfg = plant.config
+        self.params = plant.params
+        self.ground = plant.ground
+        """The terrain (None: the flat floor, where the world pose does not matter)."""
+        self.world = world
+        """World pose of the base at the start of the action (:mod:`.ground`)."""
+        self.moment_residual = plant.moment_residual
         self.names = plant.tables.names
         self.definitions = plant.definitions
         self.pose = np.zeros(3)  # base x (right), y (forward), heading (ccw) in the start frame
@@ -116,9 +133,36 @@ class Episode:
         return pts
 
     def com_base(self) -> np.ndarray:
-        """The COM projection in the base frame: fixed there (Sec. III-B's assumption)."""
+        """The COM as the stabilizer reads it, in the base frame (:meth:`sensed_com`)."""
+        return self.sensed_com()
+
+    def balance_com(self, pose: np.ndarray | None = None) -> np.ndarray:
+        """Where the weight's line meets the floor, base frame at ``pose``: the COM projection,
+        fixed in the base frame (Sec. III-B's assumption), moved downhill on a ramp
+        (:meth:`~dexmo.plants.quasistatic.ground.Ground.weight_offset`). The robot balances
+        while this point is inside its support polygon."""
+        com: np.ndarray = self.geo.com
+        if self.ground is None or not self.ground.tilted:
+            return com
+        heading = self.world[2] + float((self.pose if pose is None else pose)[2])
+        shifted: np.ndarray = com + self.ground.weight_offset(heading)
+        return shifted
+
+    def sensed_com(self, pose: np.ndarray | None = None) -> np.ndarray:
+        """The COM the controllers read: along gravity for the moment-residual stabilizer, the
+        floor projection for the paper's ZMP stabilizer (which assumes level contacts)."""
+        if self.moment_residual:
+            return self.balance_com(pose)
         com: np.ndarray = self.geo.com
         return com
+
+    def world_point(self, q: np.ndarray) -> np.ndarray:
+        """World floor point of the start-frame point ``q``."""
+        return to_world(self.world, q)
+
+    def ground_height(self, q: np.ndarray) -> float:
+        """Height (m) of the ground under the start-frame point ``q``."""
+        return 0.0 if self.ground is None else self.ground.height(self.world_point(q))
 
     def zmp_base(self, pose: np.ndarray | None = None) -> np.ndarray:
         """The registered (world-fixed) ZMP of the active stance, in the base frame."""
@@ -131,9 +175,31 @@ class Episode:
         """The ZMP of ``stance`` on its current contacts (base frame; module docstring)."""
         contacts = self.contacts_base(SUPPORT_OF[stance])
         try:
-            return registered_zmp(self.geo.com, contacts, self.cfg.zmp_margin)
+            if self.moment_residual:
+                return self._balance_point(stance)
+            return registered_zmp(self.sensed_com(), contacts, self.cfg.zmp_margin)
         except ValueError as exc:
             raise self.fault(f"{CONTROLLERS[stance - 1]}: {exc}") from None
+
+    def _balance_point(self, stance: int) -> np.ndarray:
+        """The moment-residual stabilizer's registered balance point (base frame): from each
+        contact's 3-D point (its ground height), the floor's normal, its friction and gravity's
+        direction (:func:`~dexmo.controllers.floor_balance_point`)."""
+        margin = self.cfg.zmp_margin
+        assert margin is not None  # the config requires one for this stabilizer
+        rows = [
+            ("left_wheel", *self.geo.wheel(LEFT).tolist(), 0.0, self.params.wheel_friction),
+            ("right_wheel", *self.geo.wheel(RIGHT).tolist(), 0.0, self.params.wheel_friction),
+        ]
+        for side in SUPPORT_OF[stance]:
+            p = self.down[side]
+            b = self.to_base(p).tolist()
+            name = "left_knuckle" if side == LEFT else "right_knuckle"
+            rows.append((name, b[0], b[1], self.ground_height(p), self.params.knuckle_friction))
+        heading = self.world[2] + float(self.pose[2])
+        up = (0.0, 0.0, 1.0) if self.ground is None else tuple(self.ground.up(heading).tolist())
+        com = (float(self.geo.com[0]), float(self.geo.com[1]), self.geo.com_height)
+        return np.array(_floor_balance_point(tuple(rows), com, up, margin))
 
     def registered_zmp_valid(self, stance: int) -> bool:
         """A registered ZMP is used again while it stays inside the stance's current support
@@ -155,7 +221,8 @@ class Episode:
 
     def com_error(self, pose: np.ndarray | None = None) -> float:
         z = self.zmp_base(pose)
-        return math.hypot(float(z[0]), float(z[1]) - self.geo.com_forward)
+        c = self.sensed_com(pose)
+        return math.hypot(float(z[0]) - float(c[0]), float(z[1]) - float(c[1]))
 
     def supported(self, stance: int) -> bool:
         return all(s in self.down for s in SUPPORT_OF[stance])
@@ -165,22 +232,24 @@ class Episode:
         letting go: put every floor knuckle back inside, and count the sliding."""
         for side, p in self.down.items():
             here = self.to_base(p)
-            if self.geo.in_workspace(side, here):
+            height = self.ground_height(p)
+            if self.geo.in_workspace(side, here, height):
                 continue
-            inside = self.geo.clamp_to_workspace(side, here)
+            inside = self.geo.clamp_to_workspace(side, here, height)
             moved = float(np.hypot(*(inside - here)))
             if moved > 0.0:
                 self.down[side] = self.to_start(inside)
                 self.slid += moved
 
     def margin(self) -> float:
-        """Stability margin of the COM in the support polygon of every floor contact."""
-        return stability_margin(self.geo.com, self.contacts_base((LEFT, RIGHT)))
+        """Stability margin of the weight's line (:meth:`balance_com`) in the support polygon
+        of every floor contact: below zero the robot falls."""
+        return stability_margin(self.balance_com(), self.contacts_base((LEFT, RIGHT)))
 
     def stance_margin(self) -> float:
-        """Margin in the active stance's own support polygon: a tripod must stay able to lift
-        its free endpoint."""
-        return stability_margin(self.geo.com, self.contacts_base(SUPPORT_OF[self.stance]))
+        """Margin of the COM the stabilizer reads in the active stance's own support polygon:
+        a tripod must stay able to lift its free endpoint."""
+        return stability_margin(self.sensed_com(), self.contacts_base(SUPPORT_OF[self.stance]))
 
     def moved(self, forward: float, turn: float) -> np.ndarray:
         """Pose after rolling ``forward`` along the heading and turning ``turn`` (ccw)."""
@@ -227,8 +296,10 @@ class Episode:
             self.placed = {LEFT: False, RIGHT: False}
 
     def _converge(self, stance: int) -> None:
-        """Run the stance's stabilizer (Sec. III-B, J3) to its registered ZMP."""
-        controller = stance_stabilizer(
+        """Run the stance's stabilizer (Sec. III-B, J3; or the moment-residual one of Sec. V-B)
+        to its registered ZMP (balance point)."""
+        build = moment_residual_stabilizer if self.moment_residual else stance_stabilizer
+        controller = build(
             STANCE_OF[stance], self.cfg.stabilizer_tolerance, self.cfg.stabilizer_gain
         )
         # An endpoint outside the stance's support set is being unloaded by this very
@@ -261,7 +332,7 @@ class Episode:
 
     def _check_remaining_support(self, side: int, name: str) -> None:
         remaining = tuple(s for s in (LEFT, RIGHT) if s != side)
-        margin = remaining_support_margin(self.geo.com, self.contacts_base(remaining))
+        margin = remaining_support_margin(self.balance_com(), self.contacts_base(remaining))
         if margin < 0.0:
             raise self.fault(
                 f"{name}: the remaining support does not contain the COM "
@@ -277,8 +348,12 @@ class Episode:
             self._check_remaining_support(side, name)
             start = self.to_base(self.down.pop(side))
         wheels = [self.geo.wheel(LEFT), self.geo.wheel(RIGHT)]
-        target = place_target(side, self.geo.com, wheels, self.cfg.place_lateral)
+        target = place_target(side, self.sensed_com(), wheels, self.cfg.place_lateral)
         target = self.geo.clamp_to_workspace(side, target)
+        if self.ground is not None:  # off a raised surface's edge, within reach of its height
+            world = self.ground.clear_of_edges(self.world_point(self.to_start(target)))
+            target = self.to_base(from_world(self.world, world))
+            target = self.geo.clamp_to_workspace(side, target, self.ground.height(world))
         final = _drive_to(self, f"{name}.position", start, target)
         self.down[side] = self.to_start(final)
         self.placed[side] = True
@@ -355,6 +430,24 @@ def _converged_coordinate(
     return None
 
 
+@functools.lru_cache(maxsize=1 << 14)
+def _floor_balance_point(
+    rows: tuple[tuple[str, float, float, float, float], ...],
+    com: tuple[float, float, float],
+    up: tuple[float, float, float],
+    margin: float,
+) -> tuple[float, float]:
+    """:func:`~dexmo.controllers.floor_balance_point` of contacts ``(name, x, y, height,
+    friction)`` on surfaces level with the floor: a pure function of these floats, remembered
+    (its linear programs cost 30 ms, and a gait registers the same few stances again)."""
+    contacts = [
+        SurfaceContact(name, np.array((x, y, h)), np.array((0.0, 0.0, 1.0)), mu)
+        for name, x, y, h, mu in rows
+    ]
+    point = floor_balance_point(np.array(com), contacts, np.array(up), margin)
+    return (float(point[0]), float(point[1]))
+
+
 class _StabilizerLoop:
     """A stabilizer's :class:`~dexmo.controllers.execution.StageLoop` on the geometry: its
     update moves the base by the limited step; an endpoint outside the stance's support set is
@@ -392,6 +485,7 @@ class _MotionLoop:
         self.predicate = MotionPredicate(ep.cfg.allowable_distance)
         self.support = SUPPORT_OF[ep.stance]
         self.wheels = [ep.geo.wheel(LEFT), ep.geo.wheel(RIGHT)]
+        self.heights = {side: ep.ground_height(p) for side, p in ep.down.items()}
         self.new = ep.pose
 
     def update(self) -> StageEnd | None:
@@ -401,10 +495,10 @@ class _MotionLoop:
             return converged("the allowance")
         # each floor knuckle in the new base frame once, for the reach and margin tests
         local = {side: ep.to_base(p, new) for side, p in ep.down.items()}
-        if not all(ep.geo.in_workspace(side, b) for side, b in local.items()):
+        if not all(ep.geo.in_workspace(side, b, self.heights[side]) for side, b in local.items()):
             return stopped("an arm at the edge of its workspace")
         polygon = self.wheels + [local[side] for side in self.support if side in local]
-        if stability_margin(ep.geo.com, polygon) < ep.cfg.minimum_margin:
+        if stability_margin(ep.sensed_com(new), polygon) < ep.cfg.minimum_margin:
             return stopped("the stance's polygon edge")
         return None
 

@@ -69,6 +69,13 @@ class StanceGeometry:
     """Nominal l4 of the quadruped at body tilt pi/6 with a vertical forelimb."""
     reach_max: float
     reach_min: float
+    com_height: float = 0.0
+    """COM height above the floor (m): where gravity is tilted (a ramp), the weight's line meets
+    the floor this far times the tilt from the COM's floor projection."""
+    arm_length: float = 0.0
+    """``REACH_MARGIN (l2 + l3)``: the reach of a knuckle on a raised surface (:meth:`reach`)."""
+    shoulder_height: float = 0.0
+    """Height of the shoulder above a floor knuckle's centre (m)."""
     lateral_range: float = LATERAL_RANGE
     front_clearance: float = FRONT_CLEARANCE
 
@@ -84,6 +91,12 @@ class StanceGeometry:
         trunk = params.trunk_mass * params.trunk_com_height * math.sin(tilt)
         head = params.head_mass * (params.trunk_height + params.head_radius) * math.sin(tilt)
         com = (trunk + head + 2.0 * arm) / params.total_mass
+        (_, az), (_, ez), (_, pz) = open_chain(pose.theta1, t2, t3, params)
+        arm_z = params.shoulder_mass * az + params.upper_arm_mass * (az + ez) / 2
+        arm_z += params.forearm_mass * (ez + pz) / 2
+        trunk_z = params.trunk_mass * params.trunk_com_height * math.cos(tilt)
+        head_z = params.head_mass * (params.trunk_height + params.head_radius) * math.cos(tilt)
+        com_z = params.wheel_radius + (trunk_z + head_z + 2.0 * arm_z) / params.total_mass
         shoulder_height = params.l1 * math.cos(tilt) + params.knuckle_drop
         reach = math.sqrt((params.l2 + params.l3) ** 2 - shoulder_height**2)
         return cls(
@@ -94,7 +107,19 @@ class StanceGeometry:
             endpoint_forward=pose.l4,
             reach_max=REACH_MARGIN * reach,
             reach_min=0.05,
+            com_height=com_z,
+            arm_length=REACH_MARGIN * (params.l2 + params.l3),
+            shoulder_height=shoulder_height,
         )
+
+    def reach(self, height: float) -> float:
+        """Largest horizontal reach (m) of a knuckle standing ``height`` m above the floor (a
+        block, a platform): the shoulder is that much nearer it. :attr:`reach_max` on the
+        floor."""
+        if height == 0.0:
+            return self.reach_max
+        drop = self.shoulder_height - height
+        return math.sqrt(max(self.arm_length**2 - drop**2, 0.0))
 
     @functools.cached_property
     def com(self) -> np.ndarray:
@@ -115,28 +140,31 @@ class StanceGeometry:
     def nominal_endpoint(self, side: int) -> np.ndarray:
         return np.array([side * self.shoulder_offset, self.endpoint_forward])
 
-    def in_workspace(self, side: int, point: np.ndarray) -> bool:
-        """Can the ``side`` arm hold its knuckle on the floor at ``point`` (base frame)?"""
+    def in_workspace(self, side: int, point: np.ndarray, height: float = 0.0) -> bool:
+        """Can the ``side`` arm hold its knuckle on the ground at ``point`` (base frame),
+        ``height`` m above the floor?"""
         # scalar arithmetic: this is the plant's innermost test
         dx = float(point[0]) - side * self.shoulder_offset
         dy = float(point[1]) - self.shoulder_forward
         dist = math.hypot(dx, dy)
         return (
-            self.reach_min <= dist <= self.reach_max
+            self.reach_min <= dist <= (self.reach_max if height == 0.0 else self.reach(height))
             and abs(dx) <= self.lateral_range
             and dy >= -self.front_clearance
         )
 
-    def clamp_to_workspace(self, side: int, point: np.ndarray) -> np.ndarray:
-        """The nearest point (approximately) of the arm's floor workspace."""
+    def clamp_to_workspace(self, side: int, point: np.ndarray, height: float = 0.0) -> np.ndarray:
+        """The nearest point (approximately) of the arm's workspace on ground ``height`` m
+        above the floor."""
         shoulder = self.shoulder(side)
         p = np.array(point, dtype=float)
         p[0] = np.clip(p[0], shoulder[0] - self.lateral_range, shoulder[0] + self.lateral_range)
         p[1] = max(p[1], shoulder[1] - self.front_clearance)
         offset = p - shoulder
         dist = float(np.hypot(*offset))
-        if dist > self.reach_max:
-            p = shoulder + offset * (self.reach_max / dist)
+        reach = self.reach(height)
+        if dist > reach:
+            p = shoulder + offset * (reach / dist)
         return p
 
 

@@ -95,6 +95,7 @@ from dexmo.plants.quasistatic.config import (
 )
 from dexmo.plants.quasistatic.episode import Episode
 from dexmo.plants.quasistatic.geometry import StanceGeometry
+from dexmo.plants.quasistatic.ground import Ground, Pose
 from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
 
 
@@ -114,21 +115,29 @@ class QuasiStaticPlant:
         check_definitions(self.tables, self.definitions)
         self.definitions = tuple(self.definitions)
         self.geometry = StanceGeometry.from_parameters(self.params)
-        self._cache: dict[tuple[Configuration, Action], tuple[Configuration, np.ndarray]] = {}
-        self._bits_cache: dict[Configuration, State] = {}
-        self._world = (0.0, 0.0, 0.0)
+        terrain = self.config.terrain
+        self.ground = None if terrain.flat else Ground.of(terrain, self.geometry, self.params)
+        """The terrain in this plant's world (None: the flat floor of Fig. 4)."""
+        self.moment_residual = self.config.moment_residual
+        self._cache: dict[tuple[object, ...], tuple[Configuration, np.ndarray]] = {}
+        self._bits_cache: dict[object, State] = {}
         # the stabilized quadruped every episode starts from: a pure function of the geometry
         # and the config, computed once (it was 15 % of a learning run, one per reset)
-        self._initial = self._initial_configuration()
+        self._initial, self._initial_world = self._initial_configuration()
+        self._world = self._initial_world
         self._configuration = self._initial
 
-    def _initial_configuration(self) -> Configuration:
+    def _initial_configuration(self) -> tuple[Configuration, Pose]:
         geo = self.geometry
         left, right = geo.nominal_endpoint(LEFT), geo.nominal_endpoint(RIGHT)
         raw = Configuration((left[0], left[1]), (right[0], right[1]), QUADRUPED)
         ep = Episode(self, raw)
         ep.stabilize(QUADRUPED)
-        return ep.configuration()
+        if self.ground is None:  # the world does not matter: start at the origin
+            return ep.configuration(), (0.0, 0.0, 0.0)
+        x, y, heading = (np.round(ep.pose / SNAP) * SNAP).tolist()
+        # the start frame is the world's, rotated: its right axis is the world's -y
+        return ep.configuration(), (y, -x, heading)
 
     @property
     def pose(self) -> tuple[float, float, float]:
@@ -139,23 +148,35 @@ class QuasiStaticPlant:
         return self._configuration
 
     def reset(self) -> State:
-        self._world = (0.0, 0.0, 0.0)
+        self._world = self._initial_world
         self._configuration = self._initial
         return self.state
 
     @property
     def state(self) -> State:
-        return self.bits(self._configuration)
+        return self.bits(self._configuration, self._world)
 
-    def bits(self, config: Configuration) -> State:
-        """Read every controller's predicate on a configuration (Sec. IV-B state). Memoised."""
-        hit = self._bits_cache.get(config)
+    def bits(self, config: Configuration, world: Pose | None = None) -> State:
+        """Read every controller's predicate on a configuration (Sec. IV-B state). Memoised.
+        On a ramp the stabilizers read the COM along gravity, which turns with the heading: the
+        base's ``world`` pose is needed there (:meth:`transition`)."""
+        start: Pose = (0.0, 0.0, 0.0)
+        key: object = config
+        if self.ground is not None and self.ground.tilted:
+            if world is None:
+                raise ValueError(
+                    f"QuasiStaticPlant.bits: on terrain {self.config.terrain.spec} the "
+                    "stabilizers' predicates depend on the heading: pass the world pose"
+                )
+            start = _snap_pose(world)
+            key = (config, start)
+        hit = self._bits_cache.get(key)
         if hit is None:
-            hit = self._bits_cache[config] = self._read_predicates(config)
+            hit = self._bits_cache[key] = self._read_predicates(config, start)
         return hit
 
-    def _read_predicates(self, config: Configuration) -> State:
-        ep = Episode(self, config)
+    def _read_predicates(self, config: Configuration, world: Pose) -> State:
+        ep = Episode(self, config, world)
         bits = [0] * len(self.tables)
         stance = config.stance
         if stance in STABILITY and ep.supported(stance) and stance in ep.zmps:
@@ -172,14 +193,26 @@ class QuasiStaticPlant:
             bits[place_id - 1] = int(down and config.placed[0 if side == LEFT else 1])
         return tuple(bits)
 
-    def transition(self, config: Configuration, action: Action) -> tuple[Configuration, np.ndarray]:
+    def transition(
+        self, config: Configuration, action: Action, world: Pose | None = None
+    ) -> tuple[Configuration, np.ndarray]:
         """Pure function: next configuration and base displacement ``(x, y, heading)`` in the
-        start-of-action frame. Memoised."""
-        key = (config, action)
+        start-of-action frame. Memoised. On a terrain the world pose of the base at the start
+        (``world``, snapped to :data:`SNAP`) matters too; on the flat floor it is ignored."""
+        key: tuple[object, ...] = (config, action)
+        start: Pose = (0.0, 0.0, 0.0)
+        if self.ground is not None:
+            if world is None:
+                raise ValueError(
+                    f"QuasiStaticPlant.transition: on terrain {self.config.terrain.spec} the "
+                    "outcome depends on where the robot stands: pass its world pose"
+                )
+            start = _snap_pose(world)
+            key = (config, action, start)
         hit = self._cache.get(key)
         if hit is not None:
             return hit
-        ep = Episode(self, config)
+        ep = Episode(self, config, start)
         for stage in action_plan(action, self.tables).stages:  # the order both plants run
             first = stage.controllers[0]
             if stage.kind == "stabilize":
@@ -204,15 +237,21 @@ class QuasiStaticPlant:
         self._cache.clear()
         self._bits_cache.clear()
 
-    def outcome(self, config: Configuration, action: Action) -> tuple[Configuration, StepResult]:
-        """Pure function: the next configuration and what ``action`` did from ``config``, as
-        :meth:`execute` reports it (the displacement in the start-of-action frame). Raises
+    def outcome(
+        self, config: Configuration, action: Action, world: Pose | None = None
+    ) -> tuple[Configuration, StepResult]:
+        """Pure function: the next configuration and what ``action`` did from ``config`` (at
+        ``world`` on a terrain, :meth:`transition`), as :meth:`execute` reports it (the
+        displacement in the start-of-action frame). Raises
         :class:`~dexmo.knuckle.exceptions.PlantFault` where no stability controller converges."""
-        nxt, delta = self.transition(config, action)
-        return nxt, self._result(action, nxt, delta)
+        nxt, delta = self.transition(config, action, world)
+        after = None if world is None else _advance(world, delta)
+        return nxt, self._result(action, nxt, delta, after)
 
-    def _result(self, action: Action, config: Configuration, delta: np.ndarray) -> StepResult:
-        state = self.bits(config)
+    def _result(
+        self, action: Action, config: Configuration, delta: np.ndarray, world: Pose | None
+    ) -> StepResult:
+        state = self.bits(config, world)
         if not any(state[k - 1] for k in STABILITY):
             raise PlantFault(
                 f"action {action.label} left no stability controller converged (state {state})"
@@ -226,15 +265,32 @@ class QuasiStaticPlant:
         )
 
     def execute(self, action: Action) -> StepResult:
-        config, delta = self.transition(self._configuration, action)
-        x, y, heading = self._world
-        sideways, ahead, turn = delta.tolist()
-        # the base's right axis is (sin h, -cos h) and its forward axis (cos h, sin h)
-        c, s = math.cos(heading), math.sin(heading)
-        self._world = (
-            x + (sideways * s + ahead * c),
-            y + (sideways * -c + ahead * s),
-            heading + turn,
-        )
+        config, delta = self.transition(self._configuration, action, self._world)
+        self._world = _advance(self._world, delta)
         self._configuration = config
-        return self._result(action, config, delta)
+        return self._result(action, config, delta, self._world)
+
+    def endpoint_heights(self) -> dict[str, float | None]:
+        """Height (m) of the ground under each floor knuckle now (None: raised): a knuckle on
+        a block or a platform stands on its top."""
+        ep = Episode(self, self._configuration, _snap_pose(self._world))
+        heights: dict[str, float | None] = {}
+        for side, name in ((LEFT, "left"), (RIGHT, "right")):
+            p = ep.down.get(side)
+            heights[name] = None if p is None else ep.ground_height(p)
+        return heights
+
+
+def _advance(world: Pose, delta: np.ndarray) -> Pose:
+    """The world pose after a displacement ``delta`` (x right, y forward, heading) in the
+    start-of-action frame of a base at ``world``."""
+    x, y, heading = world
+    sideways, ahead, turn = delta.tolist()
+    # the base's right axis is (sin h, -cos h) and its forward axis (cos h, sin h)
+    c, s = math.cos(heading), math.sin(heading)
+    return (x + (sideways * s + ahead * c), y + (sideways * -c + ahead * s), heading + turn)
+
+
+def _snap_pose(pose: Pose) -> Pose:
+    x, y, heading = pose
+    return (round(x / SNAP) * SNAP, round(y / SNAP) * SNAP, round(heading / SNAP) * SNAP)
