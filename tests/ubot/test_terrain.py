@@ -7,7 +7,7 @@ import pytest
 
 from dexmo.ubot.mjcf import SCENE, scene_xml
 from dexmo.ubot.physics import UBotPhysics
-from dexmo.ubot.posing import pose
+from dexmo.ubot.posing import first_contacts, pose
 from dexmo.ubot.terrain import (
     BLOCK_HALF_SIDE,
     FLAT,
@@ -15,7 +15,6 @@ from dexmo.ubot.terrain import (
     PLATFORM_LENGTH,
     WALL_HALF_THICKNESS,
     Terrain,
-    first_contacts,
 )
 
 

@@ -8,8 +8,11 @@ the paper's flat-floor ZMP stabilizer on the same ground.
   body tilt and COM within bounds). Beside a wall, a tripod whose raised knuckle is braced on
   it (:data:`BRACED_STANCES`).
 * :func:`walk_job`: a 50-action greedy walk of a policy on the terrain: its gain and falls.
+* :func:`quasistatic_learning_job`: the paper's Q-learning on the quasi-static plant on the
+  terrain (:mod:`dexmo.plants.quasistatic.ground`), so that a gait can be learned there first.
 
-``benchmarks/terrain.py`` runs both over unseen seeds.
+``benchmarks/terrain.py`` runs the first two over unseen seeds, ``benchmarks/terrain_learning.py``
+the third, and physics walks of the gaits it learns.
 """
 
 from __future__ import annotations
@@ -22,11 +25,14 @@ import numpy as np
 
 from dexmo.knuckle.actions import Action
 from dexmo.knuckle.exceptions import PlantFault
+from dexmo.knuckle.reachability import KnuckleMDP
+from dexmo.learn.experiment import ExperimentResult, learn
 from dexmo.learn.policy_file import PolicyFile
 from dexmo.learn.walk import WalkStep, walk
 from dexmo.plants.mujoco import MuJoCoConfig, MuJoCoFactory
 from dexmo.plants.mujoco.brace import brace_endpoint, hold_braced
 from dexmo.plants.mujoco.stance import loaded_knuckles, stabilize
+from dexmo.plants.quasistatic import QuasiStaticConfig, QuasiStaticPlant
 from dexmo.ubot.params import SIDES
 from dexmo.ubot.physics import UBotPhysics
 from dexmo.ubot.terrain import Terrain
@@ -175,6 +181,28 @@ def walk_job(job: tuple[PolicyFile, str, str, int, float, int]) -> dict[str, Any
         "falls": int(result.trace.falls),
         "fault": faults[0][:80] if faults else "",
         "gain_after_raised_m": gain_after_raised(trail),
+    }
+
+
+def quasistatic_learning(terrain: str, stabilizer: str, task: str, seed: int) -> ExperimentResult:
+    """The paper's Q-learning of ``task`` on the quasi-static plant on ``terrain`` (a
+    ``--terrain`` text) with ``stabilizer``."""
+    config = QuasiStaticConfig(terrain=Terrain.parse(terrain), stabilizer=stabilizer)
+    return learn(QuasiStaticPlant(config=config), task, seed=seed, mdp=KnuckleMDP())
+
+
+def quasistatic_learning_job(job: tuple[str, str, str, int]) -> dict[str, Any]:
+    """``(terrain, stabilizer, task, seed)``: :func:`quasistatic_learning`'s steps to a fixed
+    policy, falls while learning, and its greedy 50 actions' gain, turn, falls and success."""
+    terrain, stabilizer, task, seed = job
+    result = quasistatic_learning(terrain, stabilizer, task, seed)
+    return {
+        "steps": result.convergence_steps if result.converged else None,
+        "learning_falls": result.falls,
+        "forward_m": result.greedy_translation_m,
+        "rotation_rad": result.greedy_rotation_rad,
+        "greedy_falls": result.greedy_trace.falls,
+        "succeeded": result.succeeded,
     }
 
 

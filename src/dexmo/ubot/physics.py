@@ -27,7 +27,7 @@ import numpy as np
 from dexmo.ubot.mjcf import ACTUATED_JOINTS, WHEEL_SERVO_GAINS, robot_xml, scene_xml
 from dexmo.ubot.params import DEFAULT_PARAMETERS, SIDES, UBotParameters
 from dexmo.ubot.support import gravity_frame
-from dexmo.ubot.terrain import FLAT, Terrain, first_contacts
+from dexmo.ubot.terrain import FLAT, Terrain
 from dexmo.ubot.variation import PhysicsVariation
 
 WHEELS = ("left_wheel", "right_wheel")
@@ -82,6 +82,8 @@ def _compiled_model(params: UBotParameters, reel_kg: float, terrain: Terrain) ->
     """The compiled model, never handed out itself: ``copy.copy`` of an ``MjModel`` copies all
     of it (``mj_copyModel``), a tenth of the cost of compiling the XML again."""
     xml = robot_xml(params, reel_kg).encode()
+    from dexmo.ubot.posing import first_contacts  # it poses a robot of this module
+
     contacts = None if terrain.flat else first_contacts(params)
     model = mujoco.MjModel.from_xml_string(scene_xml(terrain, contacts), assets={"ubot5.xml": xml})
     if terrain.slope_rad != 0.0:
@@ -141,6 +143,8 @@ class UBotPhysics:
             g for g in range(m.ngeom) if m.geom_bodyid[g] == 0 and m.geom_contype[g] != 0
         )
         """The ground's geoms: the world body's colliding ones."""
+        from dexmo.ubot.posing import first_contacts
+
         self._terrain_contacts = None if terrain.flat else first_contacts(params)
         self._gravity_lean: tuple[float, float] | None = None
         self._qadr = {j: int(m.jnt_qposadr[m.joint(j).id]) for j in ACTUATED_JOINTS}

@@ -11,10 +11,12 @@ The root height is set so that the lowest contact just touches the floor (no int
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import mujoco
 import numpy as np
 
+from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
 from dexmo.ubot.physics import UBotPhysics
 from dexmo.ubot.sagittal import arm_angles_for
 
@@ -66,8 +68,6 @@ def _knuckles_onto_ground(physics: UBotPhysics) -> None:
     """Bend each arm whose knuckle's floor point lies on a raised surface of the terrain (a
     block, a platform) so that the knuckle rests on it, at the same floor point: Gauss-Newton on
     its shoulder pitch and elbow (the joints' angles and servo targets)."""
-    from dexmo.ubot.terrain import first_contacts
-
     contacts = first_contacts(physics.params)
     m, d = physics.model, physics.data
     for side in ("left", "right"):
@@ -151,3 +151,21 @@ def _geom_bottom(m: mujoco.MjModel, d: mujoco.MjData, g: int) -> float:
         axis_z = abs(rot[2, 2])
         return float(pos[2] - axis_z * size[1] - math.sqrt(max(0.0, 1 - axis_z**2)) * size[0])
     return float(pos[2] - m.geom_rbound[g])
+
+
+@lru_cache(maxsize=4)
+def _first_contacts(params: UBotParameters | None) -> tuple[tuple[str, float, float], ...]:
+
+    physics = UBotPhysics(params or DEFAULT_PARAMETERS)
+    pose(physics, "quadruped")
+    rows = []
+    for side in ("left", "right"):
+        k = np.asarray(physics.knuckle_position(side), dtype=float)
+        rows.append((side, float(k[0]), float(k[1])))
+    return tuple(rows)
+
+
+def first_contacts(params: UBotParameters | None = None) -> dict[str, tuple[float, float]]:
+    """World ``(x, y)`` of each knuckle in the nominal posed quadruped (flat floor, axle at the
+    origin, heading +x): where the knuckles first touch the ground."""
+    return {side: (x, y) for side, x, y in _first_contacts(params)}

@@ -3,8 +3,9 @@ raised platform ahead, a ramp, or a wall beside the robot.
 
 A :class:`Terrain` is parsed from the command line's ``--terrain`` (``flat``, ``block:H``,
 ``platform:H``, ``ramp:DEG``, ``wall:D``) and placed relative to where the nominal quadruped's
-knuckles first touch the floor (:func:`first_contacts`), in the world frame of a robot that
-starts at the origin heading along +x (its left is +y):
+knuckles first touch the floor (:func:`dexmo.ubot.posing.first_contacts`; the quasi-static
+plant's own, :mod:`dexmo.plants.quasistatic.ground`), in the world frame of a robot that starts at
+the origin heading along +x (its left is +y). This module is pure (no MuJoCo):
 
 * ``block:H``: a 12 x 12 cm box H m high, centred under the left knuckle's first contact;
 * ``platform:H``: a raised floor H m high that starts 0.15 m ahead of the knuckles' first
@@ -24,13 +25,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
-from typing import TYPE_CHECKING
 
 import numpy as np
-
-if TYPE_CHECKING:
-    from dexmo.ubot.params import UBotParameters
 
 KINDS = ("flat", "block", "platform", "ramp", "wall")
 """The terrains, as ``--terrain`` names them."""
@@ -212,24 +208,3 @@ def _box(name: str, size: str, pos: str) -> str:
         f'    <geom name="{name}" type="box" size="{size}" pos="{pos}" rgba="{TERRAIN_RGBA}" '
         'contype="1" conaffinity="1"/>\n'
     )
-
-
-@lru_cache(maxsize=4)
-def _first_contacts(params: UBotParameters | None) -> tuple[tuple[str, float, float], ...]:
-    from dexmo.ubot.params import DEFAULT_PARAMETERS
-    from dexmo.ubot.physics import UBotPhysics
-    from dexmo.ubot.posing import pose
-
-    physics = UBotPhysics(params or DEFAULT_PARAMETERS)
-    pose(physics, "quadruped")
-    rows = []
-    for side in ("left", "right"):
-        k = np.asarray(physics.knuckle_position(side), dtype=float)
-        rows.append((side, float(k[0]), float(k[1])))
-    return tuple(rows)
-
-
-def first_contacts(params: UBotParameters | None = None) -> dict[str, tuple[float, float]]:
-    """World ``(x, y)`` of each knuckle in the nominal posed quadruped (flat floor, axle at the
-    origin, heading +x): where the knuckles first touch the ground."""
-    return {side: (x, y) for side, x, y in _first_contacts(params)}
