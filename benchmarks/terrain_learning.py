@@ -7,10 +7,11 @@ the paper's; ``moment_residual``):
    (:func:`dexmo.analysis.terrain.quasistatic_learning_job`), forward and rotate, on seeds
    0-9 and 100-109 (``--seeds``): successes (:mod:`dexmo.learn.success`, no greedy fall),
    steps to a fixed policy, falls while learning;
-2. with ``--physics``, the forward policy learned there (moment-residual stabilizer, seed 0)
-   walked 50 actions in physics on the same terrain, seeds 6000-6009 (``--walk-seeds``)
+2. with ``--physics``, the forward and rotate policies learned there (``--walk-tasks``;
+   moment-residual stabilizer, seed 0) walked 50 actions in physics on the same terrain
+   (``--walk-terrains``), seeds 6000-6009 (``--walk-seeds``)
    (:func:`dexmo.analysis.terrain.walk_job`), beside the policy learned on the flat floor:
-   success is a gain of at least 0.3 m with no fall.
+   success is :mod:`dexmo.learn.success`'s, with no fall.
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ from dexmo.analysis.terrain import (  # noqa: E402
 )
 from dexmo.knuckle.reachability import KnuckleMDP  # noqa: E402
 from dexmo.learn.policy_file import PolicyFile  # noqa: E402
+from dexmo.learn.success import succeeded  # noqa: E402
 
 
 def seed_sets(text: str) -> list[list[int]]:
@@ -48,6 +50,7 @@ def main() -> None:
     parser.add_argument("--seeds", default="0:10,100:110")
     parser.add_argument("--physics", action="store_true")
     parser.add_argument("--walk-terrains", default="ramp:5,ramp:-5,platform:0.05")
+    parser.add_argument("--walk-tasks", default="forward,rotate")
     parser.add_argument("--walk-seeds", default="6000:6010")
     parser.add_argument("--processes", type=int, default=2)
     args = parser.parse_args()
@@ -75,22 +78,32 @@ def main() -> None:
                         )
                     print(f"  {terrain:14s} {stabilizer:16s} {task:8s} " + " | ".join(cells))
         if args.physics:
-            print("physics walks (moment residual) of forward policies: successes, mean gain")
+            print("physics walks (moment residual) of policies learned on the quasi-static plant")
             mdp = KnuckleMDP()
             walk_seeds = seed_sets(args.walk_seeds)[0]
-            for terrain in args.walk_terrains.split(","):
-                for learned_on in ("flat", terrain):
-                    result = quasistatic_learning(learned_on, "auto", "forward", 0)
-                    policy = PolicyFile.from_result(result, mdp)
-                    jobs = [(policy, terrain, "moment_residual", s, 0.0, 50) for s in walk_seeds]
-                    rows = pool.map(walk_job, jobs)
-                    ok = sum(r["falls"] == 0 and r["forward_m"] >= 0.3 for r in rows)
-                    gain = statistics.mean(r["forward_m"] for r in rows)
-                    falls = sum(r["falls"] for r in rows)
-                    print(
-                        f"  walk on {terrain:14s} policy learned on {learned_on:14s} "
-                        f"{ok}/{len(rows)}, gain {gain:.2f} m, {falls} falls"
-                    )
+            for task in args.walk_tasks.split(","):
+                for terrain in args.walk_terrains.split(","):
+                    for learned_on in ("flat", terrain):
+                        result = quasistatic_learning(learned_on, "auto", task, 0)
+                        policy = PolicyFile.from_result(result, mdp)
+                        jobs = [
+                            (policy, terrain, "moment_residual", s, 0.0, 50) for s in walk_seeds
+                        ]
+                        rows = pool.map(walk_job, jobs)
+                        ok = sum(
+                            r["falls"] == 0
+                            and succeeded(
+                                task, r["forward_m"], r["rotation_rad"], r["displacement_m"]
+                            )
+                            for r in rows
+                        )
+                        key = "forward_m" if task in ("forward", "reverse") else "rotation_rad"
+                        gain = statistics.mean(r[key] for r in rows)
+                        falls = sum(r["falls"] for r in rows)
+                        print(
+                            f"  {task:8s} on {terrain:14s} learned on {learned_on:14s} "
+                            f"{ok}/{len(rows)}, gain {gain:.2f}, {falls} falls"
+                        )
     print(f"wall {time.time() - start:.0f} s")
 
 

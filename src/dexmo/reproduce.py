@@ -124,6 +124,10 @@ TERRAIN_SEEDS = {False: (10, 5), True: (1, 1)}
 """Seeds of the terrain stances and walks per terrain and stabilizer, full / ``--quick``
 (:func:`dexmo.analysis.terrain.terrain_summary`; ``benchmarks/terrain.py`` runs 20 and 10)."""
 
+TERRAIN_LEARNING_RUNS = {False: 10, True: 1}
+"""Quasi-static Q-learning runs per terrain, stabilizer and task (seeds from ``--seed``): about
+half a second each, two to five on a ramp with the moment-residual stabilizer."""
+
 TERRAIN_SEED_BASE = 6000
 """The terrain runs' seeds start this far above the reproduction's seed: seeds no tuning
 used."""
@@ -417,10 +421,16 @@ def terrain(
 ) -> dict[str, Any]:
     """Beyond the paper (Sec. V-B, issue 32): stances and forward walks on each terrain with
     the ZMP and the moment-residual stabilizers (:func:`dexmo.analysis.terrain.terrain_summary`),
-    the regions of static balance (figure) and a tripod braced on a wall (figure, with a
-    picture where rendering is available)."""
+    the paper's Q-learning on the quasi-static plant on each terrain it models
+    (:func:`dexmo.analysis.terrain.quasistatic_terrain_learning`), the regions of static balance
+    (figure) and a tripod braced on a wall (figure, with a picture where rendering is
+    available)."""
     from dexmo.analysis.robustness import quasistatic_policies
-    from dexmo.analysis.terrain import braced_run, terrain_summary
+    from dexmo.analysis.terrain import (
+        braced_run,
+        quasistatic_terrain_learning,
+        terrain_summary,
+    )
     from dexmo.report.balance_figure import draw_balance_regions
     from dexmo.report.brace_figure import draw_braced_tripod
     from dexmo.ubot.render import RenderingUnavailable
@@ -431,6 +441,12 @@ def terrain(
         range(first, first + n_stance),
         range(first, first + n_walk),
         quasistatic_policies(seed)["forward"],
+        workers=PHYSICS_WORKERS,
+        backend=backend,
+        address=address,
+    )
+    summary["quasistatic_learning"] = quasistatic_terrain_learning(
+        range(seed, seed + TERRAIN_LEARNING_RUNS[quick]),
         workers=PHYSICS_WORKERS,
         backend=backend,
         address=address,

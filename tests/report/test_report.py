@@ -57,6 +57,11 @@ def test_results_are_reproducible_for_the_same_seed(quick_report, tmp_path):
     )
     assert min(terrain["stance_seeds"]) >= 6000
     assert terrain["braced_demo"]["held"], terrain["braced_demo"]["note"]
+    learned = terrain["quasistatic_learning"]  # learned first on the quasi-static plant
+    assert set(learned["terrains"]) == {"block:0.05", "ramp:5", "ramp:-5", "platform:0.05"}
+    downhill = learned["terrains"]["ramp:-5"]
+    assert downhill["zmp"]["rotate"]["learning_falls"] > 0  # the paper's stabilizer falls there
+    assert downhill["moment_residual"]["rotate"]["learning_falls"] == 0
 
 
 def test_report_opens_in_chromium_with_table_figures_video_and_no_console_errors(
@@ -83,6 +88,7 @@ def test_report_opens_in_chromium_with_table_figures_video_and_no_console_errors
     assert 'id="plants"' in check.dom  # both plants side by side
     assert 'id="robustness"' in check.dom and "level 1.5" in check.dom
     assert 'id="terrain"' in check.dom and "moment residual" in check.dom
+    assert 'id="terrain-learning"' in check.dom and "ramp:-5" in check.dom
     assert 'id="walk-forward-video"' in check.dom and 'id="walk-rotate-video"' in check.dom
     assert check.dom.count("<video") == 3
     assert 'id="tour"' in check.dom and "push-up to quadruped" in check.dom

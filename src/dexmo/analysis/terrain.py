@@ -162,6 +162,7 @@ def walk_job(job: tuple[PolicyFile, str, str, int, float, int]) -> dict[str, Any
         return {
             "forward_m": 0.0,
             "rotation_rad": 0.0,
+            "displacement_m": 0.0,
             "falls": 1,
             "fault": str(exc)[:80],
             "gain_after_raised_m": None,
@@ -178,6 +179,7 @@ def walk_job(job: tuple[PolicyFile, str, str, int, float, int]) -> dict[str, Any
     return {
         "forward_m": float(result.trace.forward[-1]),
         "rotation_rad": float(result.trace.rotation[-1]),
+        "displacement_m": float(result.trace.displacement),
         "falls": int(result.trace.falls),
         "fault": faults[0][:80] if faults else "",
         "gain_after_raised_m": gain_after_raised(trail),
@@ -284,3 +286,42 @@ def terrain_summary(
         "hold_s": HOLD_S,
         "terrains": table,
     }
+
+
+QUASISTATIC_TERRAINS = tuple(t for t in REPORT_TERRAINS if not t.startswith("wall"))
+"""The report's terrains that the quasi-static plant models (it has no brace)."""
+
+LEARN_TASKS = ("forward", "rotate")
+
+
+def quasistatic_terrain_learning(
+    seeds: range,
+    terrains: tuple[str, ...] = QUASISTATIC_TERRAINS,
+    workers: int = 2,
+    backend: str = "local",
+    address: str | None = None,
+) -> dict[str, Any]:
+    """Per terrain, stabilizer and task, the paper's Q-learning on the quasi-static plant on
+    that terrain (:func:`quasistatic_learning_job`, one run per seed): how many fixed policies
+    succeed (:mod:`dexmo.learn.success`, no greedy fall), their mean gain (m forward, rad
+    clockwise), the mean steps to a fixed policy and the falls while learning."""
+    from dexmo.learn.backend import map_in_order
+
+    keys = [(t, st, task) for t in terrains for st in STABILIZERS for task in LEARN_TASKS]
+    jobs = [(t, st, task, seed) for t, st, task in keys for seed in seeds]
+    rows = map_in_order(
+        quasistatic_learning_job, jobs, backend=backend, workers=workers, address=address
+    )
+    n = len(seeds)
+    table: dict[str, Any] = {}
+    for i, (terrain, stabilizer, task) in enumerate(keys):
+        runs = rows[i * n : (i + 1) * n]
+        gain = "forward_m" if task == "forward" else "rotation_rad"
+        steps = [r["steps"] for r in runs if r["steps"] is not None]
+        table.setdefault(terrain, {}).setdefault(stabilizer, {})[task] = {
+            "succeeded": sum(bool(r["succeeded"]) for r in runs),
+            "gain": float(np.mean([r[gain] for r in runs])),
+            "mean_steps": float(np.mean(steps)) if steps else None,
+            "learning_falls": int(sum(r["learning_falls"] for r in runs)),
+        }
+    return {"seeds": list(seeds), "terrains": table}

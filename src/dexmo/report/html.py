@@ -274,17 +274,34 @@ def _robustness_section(results: dict[str, Any], media: dict[str, Path]) -> str:
 """
 
 
+def _plain_table(table_id: str, columns: tuple[str, ...], rows: list[tuple[str, ...]]) -> str:
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in columns)
+    body = "".join(
+        "<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>" for row in rows
+    )
+    return f'<table id="{table_id}"><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>'
+
+
 def _terrain_section(results: dict[str, Any], media: dict[str, Path]) -> str:
-    from dexmo.report.results_page import TERRAIN_COLUMNS, terrain_rows
+    from dexmo.report.results_page import (
+        TERRAIN_COLUMNS,
+        TERRAIN_LEARNING_COLUMNS,
+        terrain_learning_rows,
+        terrain_rows,
+    )
 
     data = results.get("terrain")
     if not data:
         return ""
-    head = "".join(f"<th>{html.escape(c)}</th>" for c in TERRAIN_COLUMNS)
-    rows = "".join(
-        "<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>"
-        for row in terrain_rows(data)
-    )
+    learning = ""
+    learned = terrain_learning_rows(data)
+    if learned:
+        n = len(data["quasistatic_learning"]["seeds"])
+        learning = (
+            f"<p>Learned first on the quasi-static plant on each terrain (the paper's Q-learning, "
+            f"{n} run(s) per row and task; falls while learning, forward / rotate):</p>"
+            + _plain_table("terrain-learning", TERRAIN_LEARNING_COLUMNS, learned)
+        )
     figures = ""
     if "balance_regions" in media:
         figures += _figure(
@@ -304,7 +321,8 @@ def _terrain_section(results: dict[str, Any], media: dict[str, Path]) -> str:
         )
     return f"""<h2>Beyond the paper: terrain</h2>
 <p>The paper's future work (Sec. V-B): stances on non-coplanar contacts with a moment-residual stabilizer. Each terrain with the paper's ZMP stabilizer and the moment-residual one: stances held 5 s on {len(data["stance_seeds"])} seeds, 50-action forward walks on {len(data["walk_seeds"])}, none used for tuning.</p>
-<table id="terrain"><thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>
+{_plain_table("terrain", TERRAIN_COLUMNS, terrain_rows(data))}
+{learning}
 {figures}
 """
 

@@ -143,6 +143,58 @@ def _terrain(results: dict[str, Any]) -> list[str]:
         f"(randomized robot) {held}: {demo.get('note', '')}.",
         "",
         *_table(TERRAIN_COLUMNS, terrain_rows(data)),
+        *_terrain_learning(data),
+    ]
+
+
+TERRAIN_LEARNING_COLUMNS = (
+    "terrain",
+    "stabilizer",
+    "forward: succeed",
+    "mean gain",
+    "rotate: succeed",
+    "mean turn",
+    "falls while learning",
+)
+
+
+def terrain_learning_rows(data: dict[str, Any]) -> list[tuple[str, ...]]:
+    """One row per terrain and stabilizer of
+    :func:`dexmo.analysis.terrain.quasistatic_terrain_learning` (``data`` is the terrain
+    section; no rows without it)."""
+    learning = data.get("quasistatic_learning")
+    if not learning:
+        return []
+    n = len(learning["seeds"])
+    rows: list[tuple[str, ...]] = []
+    for terrain, by_stabilizer in learning["terrains"].items():
+        for stabilizer, tasks in by_stabilizer.items():
+            fwd, rot = tasks["forward"], tasks["rotate"]
+            rows.append(
+                (
+                    terrain,
+                    STABILIZER_NAMES.get(stabilizer, stabilizer),
+                    f"{fwd['succeeded']}/{n}",
+                    f"{fwd['gain']:+.2f} m",
+                    f"{rot['succeeded']}/{n}",
+                    f"{rot['gain']:+.2f} rad",
+                    f"{fwd['learning_falls']} / {rot['learning_falls']}",
+                )
+            )
+    return rows
+
+
+def _terrain_learning(data: dict[str, Any]) -> list[str]:
+    rows = terrain_learning_rows(data)
+    if not rows:
+        return []
+    n = len(data["quasistatic_learning"]["seeds"])
+    return [
+        "",
+        f"Learned first on the quasi-static plant on each terrain (the paper's Q-learning, {n} "
+        "run(s) per row and task; falls while learning, forward / rotate):",
+        "",
+        *_table(TERRAIN_LEARNING_COLUMNS, rows),
     ]
 
 
