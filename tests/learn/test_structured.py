@@ -61,3 +61,26 @@ def test_it_needs_the_mdp_it_acts_in(mdp):
         make_learner("structured", len(mdp.actions))
     with pytest.raises(ValueError, match="3 actions, but the MDP has 25"):
         StructuredLearner(3, mdp=mdp)
+
+
+def test_its_greedy_action_holds_while_within_the_tie_tolerance(mdp):
+    """Two near-equal actions whose values straddle the tolerance do not swap at every step (a
+    physics rotate run swapped 1,312 times in 6,000 steps and never fixed its policy)."""
+    agent = make_learner("structured", len(mdp.actions), mdp=mdp)
+    assert isinstance(agent, StructuredLearner)
+    state = STABLE_QUADRUPED
+    valid = mdp.valid_action_indices(state)
+    low, high = valid[0], valid[1]
+    row = agent.values(state)
+    row[list(valid)] = -1.0
+    row[high] = 1.0
+    row[low] = 1.0 - 2 * agent.tie_tolerance
+    agent.refresh({state})
+    assert agent.greedy[state] == high  # the lower index is not within the tolerance
+    row[low] = 1.0 - 0.5 * agent.tie_tolerance
+    assert agent.best(state, valid) == high  # now it is, but the held action still is too
+    row[high] = 1.0 - 2 * agent.tie_tolerance
+    assert agent.best(state, valid) == low  # the held one fell out of the tolerance
+    agent.greedy.pop(state)
+    row[high] = 1.0
+    assert agent.best(state, valid) == low  # with nothing held, the lowest index among equals

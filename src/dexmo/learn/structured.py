@@ -142,6 +142,19 @@ class StructuredLearner(ModelBasedLearner):
         self.record(state, action, reward, next_state)
         return self.plan()
 
+    def best(self, state: State, valid: Sequence[int]) -> int:
+        """The greedy action: the one it already has while that stays within
+        :attr:`tie_tolerance` of the best Q value (:data:`TIE_TOLERANCE`), else the lowest index
+        among the actions within it. Without that hysteresis a pair of equal gaits whose
+        measured values straddle the tolerance swapped at every step in physics."""
+        choice = super().best(state, valid)
+        held = self.greedy.get(state)
+        if held is None or held == choice or held not in valid:
+            return choice
+        row = self.values(state)
+        top = max(float(row[k]) for k in valid)
+        return held if float(row[held]) >= top - self.tie_tolerance else choice
+
     def refresh(self, states: set[State]) -> bool:
         """Recompute the greedy action of ``states`` (every state planned); return whether it
         changed in any state the robot has been in (:attr:`seen`)."""
