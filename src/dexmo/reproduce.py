@@ -433,6 +433,7 @@ def terrain(
     )
     from dexmo.report.balance_figure import draw_balance_regions
     from dexmo.report.brace_figure import draw_braced_tripod
+    from dexmo.report.terrain_figure import draw_terrain_outcomes
     from dexmo.ubot.render import RenderingUnavailable
 
     n_stance, n_walk = TERRAIN_SEEDS[quick]
@@ -451,6 +452,7 @@ def terrain(
         backend=backend,
         address=address,
     )
+    media["terrain_outcomes"] = draw_terrain_outcomes(summary, out / "terrain_outcomes.png")
     media["balance_regions"] = draw_balance_regions(out / "balance_regions.png")
     try:
         run = braced_run(first, 1.0)

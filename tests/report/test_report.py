@@ -82,6 +82,7 @@ def test_report_opens_in_chromium_with_table_figures_video_and_no_console_errors
         "robustness-figure",
         "balance-regions",
         "braced-tripod",
+        "terrain-outcomes",
     ):
         assert f'id="{figure}"' in check.dom, figure
     assert "<video" in check.dom

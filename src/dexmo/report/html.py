@@ -303,6 +303,14 @@ def _terrain_section(results: dict[str, Any], media: dict[str, Path]) -> str:
             + _plain_table("terrain-learning", TERRAIN_LEARNING_COLUMNS, learned)
         )
     figures = ""
+    if "terrain_outcomes" in media:
+        figures += _figure(
+            media["terrain_outcomes"],
+            "Every terrain with the paper's ZMP stabilizer beside the moment-residual one: "
+            "stances held, forward walks in physics, and rotate gaits learned on the "
+            "quasi-static plant. Downhill (ramp:-5) the ZMP stabilizer fails on both plants.",
+            "terrain-outcomes",
+        )
     if "balance_regions" in media:
         figures += _figure(
             media["balance_regions"],
