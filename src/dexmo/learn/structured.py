@@ -22,7 +22,7 @@ in each configuration, and where the physics departs from the rules. So this lea
 A tried pair that earned less than predicted is re-valued and the plan moves to the next most
 promising untried pair, until the best gait it predicts is one it has measured. Measured on the
 quasi-static plant (seeds 0-9, 100-109, 200-209; docs/learners.md): forward fixed after 59
-steps, rotate after 106, both at optimality 1.00 (the best gait found, :mod:`dexmo.learn.optimum`).
+steps, rotate after 127, both at optimality 1.00 (the best gait found, :mod:`dexmo.learn.optimum`).
 """
 
 from __future__ import annotations

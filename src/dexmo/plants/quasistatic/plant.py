@@ -59,8 +59,14 @@ outside the active stance's support set, which its stabilizer is unloading, is h
 frame and slides with it, and a knuckle pushed to the edge of the workspace slides along it
 (reported as ``slid``).
 
-Dynamics are invariant to rigid motions of the world, so each transition is computed in the
-frame of the base at the start of the action, from a canonical (snapped to
+**Terrain** (:attr:`QuasiStaticConfig.terrain`, :mod:`dexmo.plants.quasistatic.ground`): a
+block, a platform or a ramp enters the geometry as the knuckles' ground heights (their reach,
+the places kept off raised edges) and gravity's direction (where the weight's line meets the
+floor, which the moment-residual stabilizer reads and every fall is judged at). The world pose
+then matters, and joins the memo's key.
+
+On the flat floor dynamics are invariant to rigid motions of the world, so each transition is
+computed in the frame of the base at the start of the action, from a canonical (snapped to
 :data:`SNAP` metres) relative configuration, and memoised: the same configuration and action
 always give bit-identical results, whichever process computes them.
 """
