@@ -431,6 +431,7 @@ def terrain(
         quasistatic_terrain_learning,
         terrain_summary,
     )
+    from dexmo.learn.pool import in_fresh_process
     from dexmo.report.balance_figure import draw_balance_regions
     from dexmo.report.brace_figure import draw_braced_tripod
     from dexmo.report.terrain_figure import draw_terrain_outcomes
@@ -454,8 +455,8 @@ def terrain(
     )
     media["terrain_outcomes"] = draw_terrain_outcomes(summary, out / "terrain_outcomes.png")
     media["balance_regions"] = draw_balance_regions(out / "balance_regions.png")
-    try:
-        run = braced_run(first, 1.0)
+    try:  # rendered in a process of its own, as the tour: GL keeps its memory
+        run = in_fresh_process(braced_run, first, 1.0)
     except RenderingUnavailable:
         run = braced_run(first, 1.0, camera=None)
     title = f"right tripod braced on a wall 0.35 m to the left (seed {first}, randomized robot)"
