@@ -138,3 +138,20 @@ def test_downhill_only_the_moment_residual_stabilizer_walks_the_forward_gait():
     assert residual["falls"] == 0 and residual["forward_m"] >= 0.3
     assert zmp["falls"] > 0 and zmp["forward_m"] < 0.3
     assert "no stability controller converged" in zmp["fault"]
+
+
+@pytest.mark.parametrize("terrain", ["platform:0.05", "ramp:5"])
+def test_the_forward_gait_walks_onto_the_platform_and_up_the_ramp(terrain):
+    # issue 32's demonstrations in physics, with the moment-residual stabilizer: on the platform
+    # both knuckles come to rest on it and the walk goes on at least 0.2 m more without a fall
+    from dexmo.analysis.robustness import quasistatic_policies
+    from dexmo.analysis.terrain import walk_job
+
+    policy = quasistatic_policies(0)["forward"]
+    walked = walk_job((policy, terrain, "moment_residual", 7000, 0.0, 50))
+    assert walked["falls"] == 0 and walked["forward_m"] >= 0.3, walked
+    if terrain.startswith("platform"):
+        assert walked["gain_after_raised_m"] is not None
+        assert walked["gain_after_raised_m"] >= 0.2
+    else:
+        assert walked["gain_after_raised_m"] is None  # a ramp has no raised ground
