@@ -179,3 +179,30 @@ def test_a_terrain_transition_needs_the_world_pose():
 def test_the_config_refuses_what_the_plant_cannot_model(kwargs, message):
     with pytest.raises(ValueError, match=message):
         QuasiStaticConfig(**kwargs)
+
+
+def test_dexmo_learn_runs_on_terrain_on_the_quasistatic_plant():
+    import json
+
+    from typer.testing import CliRunner
+
+    from dexmo.cli import app
+
+    args = ["learn", "--terrain", "ramp:-5", "--task", "rotate", "--runs", "1", "--json"]
+    result = CliRunner().invoke(app, args)
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert data["terrain"] == "ramp:-5" and data["plant"] == "quasistatic"
+    # the yardstick is the flat floor's optimum: the search has no world pose
+    assert data["optimal_return"] > 0.0
+    zmp = CliRunner().invoke(app, [*args, "--stabilizer", "zmp"])
+    assert zmp.exit_code == 0, zmp.output
+    assert sum(json.loads(zmp.stdout)["falls"]) > 0  # downhill the paper's stabilizer falls
+    assert sum(data["falls"]) == 0
+
+
+def test_the_optimum_refuses_a_terrain_it_cannot_search():
+    from dexmo.learn.optimum import search
+
+    with pytest.raises(ValueError, match="searched on the flat floor"):
+        search("forward", True, QuasiStaticConfig(terrain=Terrain("ramp", 5.0)))

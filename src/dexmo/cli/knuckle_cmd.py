@@ -151,6 +151,8 @@ def learn_cmd(
         typer.echo("interrupted: the runs were stopped, nothing was written", err=True)
         raise typer.Exit(interrupted_exit_code(stop)) from None
     data = summary.to_dict()
+    data["terrain"] = choice.terrain.spec
+    data["stabilizer"] = choice.stabilizer
     # the numbers first: a policy file that cannot be written (a full disk) loses none of them
     if as_json:
         typer.echo(json.dumps(data))

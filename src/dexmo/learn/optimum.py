@@ -269,6 +269,11 @@ def search(
     (:func:`cache_dir`), keyed by the task, the action set, the plant's config, the horizon,
     the width and dexmo's source: ``(return, action indices, configurations expanded)``."""
     config = config or QuasiStaticConfig()
+    if not config.terrain.flat:
+        raise ValueError(
+            f"the optimum is searched on the flat floor: terrain {config.terrain.spec} makes "
+            "a transition depend on the world pose, which the search over configurations drops"
+        )
     key = repr((task, concurrency, config, horizon, width, _source_digest()))
     name = f"optimum-{hashlib.sha256(key.encode()).hexdigest()[:24]}.json"
     folder = cache_dir()

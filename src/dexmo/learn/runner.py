@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import statistics
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 from dexmo.knuckle.plant import PlantFactory
@@ -21,13 +21,16 @@ from dexmo.learn.experiment import (
 from dexmo.learn.optimum import optimal_return, optimality
 from dexmo.learn.success import criterion
 from dexmo.plants.quasistatic import QuasiStaticConfig, QuasiStaticFactory
+from dexmo.ubot.terrain import FLAT
 
 
 def yardstick(task: str, concurrency: bool, factory: PlantFactory) -> float:
     """The quasi-static optimum a run on ``factory``'s plants is measured against: the
-    quasi-static plant's own config, or the default one under the plant's rules (physics)."""
+    quasi-static plant's own config, or the default one under the plant's rules (physics); on
+    the flat floor either way (the optimum's search runs over relative configurations, which a
+    terrain's world pose would leave behind: :func:`dexmo.learn.optimum.search`)."""
     config = (
-        factory.config
+        replace(factory.config, terrain=FLAT, stabilizer="auto")
         if isinstance(factory, QuasiStaticFactory)
         else QuasiStaticConfig(rules=factory.rules)
     )
