@@ -170,3 +170,31 @@ def test_a_place_whose_knuckle_takes_no_load_is_not_a_fall(monkeypatch):
     state = plant.execute(Action((10,))).state  # no PlantFault
     assert state[PLACE_LEFT - 1] == 0 and state[RAISE_LEFT - 1] == 1  # still up, not placed
     assert state[RIGHT_TRIPOD - 1] == 1 and plant.stance == "right_tripod"
+
+
+@pytest.mark.parametrize("room", [0.0, 0.005])
+def test_a_converged_tripod_leaves_its_motion_room_to_move(room):
+    """Seed 5's greedy rotate gait (issue 27): with the ZMP 4 cm inside the tripod and a 1.5 cm
+    stabilizer tolerance, the left tripod converged 2.4 cm from its edge, inside the motions'
+    2.5 cm stopping margin, and its second 6+9 turned nothing. ``stance_room`` stabilizes again
+    until the COM is 5 mm beyond that margin."""
+    from dexmo.knuckle.actions import Action
+    from dexmo.plants.mujoco import MuJoCoConfig
+
+    plant = MuJoCoFactory(config=MuJoCoConfig(stance_room=room))(5)
+    plant.reset()
+    labels = ["3", "4+8", "10", "5+6+9", "11", "2", "6+9", "11", "2", "6+9"]
+    turns = []
+    for label in labels:
+        action = Action(tuple(int(c) for c in label.split("+")))
+        result = plant.execute(action)
+        turns.append(result.rotation_cw)
+        if label == "2":
+            margin = plant._edge_margin()
+            if room:
+                assert margin >= plant.config.minimum_margin + room - 1e-3
+    assert turns[6] > 0.1  # the first 6+9 turns either way
+    if room:
+        assert turns[9] > 0.03  # 0.06 rad: it turns again
+    else:
+        assert abs(turns[9]) < 0.01  # the stall the setting removes

@@ -49,6 +49,7 @@ and the stance it ran under still holds the robot.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 
@@ -244,6 +245,11 @@ class MuJoCoPlant:
             self.zmp = self._register(stance)
         self.stance = stance
         self._run(stabilize(self.hold, stance, config=self.config, zmp=self.zmp))
+        room = self.config.minimum_margin + self.config.stance_room
+        if self.config.stance_room > 0.0 and self._edge_margin() < room:
+            tolerance = self.config.stabilizer_tolerance / 3.0
+            tight = dataclasses.replace(self.config, stabilizer_tolerance=tolerance)
+            self._run(stabilize(self.hold, stance, config=tight, zmp=self.zmp))
         if self.rules.stabilizers_reset_motion:
             self.motions = set()
         self._base_moved()
@@ -332,6 +338,14 @@ class MuJoCoPlant:
             raise PlantFault(f"{phase.name}: the robot fell ({phase.note})")
 
     # --- predicates ------------------------------------------------------------------------
+    def _edge_margin(self) -> float:
+        """How far (m) the COM lies inside the active stance's support polygon, as a motion
+        reads it (:mod:`~dexmo.plants.mujoco.motion`)."""
+        from dexmo.ubot.support import stability_margin
+
+        points = contact_points(self.physics, stance_parts(self.stance))
+        return stability_margin(self.physics.com_ground(), points)
+
     def _zmp_valid(self) -> bool:
         """Is the active stance's registered ZMP still inside its support polygon?"""
         from dexmo.ubot.support import stability_margin
