@@ -68,13 +68,21 @@ def test_cascades_of_any_depth_keep_every_higher_level_intact(depth, n, data):
         # the update restricted to levels 1..k+1 ...
         partial = PriorityStack(controllers[: k + 1]).plan(tau).delta_tau
         task = controllers[k].evaluate(tau).task_jacobian
-        # exact up to round-off relative to the size of the update
-        tol = 1e-9 * max(1.0, float(np.abs(plan.delta_tau).max()))
+        # exact up to round-off relative to the size of the update and of the row it is read
+        # through, summed over its n terms (a 2 x ones row read 1.9e-9 through an update of
+        # size 1: round-off, not a leak)
+        tol = 1e-9 * n * max(1.0, float(np.abs(plan.delta_tau).max()))
         # ... is seen by level k+1 exactly as the full update is: lower levels are invisible
-        np.testing.assert_allclose(task @ plan.delta_tau, task @ partial, atol=tol)
+        np.testing.assert_allclose(
+            task @ plan.delta_tau, task @ partial, atol=tol * max(1.0, float(np.abs(task).max()))
+        )
         for j in range(k):
             above = controllers[j].evaluate(tau).task_jacobian
-            np.testing.assert_allclose(above @ plan.levels[k].contribution, 0.0, atol=tol)
+            np.testing.assert_allclose(
+                above @ plan.levels[k].contribution,
+                0.0,
+                atol=tol * max(1.0, float(np.abs(above).max())),
+            )
 
 
 def test_the_operator_spelling_builds_the_paper_cascade():
