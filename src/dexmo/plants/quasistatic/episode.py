@@ -144,9 +144,12 @@ class Episode:
         com: np.ndarray = self.geo.com
         if self.ground is None or not self.ground.tilted:
             return com
-        heading = self.world[2] + float((self.pose if pose is None else pose)[2])
-        shifted: np.ndarray = com + self.ground.weight_offset(heading)
+        shifted: np.ndarray = com + self.ground.weight_offset(self.world_heading(pose))
         return shifted
+
+    def world_heading(self, pose: np.ndarray | None = None) -> float:
+        """The base's world heading at ``pose`` (start frame; default: now)."""
+        return self.world[2] + float((self.pose if pose is None else pose)[2])
 
     def sensed_com(self, pose: np.ndarray | None = None) -> np.ndarray:
         """The COM the controllers read: along gravity for the moment-residual stabilizer, the
@@ -196,8 +199,9 @@ class Episode:
             b = self.to_base(p).tolist()
             name = "left_knuckle" if side == LEFT else "right_knuckle"
             rows.append((name, b[0], b[1], self.ground_height(p), self.params.knuckle_friction))
-        heading = self.world[2] + float(self.pose[2])
-        up = (0.0, 0.0, 1.0) if self.ground is None else tuple(self.ground.up(heading).tolist())
+        up = (0.0, 0.0, 1.0)
+        if self.ground is not None:
+            up = tuple(self.ground.up(self.world_heading()).tolist())
         com = (float(self.geo.com[0]), float(self.geo.com[1]), self.geo.com_height)
         return np.array(_floor_balance_point(tuple(rows), com, up, margin))
 

@@ -30,6 +30,7 @@ has no brace).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -45,11 +46,12 @@ Pose = tuple[float, float, float]
 
 
 def to_world(pose: Pose, point: np.ndarray) -> np.ndarray:
-    """The world floor point of ``point`` in the base frame of ``pose`` (x right, y forward)."""
+    """The world floor point of ``point`` in the base frame of ``pose`` (x right, y forward):
+    the base's right axis is ``(sin h, -cos h)`` and its forward axis ``(cos h, sin h)``."""
     x, y, h = pose
     px, py = float(point[0]), float(point[1])
     s, c = math.sin(h), math.cos(h)
-    return np.array((x + px * s + py * c, y - px * c + py * s))
+    return np.array((x + (px * s + py * c), y + (px * -c + py * s)))
 
 
 def from_world(pose: Pose, world: np.ndarray) -> np.ndarray:
@@ -83,8 +85,10 @@ class Ground:
             terrain, tuple(rows), geometry.com_height, params.knuckle_radius + EDGE_CLEARANCE
         )
 
-    @property
+    @functools.cached_property
     def _contacts(self) -> dict[str, tuple[float, float]]:
+        # every ground height reads it: built once (a cached property writes the instance's
+        # __dict__, which a frozen dataclass allows)
         return {name: (x, y) for name, x, y in self.first_contacts}
 
     def height(self, world: np.ndarray) -> float:

@@ -101,7 +101,7 @@ from dexmo.plants.quasistatic.config import (
 )
 from dexmo.plants.quasistatic.episode import Episode
 from dexmo.plants.quasistatic.geometry import StanceGeometry
-from dexmo.plants.quasistatic.ground import Ground, Pose
+from dexmo.plants.quasistatic.ground import Ground, Pose, to_world
 from dexmo.ubot.params import DEFAULT_PARAMETERS, UBotParameters
 
 
@@ -141,9 +141,8 @@ class QuasiStaticPlant:
         ep.stabilize(QUADRUPED)
         if self.ground is None:  # the world does not matter: start at the origin
             return ep.configuration(), (0.0, 0.0, 0.0)
-        x, y, heading = (np.round(ep.pose / SNAP) * SNAP).tolist()
-        # the start frame is the world's, rotated: its right axis is the world's -y
-        return ep.configuration(), (y, -x, heading)
+        # the start frame is the base's at the world's origin, heading +x
+        return ep.configuration(), _advance((0.0, 0.0, 0.0), np.round(ep.pose / SNAP) * SNAP)
 
     @property
     def pose(self) -> tuple[float, float, float]:
@@ -290,11 +289,8 @@ class QuasiStaticPlant:
 def _advance(world: Pose, delta: np.ndarray) -> Pose:
     """The world pose after a displacement ``delta`` (x right, y forward, heading) in the
     start-of-action frame of a base at ``world``."""
-    x, y, heading = world
-    sideways, ahead, turn = delta.tolist()
-    # the base's right axis is (sin h, -cos h) and its forward axis (cos h, sin h)
-    c, s = math.cos(heading), math.sin(heading)
-    return (x + (sideways * s + ahead * c), y + (sideways * -c + ahead * s), heading + turn)
+    x, y = to_world(world, delta[:2]).tolist()
+    return (x, y, world[2] + float(delta[2]))
 
 
 def _snap_pose(pose: Pose) -> Pose:
