@@ -83,7 +83,7 @@ def project_out(
         norm2 = float(row @ row)
         if norm2 <= floor * floor:
             return projector
-        updated = projector - np.outer(row, row) / norm2
+        updated: FloatArray = projector - np.outer(row, row) / norm2
         original = jacobian[0]
         if norm2 >= WELL_CONDITIONED * float(original @ original):
             # the row keeps at least 1 % of its length in range(N): the update's rounding

@@ -72,7 +72,8 @@ def brace_point(
 def pressed_reference(touch: np.ndarray, wall_normal: np.ndarray, depth: float) -> np.ndarray:
     """The knuckle's position reference ``depth`` (m) inside the wall from its ``touch``
     point."""
-    return np.asarray(touch, dtype=float) - depth * _unit(wall_normal)
+    pressed: np.ndarray = np.asarray(touch, dtype=float) - depth * _unit(wall_normal)
+    return pressed
 
 
 def press_controller(
@@ -113,4 +114,5 @@ def _unit(v: np.ndarray) -> np.ndarray:
     norm = float(np.linalg.norm(n))
     if norm < 1e-9:
         raise ValueError("brace: the wall's normal is zero")
-    return n / norm
+    unit: np.ndarray = n / norm
+    return unit

@@ -57,7 +57,8 @@ def manipulability_gradient(
     stack = np.stack(probes)
     w = np.sqrt(np.maximum(0.0, np.linalg.det(stack @ stack.transpose(0, 2, 1))))
     grad: np.ndarray = w[0::2] - w[1::2]
-    return grad / (2.0 * step)
+    scaled: np.ndarray = grad / (2.0 * step)
+    return scaled
 
 
 def height_controller(side: str, raised_height: float) -> Controller:

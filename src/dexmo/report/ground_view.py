@@ -35,7 +35,8 @@ def ground_view(plant: QuasiStaticPlant, size: int = 400, span: float = 0.9) -> 
     origin = np.array([x, y])
 
     def world(p: np.ndarray | tuple[float, float]) -> np.ndarray:
-        return origin + p[0] * right + p[1] * forward
+        point: np.ndarray = origin + p[0] * right + p[1] * forward
+        return point
 
     fig = plt.figure(figsize=(size / 100, size / 100), dpi=100)
     ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
