@@ -40,10 +40,22 @@ def test_walk_learns_a_policy_when_given_none_and_reports_every_action():
     assert result.exit_code == 0, result.output
     data = json.loads(result.stdout)
     assert set(data) >= WALK_KEYS and data["falls"] == 0
-    assert data["translation_m"] > 0.08  # four 3 cm forward motions in the first 12 actions
-    assert [a["action"] for a in data["actions"]][:4] == ["4", "2", "9", "11"]
+    assert data["policy"]["learner"] == "structured"  # the best learner by default
+    # its optimal gait: six 3 cm forward motions, each with a place, in the first 12 actions
+    assert data["translation_m"] > 0.17
+    assert [a["action"] for a in data["actions"]][:4] == ["2", "4+9", "11", "4+8"]
     # the learned gait's compositions converge: each action's controllers' bits end 1
     assert all(a["converged"] for a in data["actions"])
+
+
+def test_walk_learns_the_papers_q_learning_policy_on_request():
+    args = ["walk", "--plant", "quasistatic", "--actions", "12", "--learner", "q", "--json"]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert data["policy"]["learner"] == "q"
+    assert [a["action"] for a in data["actions"]][:4] == ["4", "2", "9", "11"]
+    assert 0.08 < data["translation_m"] < 0.17  # four forward motions: less than the best's six
 
 
 @pytest.mark.parametrize(
@@ -54,6 +66,8 @@ def test_walk_learns_a_policy_when_given_none_and_reports_every_action():
         (["--plant", "quasistatic", "--reel-kg", "5"], "needs --plant mujoco"),
         (["--plant", "quasistatic", "--video", "w.mp4"], "--video needs --plant mujoco"),
         (["--video", "walk.gif"], "must end in .mp4"),
+        (["--learner", "sarsa"], "--learner 'sarsa': choose one of"),
+        (["--learner", "q", "--policy", "p.json"], "give one or the other"),
     ],
 )
 def test_walk_bad_input_fails_before_any_work(args, message):

@@ -16,10 +16,18 @@ from dexmo.cli.plant_choice import RANDOMIZE_HELP, STABILIZER_HELP, TERRAIN_HELP
 MAX_ACTIONS = 10_000
 """Actions one walk may ask for (about two hours of simulated walking)."""
 
+DEFAULT_LEARNER = "structured"
+"""The learner of the policy a walk learns when given none: the best one
+(:mod:`dexmo.learn.structured`), whose quasi-static gaits walk 0.585 m forward turning at most
+0.09 rad, and turn 2.34 rad in place, in physics without a fall on seeds 0-9 and 100-109.
+The paper's Q-learning (``--learner q``) fixes a gait that turns more than 0.3 rad going
+forward on some seeds (seed 6: 0.81 rad in physics)."""
 
-def _policy(path: Path | None, task: str | None, seed: int, terrain: Any) -> Any:
-    """The policy file at ``path``, or the greedy policy learned now on the quasi-static plant,
-    on ``terrain`` where that plant models it (every terrain but the wall)."""
+
+def _policy(path: Path | None, task: str | None, seed: int, terrain: Any, learner: str) -> Any:
+    """The policy file at ``path``, or the greedy policy ``learner`` learns now on the
+    quasi-static plant, on ``terrain`` where that plant models it (every terrain but the
+    wall)."""
     from dexmo.learn.policy_file import PolicyFile, PolicyFileError
 
     if path is not None:
@@ -38,7 +46,8 @@ def _policy(path: Path | None, task: str | None, seed: int, terrain: Any) -> Any
     config = QuasiStaticConfig(terrain=terrain if terrain.kind != "wall" else FLAT)
     mdp = KnuckleMDP()
     plant = QuasiStaticPlant(config=config)
-    return PolicyFile.from_result(learn(plant, task or "forward", seed=seed), mdp)
+    result = learn(plant, task or "forward", seed=seed, learner=learner)
+    return PolicyFile.from_result(result, mdp)
 
 
 def walk_cmd(
@@ -50,7 +59,15 @@ def walk_cmd(
         None,
         "--policy",
         help="Policy JSON (dexmo learn --save-policy); default: learn one now "
-        "on the quasi-static plant with --seed, on --terrain (the flat floor for a wall).",
+        "on the quasi-static plant with --seed and --learner, on --terrain (the flat floor "
+        "for a wall).",
+    ),
+    learner: str | None = typer.Option(
+        None,
+        "--learner",
+        help=f"Learner of the policy learned when --policy is not given: q (the paper's "
+        f"Q-learning), dyna, prioritized, rmax or structured (default: {DEFAULT_LEARNER}, the "
+        "best).",
     ),
     actions: int = typer.Option(50, min=1, max=MAX_ACTIONS, help="Actions to run."),
     seed: int = typer.Option(0, min=0, help="Seed of the randomized initial quadruped."),
@@ -66,12 +83,19 @@ def walk_cmd(
     """Run a greedy gait from the stable quadruped and report every action; exit 1 if it fell."""
     if task is not None and task not in TASKS:
         raise fail(f"--task {task!r}: choose one of {', '.join(TASKS)}")
+    if learner is not None and policy is not None:
+        raise fail("--learner: the policy comes from --policy; give one or the other")
+    from dexmo.learn.learners import LEARNERS
+
+    chosen_learner = learner or DEFAULT_LEARNER
+    if chosen_learner not in LEARNERS:
+        raise fail(f"--learner {chosen_learner!r}: choose one of {', '.join(LEARNERS)}")
     choice = checked_plant(plant, reel_kg, randomize, terrain, stabilizer)
     if video is not None:
         if plant != "mujoco":
             raise fail("--video needs --plant mujoco")
         check_output_file(video, "--video", (".mp4",))
-    chosen = _policy(policy, task, seed, choice.terrain)
+    chosen = _policy(policy, task, seed, choice.terrain, chosen_learner)
     from dexmo.knuckle.transitions import get_rules
     from dexmo.learn.walk import walk
 
@@ -103,6 +127,7 @@ def walk_cmd(
     data["policy"] = {
         "file": str(policy) if policy else None,
         "learned_on": chosen.plant,
+        "learner": None if policy else chosen_learner,  # a file does not say its learner
         "seed": chosen.seed,
         "states_not_in_policy": chosen.unseen,
     }
