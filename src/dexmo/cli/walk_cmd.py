@@ -18,8 +18,9 @@ MAX_ACTIONS = 10_000
 
 DEFAULT_LEARNER = "structured"
 """The learner of the policy a walk learns when given none: the best one
-(:mod:`dexmo.learn.structured`), whose quasi-static gaits walk 0.585 m forward turning at most
-0.09 rad, and turn 2.34 rad in place, in physics without a fall on seeds 0-9 and 100-109.
+(:mod:`dexmo.learn.structured`), whose quasi-static gaits walk 0.56-0.57 m forward turning at
+most 0.02 rad (seeds 0-9, 100-109 and 200-209), and turn 2.23-2.25 rad within 0.02 m of the
+start (seeds 0-9 and 100-109), in physics without a fall.
 The paper's Q-learning (``--learner q``) fixes a gait that turns more than 0.3 rad going
 forward on some seeds (seed 6: 0.81 rad in physics)."""
 

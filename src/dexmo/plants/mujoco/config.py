@@ -39,16 +39,18 @@ class MuJoCoConfig:
     stance's margin fell to 0.3 cm and the COM left its allowance; seed 0, the quasi-static
     plant's rotate gait); from 2 cm it holds. 2.5 cm leaves room for the raise's few
     millimetres (the quasi-static plant: 1 cm)."""
-    stance_room: float = 0.005
-    """After a knuckle-walking stabilizer converges its COM should lie at least this much (m)
-    beyond :attr:`minimum_margin` inside the stance's polygon, or the stabilizer runs again at
-    a third of its tolerance (0: never): with the ZMP :attr:`zmp_margin` (4 cm) inside and a
-    1.5 cm tolerance, a stabilizer that converges from the edge's side leaves the COM 2.5 cm
-    from that edge, where a motion toward it stops at once (docs/plants.md). 5 mm, the one value
-    tried, not tuned: the paper's Q-learning in physics, rotate, 7/10 -> 10/10 on seeds 0-9,
-    8/10 -> 9/10 on 100-109, 9/10 -> 8/10 on 200-209; forward 19/20 -> 20/20 on the first two
-    sets; no greedy fall; falls while learning rise (rotate 33 -> 40 and 25 -> 36). Random play
-    falls as often either way (8 seeds x 300 random actions: 10 falls with it, 12 without)."""
+    stance_room: float = 0.0
+    """Off by default. If positive, after a knuckle-walking stabilizer converges its COM should
+    lie at least this much (m) beyond :attr:`minimum_margin` inside the stance's polygon, or the
+    stabilizer runs again at a third of its tolerance: with the ZMP :attr:`zmp_margin` (4 cm)
+    inside and a 1.5 cm tolerance, a stabilizer that converges from the edge's side leaves the
+    COM 2.5 cm from that edge, where a motion toward it stops at once (docs/plants.md). At 5 mm,
+    the one value tried, the paper's Q-learning in physics, rotate: 7/10 -> 10/10 on seeds 0-9,
+    8/10 -> 9/10 on 100-109, 8/10 either way on 200-209; forward 19/20 -> 20/20 on the first
+    two sets; no greedy fall; falls while learning rise (rotate 33 -> 40, 25 -> 36, 19 -> 33).
+    It stays off: random play falls in its second round, twice in 150 random actions on seed 1
+    (a wheel lifts 3 cm in a tripod whose free knuckle is up, after a motion stopped at its
+    2.5 cm allowance), where without it none falls."""
     zmp_margin: float = 0.04
     """A stance's registered ZMP is the point nearest the COM this far (m) inside its support
     polygon (the quasi-static plant's rule, deeper, for the compliance of a real body): with
