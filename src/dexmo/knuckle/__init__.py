@@ -7,6 +7,7 @@ from dexmo.knuckle.exceptions import (
     InvalidActionError,
     KnuckleError,
     PlantFault,
+    StanceLost,
     TableError,
     UnknownControllerError,
 )
@@ -39,6 +40,7 @@ __all__ = [
     "KnuckleTables",
     "Plant",
     "PlantFault",
+    "StanceLost",
     "State",
     "StepResult",
     "TableError",

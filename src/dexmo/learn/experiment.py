@@ -15,7 +15,10 @@ runs under it. The converged greedy policy is then executed (without exploration
 :class:`~dexmo.knuckle.exceptions.PlantFault`. The learner is then shown :data:`FALL_REWARD`
 and the dead-end state :data:`~dexmo.knuckle.plant.FALLEN` (no valid action, so the update
 does not bootstrap), the episode ends and the plant is reset to the stable quadruped. The
-falls are counted, while learning and in the greedy evaluation.
+falls are counted, while learning and in the greedy evaluation, and so, among them, are the
+:class:`~dexmo.knuckle.exceptions.StanceLost` faults: no stability controller converged with the
+robot still standing (issue 27, item 4), which end an episode as a fall does, for the MDP has no
+valid action there.
 """
 
 from __future__ import annotations
@@ -29,7 +32,7 @@ import numpy as np
 
 from dexmo.controllers.parameters import DEFAULT_CONTROL
 from dexmo.knuckle.actions import Action, State
-from dexmo.knuckle.exceptions import PlantFault
+from dexmo.knuckle.exceptions import PlantFault, StanceLost
 from dexmo.knuckle.plant import FALLEN, PLACE_MISS_KEY, Plant, StepResult, plant_name
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.learn.learners import make_learner
@@ -79,6 +82,9 @@ class Trace:
     fall, from the reset)."""
     falls: int = 0
     """Actions that ended in a fall (each followed by a reset to the stable quadruped)."""
+    stance_losses: int = 0
+    """How many of :attr:`falls` were :class:`~dexmo.knuckle.exceptions.StanceLost`: no
+    stability controller converged, the robot still standing."""
     total_reward: float = 0.0
     """The sum of the task's rewards over the actions (a fall earns :data:`FALL_REWARD`); 0 when
     :func:`run_policy` was given no reward."""
@@ -107,6 +113,10 @@ class ExperimentResult:
     (:data:`~dexmo.knuckle.plant.PLACE_MISS_KEY`; none on a plant that does not report them)."""
     worst_place_miss_m: float = 0.0
     """The largest such distance while learning (m)."""
+    stance_losses: int = 0
+    """How many of the :attr:`falls` while learning were
+    :class:`~dexmo.knuckle.exceptions.StanceLost` (no stability controller converged, the robot
+    still standing; module docstring)."""
 
     @property
     def greedy_translation_m(self) -> float:
@@ -140,7 +150,7 @@ def run_policy(
     x0, y0, _ = plant.pose
     forward, rotation, states, labels = [], [], [state], []
     total_f = total_r = total_reward = 0.0
-    falls = 0
+    falls = stance_losses = 0
     for _ in range(n):
         valid = mdp.valid_action_indices(state)
         k = choose(state, valid)
@@ -149,6 +159,7 @@ def run_policy(
             result = plant.execute(action)
         except PlantFault as exc:
             falls += 1
+            stance_losses += isinstance(exc, StanceLost)
             if reward is not None:
                 total_reward += FALL_REWARD
             if on_action is not None:
@@ -171,7 +182,9 @@ def run_policy(
         labels.append(action.label)
     x, y, _ = plant.pose
     displacement = math.hypot(x - x0, y - y0)
-    return Trace(forward, rotation, states, labels, displacement, falls, total_reward)
+    return Trace(
+        forward, rotation, states, labels, displacement, falls, stance_losses, total_reward
+    )
 
 
 class Session(Protocol):
@@ -194,6 +207,8 @@ class PlantSession:
         self.state: State = plant.reset()
         self.falls = 0
         """Actions that ended in a fall (module docstring)."""
+        self.stance_losses = 0
+        """How many of :attr:`falls` were :class:`~dexmo.knuckle.exceptions.StanceLost`."""
         self.place_misses = 0
         """Places that ended farther than ``place_tolerance`` from their target."""
         self.worst_place_miss_m = 0.0
@@ -209,6 +224,7 @@ class PlantSession:
             result = self.plant.execute(action)
         except PlantFault as exc:
             self.falls += 1
+            self.stance_losses += isinstance(exc, StanceLost)
             self.last_fault = str(exc)
             self.state = FALLEN
             return FALL_REWARD, FALLEN, ()
@@ -323,4 +339,5 @@ def learn(
         plant_name(plant),
         session.place_misses,
         session.worst_place_miss_m,
+        session.stance_losses,
     )

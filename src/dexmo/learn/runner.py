@@ -98,6 +98,9 @@ class Summary:
             "success_criterion": criterion(self.task) + ", without a fall",
             "falls": [r.falls for r in self.results],
             "greedy_falls": [r.greedy_trace.falls for r in self.results],
+            # of those falls, how many left the robot standing with no stance converged
+            "stance_losses": [r.stance_losses for r in self.results],
+            "greedy_stance_losses": [r.greedy_trace.stance_losses for r in self.results],
             "place_misses": [r.place_misses for r in self.results],
             "worst_place_miss_m": [r.worst_place_miss_m for r in self.results],
             "greedy_return": [r.greedy_trace.total_reward for r in self.results],

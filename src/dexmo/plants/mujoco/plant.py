@@ -42,7 +42,9 @@ stops ``MuJoCoConfig.minimum_margin`` (2.5 cm) from its tripod's edge.
 :class:`~dexmo.knuckle.exceptions.PlantFault` with the phase that fell; :meth:`reset` then
 restores the saved stable quadruped (a MuJoCo state snapshot taken once per plant, with the servo
 references the stabilizer left, so that every episode starts the same). So does an action after
-which no stability controller is converged. A controller that does not converge is not a fall
+which no stability controller is converged: a fall, or, where the robot still stands on its
+loaded contacts, :class:`~dexmo.knuckle.exceptions.StanceLost` (a stance whose support went
+light, with no stabilizer run since). A controller that does not converge is not a fall
 (issue 27): a motion that times out, or a place whose knuckle takes no load, leaves its bits 0,
 and the stance it ran under still holds the robot.
 """
@@ -59,7 +61,7 @@ import numpy as np
 from dexmo.controllers import BaseMotion, check_definitions, forward_axis, to_base
 from dexmo.controllers.actions import Stage, action_plan
 from dexmo.knuckle.actions import Action, State
-from dexmo.knuckle.exceptions import PlantFault
+from dexmo.knuckle.exceptions import PlantFault, StanceLost
 from dexmo.knuckle.plant import (
     PEAK_TORQUE_KEY,
     PLACE_MISS_KEY,
@@ -223,9 +225,13 @@ class MuJoCoPlant:
             run_stage[stage.kind](stage)
         state = self.state
         if not any(state[k - 1] for k in STABILITY):
-            raise PlantFault(
+            message = (
                 f"action {action.label} left no stability controller converged (state {state})"
             )
+            standing = self._standing()
+            if standing:  # a controller that did not converge, not a fall (issue 27, item 4)
+                raise StanceLost(f"{message}; the robot still stands on {standing}")
+            raise PlantFault(message)
         x0, y0, h0 = start
         x, y, h = self._planar_pose()
         d = to_base(np.array([x, y]), np.array([x0, y0]), forward_axis(h0))
@@ -345,6 +351,23 @@ class MuJoCoPlant:
 
         points = contact_points(self.physics, stance_parts(self.stance))
         return stability_margin(self.physics.com_ground(), points)
+
+    def _standing(self) -> str:
+        """The loaded contacts the robot stands on, if it still stands on them (no body
+        contact, both wheels and a knuckle loaded, the COM inside their polygon); else ``""``:
+        what tells :class:`~dexmo.knuckle.exceptions.StanceLost` from a fall."""
+        from dexmo.ubot.support import stability_margin
+
+        p = self.physics
+        loads = p.support_forces()
+        loaded = tuple(k for k, f in loads.items() if f > self.config.support_load)
+        wheels = {"left_wheel", "right_wheel"} <= set(loaded)
+        if p.body_on_floor() or not wheels or len(loaded) < 3:
+            return ""
+        points = contact_points(p, loaded)
+        if len(points) < 3 or stability_margin(p.com_ground(), points) <= 0.0:
+            return ""
+        return ", ".join(loaded)
 
     def _zmp_valid(self) -> bool:
         """Is the active stance's registered ZMP still inside its support polygon?"""
