@@ -11,9 +11,8 @@ from dexmo.plants.mujoco import MuJoCoFactory
 # action places the left knuckle with about 12 N on it; the 34th, a clockwise rotation subject
 # to the left tripod, unloads that knuckle at once, and the robot stands on both wheels and the
 # right knuckle, with no stability controller converged.
-GAIT = (
-    "3 8 10 6+9 11 2 6 3 8 10 6 3 8 10 6 3 8 10 3 8 10 6+9 11 8 10 6 3 8 10 6 3 8 10 6".split()
-)
+_GAIT_TEXT = "3 8 10 6+9 11 2 6 3 8 10 6 3 8 10 6 3 8 10 3 8 10 6+9 11 8 10 6 3 8 10 6 3 8 10 6"
+GAIT = tuple(_GAIT_TEXT.split())
 
 
 def _action(label: str) -> Action:
