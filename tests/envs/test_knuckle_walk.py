@@ -142,15 +142,18 @@ def test_the_mujoco_plant_is_seeded_by_reset_and_walks():
     env.close()
 
 
-def test_a_fall_terminates_the_episode_with_the_fall_reward():
-    from dexmo.knuckle.exceptions import PlantFault
+@pytest.mark.parametrize("lost", [False, True])
+def test_a_fall_terminates_the_episode_with_the_fall_reward(lost):
+    from dexmo.knuckle.exceptions import PlantFault, StanceLost
     from dexmo.knuckle.plant import FALLEN
     from dexmo.learn.experiment import FALL_REWARD
+
+    fault = StanceLost if lost else PlantFault
 
     class Falls(QuasiStaticPlant):
         def execute(self, action):
             if 2 in action.controllers:
-                raise PlantFault("stabilize_left_tripod: the robot fell (test)")
+                raise fault("stabilize_left_tripod: the robot fell (test)")
             return super().execute(action)
 
     env = KnuckleWalkEnv(plant=Falls)
@@ -159,6 +162,7 @@ def test_a_fall_terminates_the_episode_with_the_fall_reward():
     assert terminated and not truncated and reward == FALL_REWARD
     assert tuple(obs) == FALLEN and info["action_mask"].sum() == 0
     assert "fell (test)" in info["fault"]
+    assert info["stance_lost"] is lost  # a stance loss ends the episode too, and says so
 
 
 def test_reel_needs_the_mujoco_plant():

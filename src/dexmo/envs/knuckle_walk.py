@@ -56,7 +56,9 @@ plant the seed's quadruped (arm set-points perturbed, settled, stabilized), buil
 
 * terminated: only when the robot falls (the MuJoCo plant): the fall's message is in
   ``info["fault"]`` and the observation is :data:`~dexmo.knuckle.plant.FALLEN`, with no valid
-  action;
+  action; ``info["stance_lost"]`` is True where it was no fall but a
+  :class:`~dexmo.knuckle.exceptions.StanceLost` (no stability controller converged, the robot
+  still standing), which ends the episode all the same;
 * truncated: every 25 steps by ``gymnasium.make``, as dexmo's learning protocol puts the robot
   back in the stable quadruped (:data:`~dexmo.learn.experiment.EPISODE_LENGTH`);
   ``gymnasium.make(..., max_episode_steps=-1)`` gives one continuing episode (``None`` means
@@ -94,7 +96,7 @@ import numpy as np
 from gymnasium import spaces
 
 from dexmo.knuckle.actions import State
-from dexmo.knuckle.exceptions import PlantFault
+from dexmo.knuckle.exceptions import PlantFault, StanceLost
 from dexmo.knuckle.plant import FALLEN, Plant
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.knuckle.tables import N_CONTROLLERS
@@ -301,7 +303,8 @@ class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
         except PlantFault as exc:
             self.state = FALLEN
             obs, info = self._observe()
-            info.update(fault=str(exc), action=chosen.label)
+            stance_lost = isinstance(exc, StanceLost)
+            info.update(fault=str(exc), action=chosen.label, stance_lost=stance_lost)
             return obs, FALL_REWARD, True, False, info
         self.state = result.state
         obs, info = self._observe()
