@@ -81,6 +81,7 @@ from dexmo.knuckle.vocabulary import (
     STANCE_OF,
     TRIPOD_OF,
 )
+from dexmo.plants.mujoco.checks import near_fall
 from dexmo.plants.mujoco.config import DEFAULT_MUJOCO, MuJoCoConfig
 from dexmo.plants.mujoco.endpoints import place_endpoint, place_target_world, raise_endpoint
 from dexmo.plants.mujoco.motion import run_motion
@@ -353,18 +354,19 @@ class MuJoCoPlant:
         return stability_margin(self.physics.com_ground(), points)
 
     def _standing(self) -> str:
-        """The loaded contacts the robot stands on, if it still stands on them (no body
-        contact, both wheels and a knuckle loaded, the COM inside their polygon); else ``""``:
-        what tells :class:`~dexmo.knuckle.exceptions.StanceLost` from a fall."""
+        """The loaded contacts the robot stands on, if it still stands on them (no near-fall of
+        :func:`~dexmo.plants.mujoco.checks.near_fall`, both wheels and a knuckle loaded, the
+        COM inside their polygon); else ``""``: what tells
+        :class:`~dexmo.knuckle.exceptions.StanceLost` from a fall."""
         from dexmo.ubot.support import stability_margin
 
         p = self.physics
         loads = p.support_forces()
         loaded = tuple(k for k, f in loads.items() if f > self.config.support_load)
         wheels = {"left_wheel", "right_wheel"} <= set(loaded)
-        if p.body_on_floor() or not wheels or len(loaded) < 3:
+        if not wheels or near_fall(p, self.config) is not None:
             return ""
-        points = contact_points(p, loaded)
+        points = contact_points(p, loaded)  # one per loaded part: three needs a knuckle
         if len(points) < 3 or stability_margin(p.com_ground(), points) <= 0.0:
             return ""
         return ", ".join(loaded)
