@@ -43,7 +43,7 @@ def support_margin_without(physics: UBotPhysics, sides: tuple[str, ...]) -> floa
         for k, p, f in zip(parts, positions, forces, strict=True)
         if f > 1e-6 and PARTS[k] not in {f"{s}_knuckle" for s in sides}
     ]
-    return stability_margin(physics.com_ground(), [np.asarray(p) for p in keep])
+    return stability_margin(physics.sensors.com_ground(), [np.asarray(p) for p in keep])
 
 
 def raise_endpoints(

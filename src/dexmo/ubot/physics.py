@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import copy
 import math
+from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
@@ -26,6 +27,7 @@ import numpy as np
 
 from dexmo.ubot.mjcf import ACTUATED_JOINTS, WHEEL_SERVO_GAINS, robot_xml, scene_xml
 from dexmo.ubot.params import DEFAULT_PARAMETERS, SIDES, UBotParameters
+from dexmo.ubot.sensing import NoisySensors, Sensors
 from dexmo.ubot.support import gravity_frame
 from dexmo.ubot.terrain import FLAT, Terrain
 from dexmo.ubot.variation import PhysicsVariation
@@ -167,6 +169,13 @@ class UBotPhysics:
             np.zeros(0),
         )
         self.variation: PhysicsVariation | None = None
+        self.sensors: Sensors = self
+        """What the controllers read (:mod:`dexmo.ubot.sensing`): this physics, exactly,
+        unless a variation gives the estimates noise."""
+        self.delay_steps = 0
+        """Physics steps between a command written into ``data.ctrl`` and the actuators
+        applying it (a variation's control delay; 0: at once)."""
+        self._ctrl_queue: deque[np.ndarray] = deque()
         """The randomized robot and floor (:meth:`vary`); None: the nominal ones."""
         self.on_step: Callable[[UBotPhysics], None] | None = None
         """Called after every physics step when set (a video recorder, a probe); None: steps
@@ -240,11 +249,21 @@ class UBotPhysics:
         robot is posed."""
         variation.apply(self.model, self.data)
         self.variation = variation
+        noise = variation.estimate_noise
+        self.sensors = self if noise.exact else NoisySensors(self, noise, variation.seed)
+        self.delay_steps = int(round(variation.delay_s / self.timestep))
         self.forward()
 
     def forward(self) -> None:
+        """Recompute the derived quantities of a state set from outside (a reset, a pose); a
+        delayed actuation starts afresh from the commands now in ``data.ctrl``."""
         mujoco.mj_forward(self.model, self.data)
         self._stamp += 1
+        self._ctrl_queue.clear()
+
+    def state_key(self) -> tuple[float, int]:
+        """Changes whenever the physics state does (a step or :meth:`forward`)."""
+        return (float(self.data.time), self._stamp)
 
     def step(self, n: int = 1, peaks: np.ndarray | None = None) -> None:
         """Advance ``n`` steps; raise :class:`PhysicsError` if MuJoCo counted a warning. With
@@ -295,6 +314,9 @@ class UBotPhysics:
         first ``n - 1`` are one ``mj_step`` call."""
         m, d = self.model, self.data
         force, step, hook = self._force, mujoco.mj_step, self.on_step
+        if self.delay_steps > 0:
+            self._run_delayed(n, forces)
+            return
         if hook is not None:
             for k in range(n):
                 step(m, d)
@@ -323,6 +345,24 @@ class UBotPhysics:
         step(m, d)
         if forces is not None:
             forces[n - 1] = force
+
+    def _run_delayed(self, n: int, forces: np.ndarray | None) -> None:
+        """:meth:`_run` with every step applying the command of :attr:`delay_steps` steps
+        before (the oldest one, until that many have been written since :meth:`forward`);
+        ``data.ctrl`` keeps the latest command, as a controller wrote it."""
+        m, d, queue, delay = self.model, self.data, self._ctrl_queue, self.delay_steps
+        for k in range(n):
+            commanded = d.ctrl.copy()
+            queue.append(commanded)
+            while len(queue) > delay + 1:
+                queue.popleft()
+            d.ctrl[:] = queue[0]
+            mujoco.mj_step(m, d)
+            d.ctrl[:] = commanded
+            if forces is not None:
+                forces[k] = self._force
+            if self.on_step is not None:
+                self.on_step(self)
 
     def _raise_warnings(self) -> None:
         """Raise :class:`PhysicsError` if MuJoCo counted a warning since the last report."""

@@ -17,8 +17,10 @@ Each quantity is drawn uniformly within ``level`` times its range, by an RNG str
 with or without a variation, and the same seed and level give the same robot.
 :meth:`PhysicsVariation.apply` writes it into a compiled ``MjModel`` (then ``mj_setConst``).
 
-Not varied yet (issue 31 lists them): noise on the COM, ZMP and contact-force estimates the
-controllers read, and one control period of delay.
+* noise on the COM, ZMP and contact-force estimates the controllers read
+  (:mod:`dexmo.ubot.sensing`; drawn at run time, at every new physics state, by a stream of its
+  own), and a delay between a command and the actuators applying it: one control period of the
+  MuJoCo plant at level 1. Neither is random per seed: their sizes scale with the level.
 """
 
 from __future__ import annotations
@@ -33,6 +35,7 @@ import numpy as np
 
 from dexmo.ubot.mjcf import ARM_JOINTS
 from dexmo.ubot.params import SIDES
+from dexmo.ubot.sensing import EstimateNoise
 
 VARIATION_STREAM = 31
 """The RNG stream of a variation (issue 31), apart from a seed's other draws."""
@@ -57,6 +60,19 @@ class VariationRanges:
     """On every arm joint's first set-point (issue 31)."""
     floor_tilt_rad: float = math.radians(2.0)
     """On the floor's roll and its pitch each (issue 31)."""
+    com_noise_m: float = 0.003
+    """Standard deviation of the COM estimate's noise, per floor axis (m). dexmo's guess: the
+    kinematic COM of a robot whose link masses are known to a few per cent, read through joint
+    encoders, wanders by millimetres; the model error itself is ``com_offset_m``."""
+    zmp_noise_m: float = 0.005
+    """Standard deviation of a ZMP estimate's noise, per floor axis (m). dexmo's guess: a
+    centre of pressure from a few load cells, half a centimetre."""
+    force_noise: float = 0.05
+    """Relative standard deviation of each support's normal-force estimate. dexmo's guess: 5 %
+    of a load cell's reading."""
+    delay_s: float = 0.02
+    """Between a command and the actuators applying it (s): one control period of the MuJoCo
+    plant (``MuJoCoConfig.control_period_steps`` 10 x 2 ms; issue 31)."""
 
 
 DEFAULT_RANGES = VariationRanges()
@@ -102,6 +118,10 @@ class PhysicsVariation:
     """Per arm joint (joint name), the offset on its first set-point (rad)."""
     floor_tilt_rad: tuple[float, float]
     """Roll and pitch of the floor (rad): gravity is tilted by them."""
+    estimate_noise: EstimateNoise = EstimateNoise()
+    """The noise on the estimates the controllers read (:mod:`dexmo.ubot.sensing`)."""
+    delay_s: float = 0.0
+    """Between a command and the actuators applying it (s)."""
     ranges: VariationRanges = field(default=DEFAULT_RANGES, repr=False)
 
     @classmethod
@@ -137,6 +157,10 @@ class PhysicsVariation:
             MappingProxyType(dict(zip(joints, (float(d) for d in damping), strict=True))),
             MappingProxyType(dict(zip(joints, (float(q) for q in posture), strict=True))),
             (float(tilt[0]), float(tilt[1])),
+            EstimateNoise(
+                level * ranges.com_noise_m, level * ranges.zmp_noise_m, level * ranges.force_noise
+            ),
+            level * ranges.delay_s,
             ranges,
         )
 
@@ -193,4 +217,8 @@ class PhysicsVariation:
             ],
             "posture_offset_max_rad": max(abs(v) for v in self.posture_offset_rad.values()),
             "floor_tilt_deg": [math.degrees(v) for v in self.floor_tilt_rad],
+            "com_noise_m": self.estimate_noise.com_m,
+            "zmp_noise_m": self.estimate_noise.zmp_m,
+            "force_noise": self.estimate_noise.force,
+            "delay_s": self.delay_s,
         }

@@ -139,7 +139,7 @@ def braced_balance_point(
     if uses_moment_residual(physics, config):
         return balance_point(physics, braced_contacts(physics, stance, brace), margin)
     points = contact_points(physics, (*stance_parts(stance), f"{brace.side}_knuckle"))
-    return registered_zmp(physics.com_ground(), points, margin)
+    return registered_zmp(physics.sensors.com_ground(), points, margin)
 
 
 def brace_endpoint(
@@ -158,7 +158,7 @@ def brace_endpoint(
         return Phase(name, False, 0.0, note=why, failures=[why]), None
     point, normal = face
     start = physics.knuckle_position(side).copy()
-    touch = brace_point(physics.com_ground(), point, normal, physics.params.knuckle_radius)
+    touch = brace_point(physics.sensors.com_ground(), point, normal, physics.params.knuckle_radius)
     brace = Brace(side, touch, normal, load)
     off = touch + STANDOFF * normal
     approach = [start, np.array([start[0], start[1], touch[2]]), off, touch]
@@ -305,7 +305,7 @@ def hold_braced(
     end = run_stage(loop, loop.max_periods)
     failures = [] if end.kind == "converged" else [f"{name}: {end.why}"]
     failures += stance_failures(physics, stance, None, config)
-    distance = float(np.linalg.norm(physics.com_ground() - zmp))
+    distance = float(np.linalg.norm(physics.sensors.com_ground() - zmp))
     if distance > config.allowable_distance:
         failures.append(
             f"{name}: COM {distance * 100:.1f} cm from its balance point "

@@ -90,7 +90,7 @@ class _CarryLoop:
         if self.k >= self.steps:
             return converged("carried")
         physics, side, move, k = self.physics, self.side, self.move, self.k
-        load = physics.support_forces().get(f"{side}_knuckle", 0.0)
+        load = physics.sensors.support_forces().get(f"{side}_knuckle", 0.0)
         if self.until_loaded and self.touched is None and load > TOUCH_LOAD:
             self.touched = physics.knuckle_position(side).copy()
         if self.touched is not None:
@@ -161,7 +161,7 @@ def raise_endpoint(
     name = f"raise {side} endpoint"
     others = [f"{s}_knuckle" for s in SIDES if s != side]
     remaining = contact_points(physics, ("left_wheel", "right_wheel", *others))
-    margin = remaining_support_margin(physics.com_ground(), remaining)
+    margin = remaining_support_margin(physics.sensors.com_ground(), remaining)
     if margin < 0.0:
         why = f"refused: COM {-margin * 100:.1f} cm outside the remaining support"
         return Phase(name, False, 0.0, note=why, failures=[why])
@@ -181,7 +181,7 @@ def place_target_world(
 ) -> np.ndarray:
     """World floor point where the ``side`` knuckle's tripod has COM = ZMP (module docstring)."""
     origin, forward = physics.base_frame()
-    com = to_base(physics.com_ground(), origin, forward)
+    com = to_base(physics.sensors.com_ground(), origin, forward)
     wheels = [
         to_base(w, origin, forward) for w in contact_points(physics, ("left_wheel", "right_wheel"))
     ]

@@ -68,11 +68,11 @@ class _MotionLoop:
         self.predicate = MotionPredicate(config.allowable_distance)
         self.stance, self.zmp, self.parts = stance, zmp, stance_parts(stance)
         self.tracker, self.monitor, self.watch, self.config = tracker, monitor, watch, config
-        self.last = float(np.linalg.norm(physics.com_ground() - zmp))
+        self.last = float(np.linalg.norm(physics.sensors.com_ground() - zmp))
 
     def update(self) -> StageEnd | None:
         physics, stance = self.physics, self.stance
-        distance = float(np.linalg.norm(physics.com_ground() - self.zmp))
+        distance = float(np.linalg.norm(physics.sensors.com_ground() - self.zmp))
         # stop at the last control period that does not overrun the allowance (as the
         # quasi-static plant does): the next period would add about as much as the last one
         ahead = distance + max(0.0, distance - self.last) + HEADROOM
@@ -84,7 +84,7 @@ class _MotionLoop:
             return timed_out(f"timed out after {MAX_MOTION_S:.0f} s")
         if self.tracker.joint_limit_distance() < REACH_MARGIN:
             return stopped("an arm reached the edge of its workspace")
-        margin = stability_margin(physics.com_ground(), contact_points(physics, self.parts))
+        margin = stability_margin(physics.sensors.com_ground(), contact_points(physics, self.parts))
         if margin < self.config.minimum_margin:
             edge = f"COM {margin * 100:.1f} cm from the edge of the {stance} support polygon"
             return stopped(edge)

@@ -351,7 +351,7 @@ class MuJoCoPlant:
         from dexmo.ubot.support import stability_margin
 
         points = contact_points(self.physics, stance_parts(self.stance))
-        return stability_margin(self.physics.com_ground(), points)
+        return stability_margin(self.physics.sensors.com_ground(), points)
 
     def _standing(self) -> str:
         """The loaded contacts the robot stands on, if it still stands on them (no near-fall of
@@ -399,10 +399,10 @@ class MuJoCoPlant:
         """Every controller's predicate, measured now (module docstring)."""
         p, c = self.physics, self.config
         bits = [0] * len(self.tables)
-        loads = p.support_forces()
+        loads = p.sensors.support_forces()
         parts = stance_parts(self.stance)
         supported = all(loads.get(part, 0.0) > c.support_load for part in parts)
-        near = float(np.linalg.norm(p.com_ground() - self.zmp)) <= c.allowable_distance
+        near = float(np.linalg.norm(p.sensors.com_ground() - self.zmp)) <= c.allowable_distance
         bits[STANCE_ID[self.stance] - 1] = int(supported and near)
         for m in self.motions:
             bits[m - 1] = 1

@@ -93,7 +93,7 @@ def stance_zmp(
     if margin is not None and uses_moment_residual(physics, config):
         return stance_balance_point(physics, stance, margin)
     points = contact_points(physics, stance_parts(stance))
-    return registered_zmp(physics.com_ground(), points, margin)
+    return registered_zmp(physics.sensors.com_ground(), points, margin)
 
 
 def uses_moment_residual(physics: UBotPhysics, config: MuJoCoConfig) -> bool:
@@ -155,7 +155,7 @@ def stance_controller(
 
 
 def loaded_knuckles(physics: UBotPhysics, config: MuJoCoConfig = DEFAULT_MUJOCO) -> tuple[str, ...]:
-    forces = physics.support_forces()
+    forces = physics.sensors.support_forces()
     return tuple(s for s in SIDES if forces.get(f"{s}_knuckle", 0.0) > config.support_load)
 
 
@@ -168,7 +168,7 @@ class PhysicsStance:
         self.zmp = np.asarray(zmp, dtype=float)
 
     def com_base(self) -> np.ndarray:
-        return to_base(self.physics.com_ground(), *self.physics.base_frame())
+        return to_base(self.physics.sensors.com_ground(), *self.physics.base_frame())
 
     def zmp_base(self) -> np.ndarray:
         return to_base(self.zmp, *self.physics.base_frame())

@@ -256,7 +256,7 @@ class StanceTracker:
         self.targets = {
             s: physics.knuckle_position(s)
             for s in SIDES
-            if physics.support_forces().get(f"{s}_knuckle", 0) > DEFAULT_MUJOCO.support_load
+            if physics.sensors.support_forces().get(f"{s}_knuckle", 0) > DEFAULT_MUJOCO.support_load
         }
         # axle-midpoint position of the free joint's origin, and heading
         self.desired = np.array([physics.data.qpos[0], physics.data.qpos[1], physics.heading()])
