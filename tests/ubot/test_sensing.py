@@ -30,7 +30,7 @@ def test_a_variation_sizes_the_noise_and_the_delay_by_its_level(model):
     for level in (0.5, 1.0, 1.5):
         v = PhysicsVariation.sample(model, 3, level)
         assert v.estimate_noise == EstimateNoise(
-            level * r.com_noise_m, level * r.zmp_noise_m, level * r.force_noise
+            level * r.com_noise_m, level * r.zmp_noise_m, level * r.force_noise, r.com_noise_tau_s
         )
         assert v.delay_s == pytest.approx(level * r.delay_s)
     assert r.delay_s == pytest.approx(0.02)  # one control period of the MuJoCo plant
@@ -61,12 +61,33 @@ def test_the_noise_has_its_documented_size_and_is_drawn_once_per_state():
         assert sensors.support_force("left_wheel") == pytest.approx(
             sensors.support_forces()["left_wheel"]
         )
-        physics.step(1)
+        physics.step(50)  # a correlation time of the COM's error (0.1 s)
     r = DEFAULT_RANGES
     assert np.std(com, axis=0) == pytest.approx([r.com_noise_m] * 2, rel=0.2)
     assert np.std(zmp, axis=0) == pytest.approx([r.zmp_noise_m] * 2, rel=0.2)
     assert np.std(force) == pytest.approx(r.force_noise, rel=0.2)
     assert abs(np.mean(com)) < r.com_noise_m / 5  # zero-mean
+
+
+def test_the_com_error_drifts_and_the_force_noise_does_not():
+    """Read every 2 ms, the COM's error keeps 98 % of itself from one read to the next
+    (exp(-0.002 / 0.1)); a force's noise is drawn afresh."""
+    physics = _standing(1.0)
+    com, force = [], []
+    for _ in range(300):
+        com.append((physics.sensors.com_ground() - physics.com_ground())[0])
+        force.append(
+            physics.sensors.support_force("left_wheel") / physics.support_force("left_wheel")
+        )
+        physics.step(1)
+
+    def lag_one(x):
+        x = np.asarray(x) - np.mean(x)
+        return float(np.dot(x[:-1], x[1:]) / np.dot(x, x))
+
+    assert lag_one(com) > 0.9
+    assert abs(lag_one(force)) < 0.2
+    assert DEFAULT_RANGES.com_noise_tau_s == pytest.approx(0.1)
 
 
 def test_the_same_seed_gives_the_same_noise_and_another_seed_other_noise():

@@ -9,7 +9,9 @@ normal force. On the simulated uBot-5 they are exact unless a
 :class:`Sensors` is what a controller reads; :class:`~dexmo.ubot.physics.UBotPhysics` is its own
 exact one, and :class:`NoisySensors` adds to it, at every new physics state, zero-mean Gaussian
 noise drawn by a seeded RNG: ``com_m`` (m, per axis) on the COM, ``zmp_m`` (m, per axis) on a
-ZMP, and a relative ``force`` on each part's normal force. The noise of one state is the same
+ZMP, and a relative ``force`` on each part's normal force. The COM's error may drift instead of
+jumping (``com_tau_s``): a COM computed from the encoders and the mass model is wrong by an
+amount that changes with the posture, not afresh every 2 ms. The noise of one state is the same
 for every read of it (a controller that reads twice in a control period sees one estimate), and
 the same seed gives the same noise.
 """
@@ -48,9 +50,12 @@ class EstimateNoise:
     com_m: float = 0.0
     zmp_m: float = 0.0
     force: float = 0.0
+    com_tau_s: float = 0.0
+    """Correlation time of the COM error (s): a first-order Gauss-Markov process whose
+    stationary deviation is ``com_m``; 0: white, a fresh draw at every state."""
 
     def __post_init__(self) -> None:
-        for name in ("com_m", "zmp_m", "force"):
+        for name in ("com_m", "zmp_m", "force", "com_tau_s"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):
                 raise ValueError(f"EstimateNoise.{name} must be finite and >= 0, got {value}")
@@ -81,10 +86,16 @@ class NoisySensors:
         key = self.physics.state_key()
         if key == self._key:
             return
-        self._key = key
         n = self.noise
         draw = self._rng.standard_normal(4 + len(self._force))
-        self._com = n.com_m * draw[0:2]
+        time, last = key[0], None if self._key is None else self._key[0]
+        self._key = key
+        if n.com_tau_s > 0.0 and last is not None and time >= last:
+            # the COM error drifts: exact discretization over the time since the last state
+            a = math.exp(-(time - last) / n.com_tau_s)
+            self._com = a * self._com + n.com_m * math.sqrt(1.0 - a * a) * draw[0:2]
+        else:  # white, the first state, or a state set back in time (a reset)
+            self._com = n.com_m * draw[0:2]
         self._zmp = n.zmp_m * draw[2:4]
         self._force = np.maximum(1.0 + n.force * draw[4:], 0.0)
 

@@ -64,6 +64,12 @@ class VariationRanges:
     """Standard deviation of the COM estimate's noise, per floor axis (m). dexmo's guess: the
     kinematic COM of a robot whose link masses are known to a few per cent, read through joint
     encoders, wanders by millimetres; the model error itself is ``com_offset_m``."""
+    com_noise_tau_s: float = 0.1
+    """Correlation time of the COM estimate's error (s), not scaled by the level: the error of
+    a kinematic COM changes with the posture, over a tenth of a second, not at every step. With
+    0 (white noise) the motions' stopping predicate, which extrapolates the COM's last step,
+    stops a motion early: measured, the forward walks at level 1 succeed 10 % of the time
+    (docs/robustness.md)."""
     zmp_noise_m: float = 0.005
     """Standard deviation of a ZMP estimate's noise, per floor axis (m). dexmo's guess: a
     centre of pressure from a few load cells, half a centimetre."""
@@ -158,7 +164,10 @@ class PhysicsVariation:
             MappingProxyType(dict(zip(joints, (float(q) for q in posture), strict=True))),
             (float(tilt[0]), float(tilt[1])),
             EstimateNoise(
-                level * ranges.com_noise_m, level * ranges.zmp_noise_m, level * ranges.force_noise
+                level * ranges.com_noise_m,
+                level * ranges.zmp_noise_m,
+                level * ranges.force_noise,
+                ranges.com_noise_tau_s,
             ),
             level * ranges.delay_s,
             ranges,
