@@ -169,6 +169,7 @@ class UBotPhysics:
             np.zeros(0),
         )
         self.variation: PhysicsVariation | None = None
+        """The randomized robot and floor (:meth:`vary`); None: the nominal ones."""
         self.sensors: Sensors = self
         """What the controllers read (:mod:`dexmo.ubot.sensing`): this physics, exactly,
         unless a variation gives the estimates noise."""
@@ -176,7 +177,6 @@ class UBotPhysics:
         """Physics steps between a command written into ``data.ctrl`` and the actuators
         applying it (a variation's control delay; 0: at once)."""
         self._ctrl_queue: deque[np.ndarray] = deque()
-        """The randomized robot and floor (:meth:`vary`); None: the nominal ones."""
         self.on_step: Callable[[UBotPhysics], None] | None = None
         """Called after every physics step when set (a video recorder, a probe); None: steps
         run in batches without Python in between."""
