@@ -5,8 +5,7 @@ a :class:`~dexmo.plants.mujoco.tracker.StanceTracker` keeps every loaded knuckle
 which is how a motion runs subject to its stance. It stops when its predicate converges (the
 COM has strayed ``allowable_distance`` from the active stance's registered ZMP), or earlier when
 an arm can no longer hold its knuckle (a joint within :data:`REACH_MARGIN` of its range), when
-the COM comes within ``minimum_margin`` of the edge of the stance's support polygon (or, starting
-nearer, any nearer than it started: :data:`EDGE_SLACK`), or after
+the COM comes within ``minimum_margin`` of the edge of the stance's support polygon, or after
 :data:`MAX_MOTION_S`; all of these are its stopping condition, as in the quasi-static plant.
 """
 
@@ -40,13 +39,6 @@ HEADROOM = 0.005
 the measured COM by up to a few millimetres (the lifted arm, the body settling on three
 contacts), which would otherwise end the stance's convergence that the motion ran under."""
 
-EDGE_SLACK = 0.001
-"""A motion that starts with the COM nearer the polygon's edge than ``minimum_margin`` may run
-while it comes no more than this (m) nearer than it started: away from the edge, or along it.
-Stopped at once instead, a stance that converged 2.4 cm from its edge (a ZMP registered 4 cm
-inside, met within the 1.5 cm tolerance) could never move toward the ZMP's far side, and the
-rotate gaits learned on seeds 5 and 6 stalled there (docs/plants.md)."""
-
 MAX_MOTION_S = 6.0
 """A motion that has not met its stopping condition after this long stops (reported)."""
 
@@ -77,9 +69,6 @@ class _MotionLoop:
         self.stance, self.zmp, self.parts = stance, zmp, stance_parts(stance)
         self.tracker, self.monitor, self.watch, self.config = tracker, monitor, watch, config
         self.last = float(np.linalg.norm(physics.sensors.com_ground() - zmp))
-        self.edge_limit: float | None = None
-        """How near the edge of the stance's polygon the COM may come (m): ``minimum_margin``,
-        or, for a motion that starts nearer than that, where it starts (:data:`EDGE_SLACK`)."""
 
     def update(self) -> StageEnd | None:
         physics, stance = self.physics, self.stance
@@ -96,9 +85,7 @@ class _MotionLoop:
         if self.tracker.joint_limit_distance() < REACH_MARGIN:
             return stopped("an arm reached the edge of its workspace")
         margin = stability_margin(physics.sensors.com_ground(), contact_points(physics, self.parts))
-        if self.edge_limit is None:  # the first period: where the motion starts
-            self.edge_limit = min(self.config.minimum_margin, margin - EDGE_SLACK)
-        if margin < self.edge_limit:
+        if margin < self.config.minimum_margin:
             edge = f"COM {margin * 100:.1f} cm from the edge of the {stance} support polygon"
             return stopped(edge)
         return None
