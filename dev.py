@@ -59,7 +59,18 @@ def main(argv: list[str]) -> int:
         checks = [
             [str(BIN / "ruff"), "check", "src", "tests", "benchmarks", "examples", "dev.py"],
             [str(BIN / "mypy")],
-            [str(BIN / "python"), "-m", "pytest", "-n", "auto", "-q", "--durations=20", *rest],
+            [
+                str(BIN / "python"),
+                "-m",
+                "pytest",
+                "-n",
+                "auto",
+                "--dist",
+                "loadgroup",
+                "-q",
+                "--durations=20",
+                *rest,
+            ],
         ]
         for check in checks:
             code = _run(check, env=env)

@@ -7,6 +7,10 @@ from dexmo.report.browser import BrowserUnavailable, chromium, inspect_page
 from dexmo.report.style import READABLE_TEXT_PX
 from dexmo.reproduce import run_reproduction
 
+pytestmark = pytest.mark.xdist_group("quick_report")
+"""One worker runs this module (``--dist loadgroup``, dev.py), so its quick reproduction, about
+200 s, is built once, not once per worker that draws one of its tests (issue 29)."""
+
 SMALL_PHYSICS = {"physics_runs": 1, "physics_steps": 20}
 """The physics learning at test size: one run of 20 steps per configuration (a converged run
 takes about 100 CPU seconds; benchmarks/learn_physics.py and the closing notes have those)."""
