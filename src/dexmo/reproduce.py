@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import statistics
 from collections.abc import Callable
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
@@ -105,45 +106,93 @@ def best_gaits() -> dict[str, Any]:
     }
 
 
-PHYSICS_RUNS = {False: 10, True: 1}
-"""Learning runs per configuration in physics, full / ``--quick``: the paper's 10 (Sec. IV-C),
-for the paper's four configurations and the best learner's two (60 runs in all), spread over
-:data:`PHYSICS_WORKERS` processes or a Ray cluster. A run learns for 18-25 CPU seconds on the
-machine of 2026-12-17 (it was about 100 when issue 29 was filed; that machine's speed drifts
-several times from day to day)."""
+@dataclass(frozen=True)
+class ReproductionSize:
+    """How many runs, seeds and frames each section of a reproduction takes: :data:`FULL`
+    (the paper's protocol), :data:`QUICK` (``--quick``), or a smaller one of a test's."""
 
-ROBUSTNESS_SEEDS = {False: (40, 20), True: (4, 2)}
-"""Seeds of the randomized tour and walks per level, full / ``--quick``
-(:mod:`dexmo.analysis.robustness`; ``benchmarks/robustness.py`` runs 100 and 50)."""
+    learning_runs: int
+    """Quasi-static learning runs per configuration and learner: the paper's 10 (Sec. IV-C)."""
+    tour_seeds: int
+    """Seeds of the postural tour in physics (its success rate)."""
+    tour_fps: int
+    """Frame rate of the tour's video."""
+    physics_runs: int
+    """Learning runs per configuration in physics: the paper's 10, for the paper's four
+    configurations and the best learner's two (60 runs in all), spread over
+    :data:`PHYSICS_WORKERS` processes or a Ray cluster. A run learns for 18-25 CPU seconds on
+    the machine of 2026-12-17 (it was about 100 when issue 29 was filed; that machine's speed
+    drifts several times from day to day)."""
+    physics_steps: int | None
+    """Steps each physics learning run takes (None: until its policy is fixed)."""
+    physics_random_trials: int
+    """Trials of the random policy in physics (Fig. 8)."""
+    video_fps: int
+    """Frame rate of the gait videos: a frame costs about 0.1 s of CPU on a software renderer,
+    and a knuckle-walking gait moves at centimetres per second."""
+    robustness_seeds: tuple[int, int]
+    """Seeds of the randomized tour and walks per level (:mod:`dexmo.analysis.robustness`;
+    ``benchmarks/robustness.py`` runs 100 and 50)."""
+    terrain_seeds: tuple[int, int]
+    """Seeds of the terrain stances and walks per terrain and stabilizer
+    (:func:`dexmo.analysis.terrain.terrain_summary`; ``benchmarks/terrain.py`` runs 20 and 10)."""
+    terrain_learning_runs: int
+    """Quasi-static Q-learning runs per terrain, stabilizer and task (seeds from ``--seed``):
+    about half a second each, two to five on a ramp with the moment-residual stabilizer."""
+
+    def __post_init__(self) -> None:
+        for name, value in asdict(self).items():
+            if name == "physics_steps" and value is None:
+                continue
+            counts = value if isinstance(value, tuple) else (value,)
+            if not all(isinstance(n, int) and n >= 1 for n in counts):
+                raise ValueError(f"ReproductionSize.{name} must be whole numbers >= 1, got {value}")
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+FULL = ReproductionSize(
+    learning_runs=10,
+    tour_seeds=10,
+    tour_fps=25,
+    physics_runs=10,
+    physics_steps=None,
+    physics_random_trials=10,
+    video_fps=10,
+    robustness_seeds=(40, 20),
+    terrain_seeds=(10, 5),
+    terrain_learning_runs=10,
+)
+"""The reproduction: the paper's 10 runs per configuration, on both plants."""
+
+QUICK = ReproductionSize(
+    learning_runs=3,
+    tour_seeds=3,
+    tour_fps=10,
+    physics_runs=1,
+    physics_steps=None,
+    physics_random_trials=2,
+    video_fps=5,
+    robustness_seeds=(4, 2),
+    terrain_seeds=(1, 1),
+    terrain_learning_runs=1,
+)
+"""``dexmo reproduce --quick``: a first look, in minutes."""
 
 ROBUSTNESS_SEED_BASE = 5000
 """The randomized runs' seeds start this far above the reproduction's seed: seeds no tuning
 used."""
 
-TERRAIN_SEEDS = {False: (10, 5), True: (1, 1)}
-"""Seeds of the terrain stances and walks per terrain and stabilizer, full / ``--quick``
-(:func:`dexmo.analysis.terrain.terrain_summary`; ``benchmarks/terrain.py`` runs 20 and 10)."""
-
-TERRAIN_LEARNING_RUNS = {False: 10, True: 1}
-"""Quasi-static Q-learning runs per terrain, stabilizer and task (seeds from ``--seed``): about
-half a second each, two to five on a ramp with the moment-residual stabilizer."""
-
 TERRAIN_SEED_BASE = 6000
 """The terrain runs' seeds start this far above the reproduction's seed: seeds no tuning
 used."""
-
-PHYSICS_RANDOM_TRIALS = {False: 10, True: 2}
-"""Trials of the random policy in physics (Fig. 8), full / ``--quick``."""
 
 PHYSICS_WORKERS = 2
 """Processes the physics learning runs use (the reproduction's 2 cores)."""
 
 VIDEO_ACTIONS = 30
 """Greedy actions each learned gait's video shows (five or more gait cycles)."""
-
-VIDEO_FPS = {False: 10, True: 5}
-"""Frame rate of the gait videos, full / ``--quick``: a frame costs about 0.1 s of CPU on a
-software renderer, and a knuckle-walking gait moves at centimetres per second."""
 
 
 def _record_walks(out: Path, policies: list[PolicyFile], fps: int) -> dict[str, Any]:
@@ -261,19 +310,19 @@ def run_reproduction(
     quick: bool = False,
     seed: int = 0,
     progress: Callable[..., None] | None = None,
-    physics_runs: int | None = None,
-    physics_steps: int | None = None,
+    size: ReproductionSize | None = None,
     backend: str = "local",
     address: str | None = None,
 ) -> dict[str, Any]:
     """Run every section, write figures, media and ``report.html`` into ``out``; return the
-    results (every number; the CLI writes them to ``results.json``). ``physics_runs`` and
-    ``physics_steps`` shrink the physics learning (:data:`PHYSICS_RUNS` runs to convergence by
-    default; the tests learn a few steps); ``backend`` ``"ray"`` sends its runs to a Ray
-    cluster at ``address`` (or one started here)."""
+    results (every number; the CLI writes them to ``results.json``). ``size`` is how many runs
+    and seeds each section takes: :data:`QUICK` if ``quick``, else :data:`FULL`, by default
+    (the tests pass a smaller one; results.json records it under ``size``); ``backend``
+    ``"ray"`` sends its runs to a Ray cluster at ``address`` (or one started here)."""
     from dexmo.learn.backend import check_backend
 
     check_backend(backend, address)  # before any work
+    size = size or (QUICK if quick else FULL)
     from dexmo.report.figures import write_figures
     from dexmo.report.html import draw_transition_graph, environment, write_report
 
@@ -290,11 +339,12 @@ def run_reproduction(
     from dexmo.posture.tour_video import record_tour
     from dexmo.ubot.render import RenderingUnavailable
 
-    runs = 3 if quick else 10
+    runs = size.learning_runs
     step(SECTIONS[0])
     results: dict[str, Any] = {
         "seed": seed,
         "quick": quick,
+        "size": size.to_dict(),
         "environment": environment(seed, quick),
     }
     results["pushup_kinematic"] = kinematic_pushup()
@@ -347,7 +397,7 @@ def run_reproduction(
             record_tour,
             seed,
             out / "tour.mp4",
-            fps=10 if quick else 25,
+            fps=size.tour_fps,
             strip=out / "fig5_tour_strip.png",
         )
         media["video"] = out / "tour.mp4"
@@ -355,7 +405,7 @@ def run_reproduction(
     except RenderingUnavailable as exc:  # the report says the video is missing
         results["tour"] = tour_summary(run_tour(seed))
         results["media_error"] = str(exc)
-    seeds = list(range(seed, seed + (3 if quick else 10)))
+    seeds = list(range(seed, seed + size.tour_seeds))
     outcomes = [tour_summary(run_tour(s))["success"] for s in seeds]
     results["tour_success_rate"] = {
         "seeds": seeds,
@@ -377,10 +427,10 @@ def run_reproduction(
     results["knuckle_physics"] = physics_learning(
         out,
         seed,
-        physics_runs or PHYSICS_RUNS[quick],
-        PHYSICS_RANDOM_TRIALS[quick],
-        physics_steps,
-        VIDEO_FPS[quick],
+        size.physics_runs,
+        size.physics_random_trials,
+        size.physics_steps,
+        size.video_fps,
         media,
         backend,
         address,
@@ -393,7 +443,7 @@ def run_reproduction(
         success_against_level,
     )
 
-    n_tour, n_walk = ROBUSTNESS_SEEDS[quick]
+    n_tour, n_walk = size.robustness_seeds
     first = seed + ROBUSTNESS_SEED_BASE
     results["robustness"] = success_against_level(
         range(first, first + n_tour),
@@ -405,7 +455,7 @@ def run_reproduction(
     )
     media["robustness"] = draw_success(results["robustness"], out / "robustness.png")
     step(SECTIONS[9])
-    results["terrain"] = terrain(out, seed, quick, media, backend, address)
+    results["terrain"] = terrain(out, seed, size, media, backend, address)
     step(SECTIONS[10])
     write_report(out, results, media)
     return results
@@ -414,7 +464,7 @@ def run_reproduction(
 def terrain(
     out: Path,
     seed: int,
-    quick: bool,
+    size: ReproductionSize,
     media: dict[str, Path],
     backend: str = "local",
     address: str | None = None,
@@ -437,7 +487,7 @@ def terrain(
     from dexmo.report.terrain_figure import draw_terrain_outcomes
     from dexmo.ubot.render import RenderingUnavailable
 
-    n_stance, n_walk = TERRAIN_SEEDS[quick]
+    n_stance, n_walk = size.terrain_seeds
     first = seed + TERRAIN_SEED_BASE
     summary = terrain_summary(
         range(first, first + n_stance),
@@ -448,7 +498,7 @@ def terrain(
         address=address,
     )
     summary["quasistatic_learning"] = quasistatic_terrain_learning(
-        range(seed, seed + TERRAIN_LEARNING_RUNS[quick]),
+        range(seed, seed + size.terrain_learning_runs),
         workers=PHYSICS_WORKERS,
         backend=backend,
         address=address,

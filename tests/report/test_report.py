@@ -1,26 +1,42 @@
 import json
 import re
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import replace
+from multiprocessing import get_context
 
 import pytest
 
 from dexmo.report.browser import BrowserUnavailable, chromium, inspect_page
 from dexmo.report.style import READABLE_TEXT_PX
-from dexmo.reproduce import run_reproduction
+from dexmo.reproduce import QUICK, run_reproduction
 
 pytestmark = pytest.mark.xdist_group("quick_report")
-"""One worker runs this module (``--dist loadgroup``, dev.py), so its quick reproduction, about
-200 s, is built once, not once per worker that draws one of its tests (issue 29)."""
+"""One worker runs this module (``--dist loadgroup``, dev.py), so its quick reproduction is
+built once, not once per worker that draws one of its tests (issue 29)."""
 
-SMALL_PHYSICS = {"physics_runs": 1, "physics_steps": 20}
-"""The physics learning at test size: one run of 20 steps per configuration (a converged run
-takes about 100 CPU seconds; benchmarks/learn_physics.py and the closing notes have those)."""
+TEST_SIZE = replace(QUICK, learning_runs=2, tour_seeds=1, physics_steps=20, robustness_seeds=(1, 1))
+"""The quick reproduction at test size: every section, figure and video, on fewer runs and
+seeds: physics learning runs of 20 steps (a converged run takes about 20 CPU seconds;
+benchmarks/learn_physics.py and the closing notes have those), one tour seed, one randomized
+seed per behaviour and level."""
 
 
 @pytest.fixture(scope="module")
-def quick_report(tmp_path_factory):
+def reproductions(tmp_path_factory):
+    """The test-sized quick reproduction, twice with the same seed: the second in a process of
+    its own at the same time (the reproducibility test compares them; the other tests read the
+    first)."""
     out = tmp_path_factory.mktemp("reproduction")
-    results = run_reproduction(out, quick=True, seed=0, **SMALL_PHYSICS)
-    return out, results
+    again_out = tmp_path_factory.mktemp("again")
+    with ProcessPoolExecutor(1, mp_context=get_context("spawn")) as pool:
+        again = pool.submit(run_reproduction, again_out, quick=True, seed=0, size=TEST_SIZE)
+        results = run_reproduction(out, quick=True, seed=0, size=TEST_SIZE)
+        return (out, results), again.result()
+
+
+@pytest.fixture(scope="module")
+def quick_report(reproductions):
+    return reproductions[0]
 
 
 def need_chromium():
@@ -30,10 +46,10 @@ def need_chromium():
         pytest.skip(str(exc))
 
 
-def test_results_are_reproducible_for_the_same_seed(quick_report, tmp_path):
-    _, first = quick_report
-    again = run_reproduction(tmp_path, quick=True, seed=0, **SMALL_PHYSICS)
+def test_results_are_reproducible_for_the_same_seed(reproductions):
+    (_, first), again = reproductions
     assert json.dumps(first, sort_keys=True) == json.dumps(again, sort_keys=True)
+    assert first["size"] == TEST_SIZE.to_dict()  # results.json says what it ran
     assert first["knuckle_states"]["paper_reachable_states"] == 144
     assert first["tour"]["phases"][1]["success"]  # prone -> quadruped in physics
     assert 0.0 <= first["tour_success_rate"]["rate"] <= 1.0

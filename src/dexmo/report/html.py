@@ -335,17 +335,30 @@ def _terrain_section(results: dict[str, Any], media: dict[str, Path]) -> str:
 """
 
 
+def _quick_banner(results: dict[str, Any]) -> str:
+    """What a ``--quick`` reproduction left out, from its recorded size (results.json written
+    before sizes were recorded say so in general)."""
+    size = results.get("size")
+    if size is None:
+        counts = "fewer runs and seeds"
+    else:
+        steps = size["physics_steps"]
+        counts = (
+            f"{size['learning_runs']} runs per configuration and {size['tour_seeds']} tour "
+            f"seeds instead of 10, {size['physics_runs']} physics learning run(s) per "
+            "configuration instead of 10" + ("" if steps is None else f" of {steps} steps each")
+        )
+    return (
+        f'<p class="quick" id="quick-mode">Quick mode (<code>--quick</code>): {counts}, lower '
+        "frame rates. Numbers are indicative; run <code>dexmo reproduce</code> without "
+        "<code>--quick</code> for the reproduction.</p>"
+    )
+
+
 def write_report(out: Path, results: dict[str, Any], media: dict[str, Path]) -> Path:
     """Write ``out/report.html`` from ``results`` (the results.json dictionary) and media files."""
     table = [_row(row) for row in comparison_rows(results)]
-    quick_html = (
-        '<p class="quick" id="quick-mode">Quick mode (<code>--quick</code>): 3 runs per '
-        "configuration and 3 tour seeds instead of 10, 1 physics learning run per configuration "
-        "instead of 2, lower frame rates. Numbers are indicative; "
-        "run <code>dexmo reproduce</code> without <code>--quick</code> for the reproduction.</p>"
-        if results.get("quick")
-        else ""
-    )
+    quick_html = _quick_banner(results) if results.get("quick") else ""
     push = results["pushup_kinematic"]
     names = {
         "forelimb_superior": "shoulder ◁ forelimb (paper)",
