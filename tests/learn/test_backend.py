@@ -5,7 +5,7 @@ import json
 
 import pytest
 
-from dexmo.learn.backend import check_backend, map_in_order
+from dexmo.learn.backend import check_backend, map_groups, map_in_order
 from dexmo.learn.runner import run_configurations, run_experiments
 from dexmo.learn.sweep import SweepError
 from dexmo.plants.quasistatic import QuasiStaticFactory
@@ -26,6 +26,26 @@ def test_local_map_keeps_the_jobs_order():
         ]
         assert done == list(range(1, 8))  # a progress bar sees every job finish
     assert map_in_order(_square, [], workers=3) == []
+
+
+def _negate(x: int) -> int:
+    return -x
+
+
+GROUPS = {
+    ("a", 1): [(_square, 2), (_negate, 3)],
+    ("b", 2): [],
+    ("c", 3): [(_negate, 4), (_square, 5), (_square, 6)],
+}
+
+
+def test_groups_of_several_functions_are_mapped_at_once_and_split_back():
+    for workers in (1, 2):
+        finished = []
+        out = map_groups(GROUPS, workers=workers, on_group=finished.append)
+        assert out == {("a", 1): [4, -3], ("b", 2): [], ("c", 3): [-4, 25, 36]}
+        assert finished == [("a", 1), ("b", 2), ("c", 3)]  # each once, in order
+    assert map_groups({}) == {}
 
 
 def test_bad_backends_are_refused_before_any_work():
@@ -81,3 +101,4 @@ def test_a_two_node_ray_cluster_gives_the_local_numbers(two_node_cluster):
         assert runs == [(k, 4) for k in range(1, 5)]
         for key in CONFIGURATIONS:
             assert json.dumps(on_ray[key].to_dict()) == json.dumps(local[key].to_dict())
+    assert map_groups(GROUPS, backend="ray") == map_groups(GROUPS)

@@ -87,33 +87,33 @@ def success_against_level(
     """Success rates per behaviour and level (module docstring), with the failures' causes.
     ``policies`` (task to policy) default to :func:`quasistatic_policies`; ``on_done(label)``
     is called after each behaviour and level. The runs go to ``workers`` local processes or a
-    Ray cluster (``backend``, ``address``: :func:`dexmo.learn.backend.map_in_order`)."""
-    from dexmo.learn.backend import map_in_order
+    Ray cluster (``backend``, ``address``: :func:`dexmo.learn.backend.map_groups`)."""
+    from dexmo.learn.backend import Call, map_groups
 
     chosen = policies if policies is not None else quasistatic_policies()
+    groups: dict[tuple[str, float], list[Call]] = {}
+    for level in levels:
+        if tour_seeds:
+            groups["tour", level] = [(tour_job, (level, s)) for s in tour_seeds]
+    for task, policy in chosen.items():
+        for level in levels:
+            if walk_seeds:
+                groups[f"{task} walk", level] = [(walk_job, (policy, level, s)) for s in walk_seeds]
+
+    def announce(key: tuple[str, float]) -> None:
+        if on_done is not None:
+            on_done(f"{key[0]}, level {key[1]:g}")
+
+    outcomes = map_groups(
+        groups, backend=backend, workers=workers, address=address, on_group=announce
+    )
     rates: dict[str, dict[str, float]] = {}
     causes: dict[str, dict[str, dict[str, int]]] = {}
-
-    def record(name: str, level: float, out: list[tuple[bool, str]]) -> None:
+    for (name, level), out in outcomes.items():
         key = f"{level:g}"
         rates.setdefault(name, {})[key] = sum(ok for ok, _ in out) / len(out)
         counts = collections.Counter(why for ok, why in out if not ok)
         causes.setdefault(name, {})[key] = dict(counts.most_common())
-        if on_done is not None:
-            on_done(f"{name}, level {level:g}")
-
-    def run(fn: Callable[[Any], tuple[bool, str]], jobs: list[Any]) -> list[tuple[bool, str]]:
-        return map_in_order(fn, jobs, backend=backend, workers=workers, address=address)
-
-    for level in levels:
-        if tour_seeds:
-            record("tour", level, run(tour_job, [(level, s) for s in tour_seeds]))
-    for task, policy in chosen.items():
-        for level in levels:
-            if walk_seeds:
-                record(
-                    f"{task} walk", level, run(walk_job, [(policy, level, s) for s in walk_seeds])
-                )
     return {
         "levels": [float(v) for v in levels],
         "tour_seeds": list(tour_seeds),

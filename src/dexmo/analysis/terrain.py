@@ -255,26 +255,33 @@ def terrain_summary(
     the 50-action forward walks of ``policy`` on ``walk_seeds``: how many succeed (at least
     0.3 m, no fall), their mean gain and their falls. Jobs go through
     :func:`dexmo.learn.backend.map_in_order` (a local pool, or Ray)."""
-    from dexmo.learn.backend import map_in_order
+    from dexmo.learn.backend import Call, map_groups
 
-    table: dict[str, Any] = {}
+    stances = {
+        t: [*STANCE_ACTIONS, *(BRACED_STANCES if t.startswith("wall") else ())] for t in terrains
+    }
+    groups: dict[tuple[str, str, str], list[Call]] = {}
     for terrain in terrains:
-        stances = [*STANCE_ACTIONS, *(BRACED_STANCES if terrain.startswith("wall") else ())]
         for stabilizer in STABILIZERS:
-            jobs = [(terrain, stabilizer, st, s, 0.0) for st in stances for s in stance_seeds]
-            held = map_in_order(stance_job, jobs, backend=backend, workers=workers, address=address)
-            walks = map_in_order(
-                walk_job,
-                [(policy, terrain, stabilizer, s, 0.0, 50) for s in walk_seeds],
-                backend=backend,
-                workers=workers,
-                address=address,
-            )
-            n = len(stance_seeds)
+            groups[terrain, stabilizer, "stances"] = [
+                (stance_job, (terrain, stabilizer, st, s, 0.0))
+                for st in stances[terrain]
+                for s in stance_seeds
+            ]
+            groups[terrain, stabilizer, "walks"] = [
+                (walk_job, (policy, terrain, stabilizer, s, 0.0, 50)) for s in walk_seeds
+            ]
+    done = map_groups(groups, backend=backend, workers=workers, address=address)
+    table: dict[str, Any] = {}
+    n = len(stance_seeds)
+    for terrain in terrains:
+        for stabilizer in STABILIZERS:
+            held = done[terrain, stabilizer, "stances"]
+            walks = done[terrain, stabilizer, "walks"]
             table.setdefault(terrain, {})[stabilizer] = {
                 "stances_held": {
                     st: sum(ok for ok, _ in held[i * n : (i + 1) * n])
-                    for i, st in enumerate(stances)
+                    for i, st in enumerate(stances[terrain])
                 },
                 "walks_succeeded": sum(w["falls"] == 0 and w["forward_m"] >= 0.3 for w in walks),
                 "walk_gain_m": float(np.mean([w["forward_m"] for w in walks])),

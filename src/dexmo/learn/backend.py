@@ -8,7 +8,8 @@ they finish (:mod:`dexmo.learn.sweep`); ``dexmo reproduce`` maps its physics lea
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+import itertools
+from collections.abc import Callable, Hashable, Mapping, Sequence
 from typing import Any, TypeVar
 
 from dexmo.learn.pool import process_pool
@@ -16,6 +17,10 @@ from dexmo.learn.sweep import BACKENDS, SweepError, check_ray_address
 
 J = TypeVar("J")
 R = TypeVar("R")
+K = TypeVar("K", bound=Hashable)
+
+Call = tuple[Callable[[Any], Any], Any]
+"""A job of :func:`map_groups`: a module-level function and its one argument."""
 
 
 def check_backend(backend: str, address: str | None) -> None:
@@ -103,3 +108,42 @@ def map_in_order(
             ray.cancel(ref, force=True)
         if started_here:
             ray.shutdown()
+
+
+def call(pair: Call) -> Any:
+    """``fn(job)`` for a ``(fn, job)`` pair (what :func:`map_groups` maps; module-level, so
+    that a worker can import it)."""
+    fn, job = pair
+    return fn(job)
+
+
+def map_groups(
+    groups: Mapping[K, Sequence[Call]],
+    *,
+    backend: str = "local",
+    workers: int = 2,
+    address: str | None = None,
+    on_group: Callable[[K], None] | None = None,
+) -> dict[K, list[Any]]:
+    """Per key, ``[fn(job) for fn, job in groups[key]]``: every group's jobs in one
+    :func:`map_in_order` (one pool, or one Ray session, for all), instead of a pool per group.
+    A spawned pool costs each worker an import of dexmo (about a second), and a group's last
+    job leaves the other workers idle; a reproduction's terrain section mapped 20 groups of one
+    or two jobs (issue 29). ``on_group(key)`` is called once a group's jobs have all finished
+    (locally, in order; on Ray, by the count finished)."""
+    keys = list(groups)
+    ends = list(itertools.accumulate(len(groups[k]) for k in keys))
+    announced = 0
+
+    def done(finished: int) -> None:
+        nonlocal announced
+        while announced < len(keys) and ends[announced] <= finished:
+            if on_group is not None:
+                on_group(keys[announced])
+            announced += 1
+
+    calls = [c for k in keys for c in groups[k]]
+    results = map_in_order(
+        call, calls, backend=backend, workers=workers, address=address, on_done=done
+    )
+    return {k: results[end - len(groups[k]) : end] for k, end in zip(keys, ends, strict=True)}
