@@ -70,8 +70,16 @@ def test_cascades_of_any_depth_keep_every_higher_level_intact(depth, n, data):
         task = controllers[k].evaluate(tau).task_jacobian
         # exact up to round-off relative to the size of the update and of the row it is read
         # through, summed over its n terms (a 2 x ones row read 1.9e-9 through an update of
-        # size 1: round-off, not a leak)
-        tol = 1e-9 * n * max(1.0, float(np.abs(plan.delta_tau).max()))
+        # size 1: round-off, not a leak), and to the lower levels' own updates, which the
+        # projectors act on (as in the two-level test above: a 1e-10 x ones row below a ones
+        # row asks for 1.3e9, and its exact projection to zero leaves 6e-8, eps / 5 of it; 1e-14
+        # of it is still 1e-5 of any real leak)
+        raw = (
+            max(float(np.abs(c.evaluate(tau).delta_tau).max()) for c in controllers[k + 1 :])
+            if k + 1 < depth
+            else 0.0
+        )
+        tol = n * max(1e-9 * max(1.0, float(np.abs(plan.delta_tau).max())), 1e-14 * raw)
         # ... is seen by level k+1 exactly as the full update is: lower levels are invisible
         np.testing.assert_allclose(
             task @ plan.delta_tau, task @ partial, atol=tol * max(1.0, float(np.abs(task).max()))
@@ -288,3 +296,18 @@ def test_the_fast_update_writes_into_no_array_a_controller_returned():
     total = stack.update(tau)
     assert total is not top.returned
     np.testing.assert_allclose(top.returned, stack.plan(tau).levels[0].contribution, atol=1e-12)
+
+
+def test_a_tiny_row_parallel_to_its_superior_leaks_only_round_off():
+    # hypothesis's find: the inferior's whole update (6.6e8, through a 1e-10 x ones row) lies
+    # in the superior's row space; projected out, it leaves eps-sized round-off, nothing more
+    q = control(5)
+    ones = np.ones((1, 5))
+    sup = linear_controller("c1", ones, np.zeros(1), np.zeros(1), q, gain=1.0)
+    inf = linear_controller("c2", 1e-10 * ones, np.zeros(1), np.array([0.65625]), q, gain=1.0)
+    tau = np.zeros(5)
+    raw = float(np.abs(inf.evaluate(tau).delta_tau).max())
+    assert raw > 1e8
+    plan = PriorityStack([sup, inf]).plan(tau)
+    assert abs(float((ones @ plan.delta_tau)[0])) <= 5 * 2.2e-16 * raw
+    assert np.abs(plan.delta_tau).max() <= 5 * 2.2e-16 * raw  # nothing of it moves any dof
