@@ -11,6 +11,7 @@ from dexmo.plants.mujoco import place_endpoint
 from dexmo.plants.mujoco.checks import SLIP_LIMIT, stance_failures
 from dexmo.plants.mujoco.motion import HEADROOM
 from dexmo.plants.mujoco.plant import MuJoCoPlant
+from dexmo.plants.mujoco.stance import SETTLE_S, at_rest, stabilize
 
 SEEDS = range(10)
 
@@ -78,3 +79,25 @@ def test_tripod_stabilizer_then_raise_then_set_down(plants, seed, side):
     phase = place_endpoint(plant.hold, other, target=raised)
     assert phase.success, phase.note
     assert np.linalg.norm(plant.physics.knuckle_position(other)[:2] - raised[:2]) < 0.03
+
+
+@pytest.mark.parametrize("seed", [0, 3])
+def test_a_converged_stabilizer_holds_until_the_robot_is_at_rest(plants, seed):
+    plant = plant_for(plants, seed)
+    rest = plant.config.settle_rest
+    assert rest is not None
+    # the stable quadruped at rest: stabilizing it again converges at once and holds one period
+    period = plant.config.control_period_steps * plant.physics.timestep
+    settled = stabilize(plant.hold, "quadruped", config=plant.config, zmp=plant.zmp, rest=rest)
+    assert settled.success, settled.note
+    assert settled.duration_s <= 2 * period + 1e-9
+    assert at_rest(plant.physics, rest)
+    held = stabilize(plant.hold, "quadruped", config=plant.config, zmp=plant.zmp)
+    assert held.duration_s >= SETTLE_S - 1e-9  # without rest: the whole SETTLE_S
+    # after a motion the robot still moves: the stabilizer back holds until it is at rest
+    plant.execute(Action((4,)))
+    assert not at_rest(plant.physics, rest)
+    back = stabilize(plant.hold, "quadruped", config=plant.config, zmp=plant.zmp, rest=rest)
+    assert back.success, back.note
+    assert at_rest(plant.physics, rest) or back.duration_s >= SETTLE_S
+    assert back.duration_s > 2 * period

@@ -14,11 +14,19 @@ pytestmark = pytest.mark.xdist_group("quick_report")
 """One worker runs this module (``--dist loadgroup``, dev.py), so its quick reproduction is
 built once, not once per worker that draws one of its tests (issue 29)."""
 
-TEST_SIZE = replace(QUICK, learning_runs=2, tour_seeds=1, physics_steps=20, robustness_seeds=(1, 1))
-"""The quick reproduction at test size: every section, figure and video, on fewer runs and
-seeds: physics learning runs of 20 steps (a converged run takes about 20 CPU seconds;
+TEST_SIZE = replace(
+    QUICK,
+    learning_runs=2,
+    tour_seeds=1,
+    tour_fps=4,
+    physics_steps=20,
+    video_fps=2,
+    robustness_seeds=(1, 1),
+)
+"""The quick reproduction at test size: every section, figure and video, on fewer runs, seeds
+and frames: physics learning runs of 20 steps (a converged run takes about 20 CPU seconds;
 benchmarks/learn_physics.py and the closing notes have those), one tour seed, one randomized
-seed per behaviour and level."""
+seed per behaviour and level, videos at 2-4 frames a second."""
 
 
 @pytest.fixture(scope="module")

@@ -251,7 +251,8 @@ class MuJoCoPlant:
             # registered, and held world-fixed while it stays inside the stance
             self.zmp = self._register(stance)
         self.stance = stance
-        self._run(stabilize(self.hold, stance, config=self.config, zmp=self.zmp))
+        rest = self.config.settle_rest
+        self._run(stabilize(self.hold, stance, config=self.config, zmp=self.zmp, rest=rest))
         room = self.config.minimum_margin + self.config.stance_room
         if self.config.stance_room > 0.0 and self._edge_margin() < room:
             tolerance = self.config.stabilizer_tolerance / 3.0

@@ -48,7 +48,20 @@ from dexmo.ubot.physics import PARTS, UBotPhysics
 from dexmo.ubot.support import to_floor
 
 SETTLE_S = 0.3
-"""How long a converged stabilizer holds its stance before the phase ends (s)."""
+"""How long a converged stabilizer holds its stance before the phase ends (s), at most
+(:func:`stabilize`'s ``rest``)."""
+
+
+def at_rest(physics: UBotPhysics, speeds: tuple[float, float, float]) -> bool:
+    """Whether every speed of the robot is below ``speeds``: the base's linear (m/s) and
+    angular (rad/s) velocity components, and every joint's (rad/s, the wheels' included)."""
+    v = physics.data.qvel
+    linear, angular, joints = speeds
+    return bool(
+        np.abs(v[:3]).max() < linear
+        and np.abs(v[3:6]).max() < angular
+        and np.abs(v[6:]).max() < joints
+    )
 
 
 def contact_points(physics: UBotPhysics, parts: tuple[str, ...]) -> list[np.ndarray]:
@@ -229,6 +242,7 @@ def stabilize(
     config: MuJoCoConfig = DEFAULT_MUJOCO,
     zmp: np.ndarray | None = None,
     settle_s: float = SETTLE_S,
+    rest: tuple[float, float, float] | None = None,
 ) -> Phase:
     """Run the stance's stabilizer until |COM - ZMP| < ``config.stabilizer_tolerance`` (or
     ``max_time`` passes), hold it ``settle_s``, and check that the stance holds. ``zmp`` is
@@ -246,7 +260,15 @@ def stabilize(
     fall = end.why if end.kind == "fault" else None
     if fall is None:
         tracker.command()
-        tracker.advance(monitor, int(settle_s / physics.timestep))
+        steps = int(settle_s / physics.timestep)
+        if rest is None:
+            tracker.advance(monitor, steps)
+        else:  # hold a control period at a time, until the robot is at rest
+            period = config.control_period_steps
+            for done in range(0, steps, period):
+                tracker.advance(monitor, min(period, steps - done))
+                if at_rest(physics, rest):
+                    break
         monitor.sample_slip()
     failures = (
         []
