@@ -11,7 +11,7 @@ from dexmo.plants.mujoco import place_endpoint
 from dexmo.plants.mujoco.checks import SLIP_LIMIT, stance_failures
 from dexmo.plants.mujoco.motion import HEADROOM
 from dexmo.plants.mujoco.plant import MuJoCoPlant
-from dexmo.plants.mujoco.stance import SETTLE_S, at_rest, stabilize
+from dexmo.plants.mujoco.stance import REST_SPEEDS, SETTLE_S, at_rest, stabilize
 
 SEEDS = range(10)
 
@@ -84,8 +84,7 @@ def test_tripod_stabilizer_then_raise_then_set_down(plants, seed, side):
 @pytest.mark.parametrize("seed", [0, 3])
 def test_a_converged_stabilizer_holds_until_the_robot_is_at_rest(plants, seed):
     plant = plant_for(plants, seed)
-    rest = plant.config.settle_rest
-    assert rest is not None
+    rest = REST_SPEEDS
     # the stable quadruped at rest: stabilizing it again converges at once and holds one period
     period = plant.config.control_period_steps * plant.physics.timestep
     settled = stabilize(plant.hold, "quadruped", config=plant.config, zmp=plant.zmp, rest=rest)

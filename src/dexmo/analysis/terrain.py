@@ -254,7 +254,7 @@ def terrain_summary(
     :data:`STANCE_ACTIONS`, and beside a wall :data:`BRACED_STANCES`, on ``stance_seeds``) and
     the 50-action forward walks of ``policy`` on ``walk_seeds``: how many succeed (at least
     0.3 m, no fall), their mean gain and their falls. Jobs go through
-    :func:`dexmo.learn.backend.map_in_order` (a local pool, or Ray)."""
+    :func:`dexmo.learn.backend.map_groups` (one local pool, or Ray)."""
     from dexmo.learn.backend import Call, map_groups
 
     stances = {

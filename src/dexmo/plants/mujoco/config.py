@@ -78,19 +78,20 @@ class MuJoCoConfig:
     -0.08 rad) and it carried 4 N, then none (seed 6000)."""
     support_load: float = 1.0
     """A contact supports the robot when it carries more than this normal force (N)."""
-    settle_rest: tuple[float, float, float] | None = (0.005, 0.02, 0.05)
-    """A knuckle-walking stabilizer that has converged holds its stance until the robot is at
-    rest (:func:`~dexmo.plants.mujoco.stance.at_rest`: every base velocity component below
-    5 mm/s and 0.02 rad/s, every joint below 0.05 rad/s, read once per control period), at most
-    :data:`~dexmo.plants.mujoco.stance.SETTLE_S` (None: always SETTLE_S, as the tour does). Of a
-    forward learning run's 414 stabilizations 3 in 4 converge at once, from a robot at rest,
-    and then held 0.3 s for nothing (issue 29). The paper's Q-learning in physics, seeds 0-9,
-    side by side with SETTLE_S always: forward 10/10 (9/10), rotate 8/10 (7/10), 27 falls
-    while learning rotate (33), no greedy fall (1); 0.70 s simulated per forward action (0.78),
-    0.58 per rotate action (0.67); CPU per action 9 % less forward, the same rotate (the
-    settle's steps are bare physics steps; the IK of the other phases is what costs).
-    Thresholds chosen once from the speeds at the end of settles (median after a converged-at-
-    once stabilizer: 1 mm/s, 0.006 rad/s, 0.02 rad/s), not tuned on learning."""
+    settle_rest: tuple[float, float, float] | None = None
+    """Off by default. If set (base m/s, base rad/s, joint rad/s; tried:
+    :data:`~dexmo.plants.mujoco.stance.REST_SPEEDS`), a knuckle-walking stabilizer that has
+    converged holds its stance only until the robot is at rest
+    (:func:`~dexmo.plants.mujoco.stance.at_rest`, read once per control period), at most
+    :data:`~dexmo.plants.mujoco.stance.SETTLE_S`; else it holds SETTLE_S. 3 in 4 of a learning
+    run's stabilizations converge at once from a robot at rest (issue 29). Tried on
+    2026-12-22, side by side with the fixed hold: the paper's Q-learning in physics gained
+    (forward 10/10 and 9/10 on seeds 0-9 and 100-109, before 9/10 and 10/10; rotate 8/10 and
+    9/10, before 7/10 and 8/10; simulated seconds per action -10 % forward, -14 % rotate), but
+    CPU per action fell only 9 % forward and not at all rotate (a settle is bare physics
+    steps), the full reproduce's structured learner fixed rotate gaits that stall at
+    0.27-0.28 rad (physics rotate 2/10, before 9/10), and the randomized walks at level 1 fell
+    (forward 35 %, rotate 75 %; before 45 %, 80 %): the fixed hold stays (docs/plants.md)."""
     control_period_steps: int = 10
     """Physics steps per control update (20 ms at the model's 2 ms timestep)."""
     max_base_speed: float = 0.05

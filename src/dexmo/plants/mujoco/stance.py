@@ -52,6 +52,13 @@ SETTLE_S = 0.3
 (:func:`stabilize`'s ``rest``)."""
 
 
+REST_SPEEDS = (0.005, 0.02, 0.05)
+"""Speeds (base m/s, base rad/s, joint rad/s) below which :func:`at_rest` was tried as the end
+of a stabilizer's hold (:attr:`~dexmo.plants.mujoco.config.MuJoCoConfig.settle_rest`): chosen
+once from the speeds at the end of the fixed holds (median after a stabilizer that converged
+at once: 1 mm/s, 0.006 rad/s, 0.02 rad/s), not tuned on learning."""
+
+
 def at_rest(physics: UBotPhysics, speeds: tuple[float, float, float]) -> bool:
     """Whether every speed of the robot is below ``speeds``: the base's linear (m/s) and
     angular (rad/s) velocity components, and every joint's (rad/s, the wheels' included)."""
@@ -245,7 +252,8 @@ def stabilize(
     rest: tuple[float, float, float] | None = None,
 ) -> Phase:
     """Run the stance's stabilizer until |COM - ZMP| < ``config.stabilizer_tolerance`` (or
-    ``max_time`` passes), hold it ``settle_s``, and check that the stance holds. ``zmp`` is
+    ``max_time`` passes), hold it ``settle_s`` (with ``rest``, :func:`at_rest`'s speeds: only
+    until the robot is at rest, at most ``settle_s``), and check that the stance holds. ``zmp`` is
     the stance's registered world ZMP; by default it is registered now (:func:`stance_zmp`).
     ``hold`` is the robot's :class:`~dexmo.plants.mujoco.tracker.StanceHold`."""
     physics = hold.physics
