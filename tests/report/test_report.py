@@ -24,7 +24,7 @@ TEST_SIZE = replace(
     robustness_seeds=(1, 1),
 )
 """The quick reproduction at test size: every section, figure and video, on fewer runs, seeds
-and frames: physics learning runs of 20 steps (a converged run takes about 20 CPU seconds;
+and frames: physics learning runs of 20 steps (a converged run takes 12-57 CPU seconds;
 benchmarks/learn_physics.py and the closing notes have those), one tour seed, one randomized
 seed per behaviour and level, videos at 2-4 frames a second."""
 
