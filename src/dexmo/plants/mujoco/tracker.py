@@ -253,10 +253,11 @@ class StanceTracker:
         """Arms whose knuckle target a controller moves (raise, place): not holding a contact."""
         self.maximize_manipulability: dict[str, float] = {}
         """Per arm, the gain of the raise controller's nullspace objective (empty: none)."""
+        loads = physics.sensors.support_forces()
         self.targets = {
             s: physics.knuckle_position(s)
             for s in SIDES
-            if physics.sensors.support_forces().get(f"{s}_knuckle", 0) > DEFAULT_MUJOCO.support_load
+            if loads.get(f"{s}_knuckle", 0) > DEFAULT_MUJOCO.support_load
         }
         # axle-midpoint position of the free joint's origin, and heading
         self.desired = np.array([physics.data.qpos[0], physics.data.qpos[1], physics.heading()])
