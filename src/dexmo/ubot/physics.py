@@ -534,6 +534,11 @@ class UBotPhysics:
         s = self._fresh()
         return np.array((s[a], s[a + 1], s[a + 2]))
 
+    @property
+    def com_sigma_m(self) -> float:
+        """The exact COM's standard deviation: 0 (:class:`~dexmo.ubot.sensing.Sensors`)."""
+        return 0.0
+
     def com_ground(self) -> np.ndarray:
         """COM projected on the floor (x, y): along the floor's normal (the paper's flat-floor
         assumption), or, with :attr:`balance_along_gravity`, along gravity, where the weight's

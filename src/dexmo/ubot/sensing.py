@@ -32,7 +32,14 @@ SENSING_STREAM = 3101
 
 
 class Sensors(Protocol):
-    """The estimates a controller reads (module docstring)."""
+    """The estimates a controller reads (module docstring), and how uncertain the COM's is."""
+
+    @property
+    def com_sigma_m(self) -> float:
+        """The COM estimate's stated standard deviation (m, per axis): 0 when it is exact.
+        A predicate that reads the COM sizes its noise allowances from it, as a filter reads
+        its measurement covariance."""
+        ...
 
     def com_ground(self) -> np.ndarray: ...
 
@@ -80,6 +87,10 @@ class NoisySensors:
         self._com = np.zeros(2)
         self._zmp = np.zeros(2)
         self._force = np.ones(len(PARTS))
+
+    @property
+    def com_sigma_m(self) -> float:
+        return self.noise.com_m
 
     def _draw(self) -> None:
         """New noise when the physics state changed since the last read."""

@@ -16,6 +16,15 @@ class MuJoCoConfig:
 
     allowable_distance: float = DEFAULT_CONTROL.allowable_distance
     """Sec. IV-B: a motion converges when the COM strays this far from the stance's ZMP (3 cm)."""
+    stance_noise_sigmas: float = 3.0
+    """A stance's bit reads the estimated COM, and with a noisy estimate
+    (:attr:`~dexmo.ubot.sensing.Sensors.com_sigma_m` > 0) it reads 0 only once the estimate is
+    more than this many standard deviations past :attr:`allowable_distance`. A walk reads about
+    17 stances near their allowance (after each raise); for the noise alone to fail fewer than
+    5 % of walks a read may err 0.3 % of the time, one-sided 2.75 sigma. Without the band, 3 mm
+    of COM noise drifting over the 0.6 s of a raise read a tripod whose COM lay 2.8 cm from its
+    ZMP as lost (3.15 cm; issue 31, seed 5002); at 2 sigma, the first value tried, seed 7010 of
+    the tuning set read 2.81 cm as 3.63. Exact estimates read the allowance as it is."""
     stance_tilt: float = DEFAULT_CONTROL.stance_tilt
     """Body tilt theta_1 of the quadruped and tripods (Sec. III-C)."""
     raised_height: float = DEFAULT_CONTROL.raised_height
@@ -124,6 +133,10 @@ class MuJoCoConfig:
         ):
             if not getattr(self, name) > 0.0:
                 raise ValueError(f"MuJoCoConfig.{name} must be positive")
+        if not self.stance_noise_sigmas >= 0.0:
+            raise ValueError(
+                f"MuJoCoConfig.stance_noise_sigmas must be >= 0, got {self.stance_noise_sigmas}"
+            )
         if self.control_period_steps < 1:
             raise ValueError("MuJoCoConfig.control_period_steps must be at least 1")
         if self.stabilizer_tolerance >= self.allowable_distance:

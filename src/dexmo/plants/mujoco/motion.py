@@ -12,6 +12,7 @@ the COM comes within ``minimum_margin`` of the edge of the stance's support poly
 from __future__ import annotations
 
 import math
+from collections import deque
 from collections.abc import Sequence
 
 import numpy as np
@@ -38,6 +39,13 @@ HEADROOM = 0.005
 """A motion stops this far (m) short of the allowance: raising an endpoint afterwards shifts
 the measured COM by up to a few millimetres (the lifted arm, the body settling on three
 contacts), which would otherwise end the stance's convergence that the motion ran under."""
+
+STEP_WINDOW = 10
+"""With a noisy COM estimate (:attr:`~dexmo.ubot.sensing.Sensors.com_sigma_m` > 0) a motion
+extrapolates the mean step of its last this many control periods, not the last one: 3 mm of
+estimate noise puts up to 4 mm on one period's difference, against the 0.6 mm a period the
+base moves, and stopped forward motions at 1.4-2.3 cm instead of 2.5 (issue 31). Exact
+estimates keep the last step."""
 
 MAX_MOTION_S = 6.0
 """A motion that has not met its stopping condition after this long stops (reported)."""
@@ -68,15 +76,19 @@ class _MotionLoop:
         self.predicate = MotionPredicate(config.allowable_distance)
         self.stance, self.zmp, self.parts = stance, zmp, stance_parts(stance)
         self.tracker, self.monitor, self.watch, self.config = tracker, monitor, watch, config
-        self.last = float(np.linalg.norm(physics.sensors.com_ground() - zmp))
+        window = STEP_WINDOW if physics.sensors.com_sigma_m > 0.0 else 1
+        first = float(np.linalg.norm(physics.sensors.com_ground() - zmp))
+        self.history: deque[float] = deque([first], maxlen=window)
 
     def update(self) -> StageEnd | None:
-        physics, stance = self.physics, self.stance
+        physics, stance, history = self.physics, self.stance, self.history
         distance = float(np.linalg.norm(physics.sensors.com_ground() - self.zmp))
         # stop at the last control period that does not overrun the allowance (as the
         # quasi-static plant does): the next period would add about as much as the last one
-        ahead = distance + max(0.0, distance - self.last) + HEADROOM
-        self.last = distance
+        # (the mean of the last STEP_WINDOW with a noisy estimate)
+        step = (distance - history[0]) / len(history)
+        ahead = distance + max(0.0, step) + HEADROOM
+        history.append(distance)
         self.predicate.observe(distance)
         if self.predicate.converged or self.predicate.would_converge(ahead):
             return converged(f"COM {distance * 100:.1f} cm from the {stance} ZMP")

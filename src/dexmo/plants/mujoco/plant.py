@@ -12,7 +12,8 @@ the transition rules:
 
 * stabilizer of the *active stance* (the last one stabilized, or the tripod a place formed):
   1 while all its supports are loaded and the measured COM is within ``allowable_distance`` of
-  the stance's registered ZMP; the other two stabilizers 0;
+  the stance's registered ZMP (widened by ``stance_noise_sigmas`` standard deviations of a
+  noisy COM estimate); the other two stabilizers 0;
 * a motion: 1 once it stopped at its stopping condition (the allowance, the tripod's edge, an
   arm at the edge of its workspace), held until the active stance's ZMP is registered afresh
   (a place forms a new tripod), since its allowance is measured from it; a motion that timed out
@@ -403,7 +404,8 @@ class MuJoCoPlant:
         loads = p.sensors.support_forces()
         parts = stance_parts(self.stance)
         supported = all(loads.get(part, 0.0) > c.support_load for part in parts)
-        near = float(np.linalg.norm(p.sensors.com_ground() - self.zmp)) <= c.allowable_distance
+        allowance = c.allowable_distance + c.stance_noise_sigmas * p.sensors.com_sigma_m
+        near = float(np.linalg.norm(p.sensors.com_ground() - self.zmp)) <= allowance
         bits[STANCE_ID[self.stance] - 1] = int(supported and near)
         for m in self.motions:
             bits[m - 1] = 1
