@@ -42,6 +42,13 @@ def test_a_variation_sizes_the_noise_and_the_delay_by_its_level(model):
 def test_a_nominal_robot_reads_itself_exactly():
     for physics in (UBotPhysics(), _standing(0.0)):
         assert physics.sensors is physics and physics.delay_steps == 0
+        assert physics.sensors.com_sigma_m == 0.0
+
+
+def test_a_noisy_estimate_states_its_com_deviation():
+    for level in (0.5, 1.0):
+        sensors = _standing(level).sensors
+        assert sensors.com_sigma_m == pytest.approx(level * DEFAULT_RANGES.com_noise_m)
 
 
 def test_the_noise_has_its_documented_size_and_is_drawn_once_per_state():

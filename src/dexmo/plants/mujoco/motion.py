@@ -51,6 +51,24 @@ MAX_MOTION_S = 6.0
 """A motion that has not met its stopping condition after this long stops (reported)."""
 
 
+class StepExtrapolation:
+    """Where the next control period will put a distance that grows as a motion runs: the
+    reading now plus the mean growth of the last ``window`` periods (never negative). Window 1
+    is the last period's step."""
+
+    def __init__(self, first: float, window: int = 1) -> None:
+        if window < 1:
+            raise ValueError(f"StepExtrapolation: window must be >= 1, got {window}")
+        self._history: deque[float] = deque([first], maxlen=window)
+
+    def __call__(self, distance: float) -> float:
+        """The extrapolated next reading, given the reading ``distance`` now."""
+        history = self._history
+        step = (distance - history[0]) / len(history)
+        history.append(distance)
+        return distance + max(0.0, step)
+
+
 class _MotionLoop:
     """The concurrent motions' :class:`~dexmo.controllers.execution.StageLoop` in physics:
     read the COM's distance from the stance's ZMP and the stopping conditions, then roll or
@@ -77,18 +95,16 @@ class _MotionLoop:
         self.stance, self.zmp, self.parts = stance, zmp, stance_parts(stance)
         self.tracker, self.monitor, self.watch, self.config = tracker, monitor, watch, config
         window = STEP_WINDOW if physics.sensors.com_sigma_m > 0.0 else 1
-        first = float(np.linalg.norm(physics.sensors.com_ground() - zmp))
-        self.history: deque[float] = deque([first], maxlen=window)
+        self.extrapolate = StepExtrapolation(
+            float(np.linalg.norm(physics.sensors.com_ground() - zmp)), window
+        )
 
     def update(self) -> StageEnd | None:
-        physics, stance, history = self.physics, self.stance, self.history
+        physics, stance = self.physics, self.stance
         distance = float(np.linalg.norm(physics.sensors.com_ground() - self.zmp))
         # stop at the last control period that does not overrun the allowance (as the
-        # quasi-static plant does): the next period would add about as much as the last one
-        # (the mean of the last STEP_WINDOW with a noisy estimate)
-        step = (distance - history[0]) / len(history)
-        ahead = distance + max(0.0, step) + HEADROOM
-        history.append(distance)
+        # quasi-static plant does): the next period would add about as much as the last ones
+        ahead = self.extrapolate(distance) + HEADROOM
         self.predicate.observe(distance)
         if self.predicate.converged or self.predicate.would_converge(ahead):
             return converged(f"COM {distance * 100:.1f} cm from the {stance} ZMP")
