@@ -1,7 +1,13 @@
 import numpy as np
 import pytest
 
-from dexmo.posture.balance import DOCUMENTED_PUSH_N, balance, lqr_gain, pendulum_from_physics
+from dexmo.posture.balance import (
+    DOCUMENTED_PUSH_N,
+    balance,
+    delay_predictor,
+    lqr_gain,
+    pendulum_from_physics,
+)
 from dexmo.ubot.physics import UBotPhysics
 from dexmo.ubot.posing import pose
 
@@ -54,3 +60,29 @@ def test_a_fall_is_detected_without_balance_control():
 def test_too_big_a_push_is_reported_as_a_fall():
     result = balance(UBotPhysics(), 3.0, push_newton=400.0)
     assert result["fell"]
+
+
+def test_the_delay_predictor_is_the_linear_model_run_through_the_delay():
+    model = pendulum_from_physics(UBotPhysics())
+    dt, delay = 0.002, 10
+    phi_d, inputs = delay_predictor(model, dt, delay)
+    phi, gamma = delay_predictor(model, dt, 1)
+    rng = np.random.default_rng(3)
+    state, sent = rng.normal(size=4) * 0.01, rng.normal(size=delay)
+    rolled = state.copy()
+    for u in sent:  # the commands in flight act one step each, oldest first
+        rolled = phi @ rolled + gamma[:, 0] * u
+    assert phi_d @ state + inputs @ sent == pytest.approx(rolled, abs=1e-12)
+    with pytest.raises(ValueError, match="delay_steps"):
+        delay_predictor(model, dt, 0)
+
+
+def test_the_predictor_balances_a_late_robot_as_well_as_a_prompt_one():
+    prompt = balance(UBotPhysics(), 4.0, push_newton=DOCUMENTED_PUSH_N)
+    late = UBotPhysics()
+    late.delay_steps = 20  # 40 ms, twice a level-1 robot's delay
+    delayed = balance(late, 4.0, push_newton=DOCUMENTED_PUSH_N)
+    assert not delayed["fell"]
+    # without the predictor the same push tilts it 0.21 rad against 0.075 (measured)
+    assert delayed["worst_tilt_rad"] < 1.25 * prompt["worst_tilt_rad"]
+    assert abs(delayed["final_tilt_rad"]) < 0.02

@@ -14,10 +14,16 @@ radius :math:`r`). With :math:`x` the axle travel and :math:`\theta` the body ti
 where :math:`\tau` is the total wheel torque (the motors push the wheels forward and the body
 back). The gain :math:`K` of :math:`\tau = -K s`, :math:`s = (x, \theta, \dot x, \dot\theta)`,
 comes from ``scipy.linalg.solve_continuous_are``. A small differential term damps yaw.
+
+Where the actuators apply each command late (a variation's control delay, issue 31), the gain
+acts on the state predicted at the time the command will act: the measured state rolled forward
+through the delay by the discretized linear model and the commands already sent (a predictor
+for input delay, Smith's principle in state space). Without a delay it is the measured state.
 """
 
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -123,8 +129,30 @@ def _lqr_gain(model: PendulumModel, torque_limit: float) -> np.ndarray:
     return gain
 
 
+def delay_predictor(
+    model: PendulumModel, timestep: float, delay_steps: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """``(P, G)`` with which the state ``delay_steps`` physics steps ahead is
+    ``P @ s + G @ u``: ``s`` the state now, ``u`` the total wheel torques already sent and
+    still to act, oldest first (zero-order hold over each ``timestep``)."""
+    if delay_steps < 1:
+        raise ValueError(f"delay_predictor: delay_steps must be >= 1, got {delay_steps}")
+    a, b = model.linear_system()
+    block = np.zeros((5, 5))
+    block[:4, :4], block[:4, 4:] = a * timestep, b * timestep
+    step = scipy.linalg.expm(block)
+    phi, gamma = step[:4, :4], step[:4, 4]
+    powers = [np.eye(4)]
+    for _ in range(delay_steps):
+        powers.append(phi @ powers[-1])
+    # s[k+d] = phi^d s[k] + sum_j phi^(d-1-j) gamma u[k+j], u[k+j] sent d steps before it acts
+    inputs = np.column_stack([powers[delay_steps - 1 - j] @ gamma for j in range(delay_steps)])
+    return powers[delay_steps], inputs
+
+
 class BalanceController:
-    """Upright balance: wheel torques from the LQR, arms and trunk held by their servos."""
+    """Upright balance: wheel torques from the LQR, arms and trunk held by their servos
+    (through a predictor of the state where the actuators apply commands late)."""
 
     def __init__(self, physics: UBotPhysics) -> None:
         self.physics = physics
@@ -138,6 +166,11 @@ class BalanceController:
         self._wheel_q = tuple(int(m.jnt_qposadr[m.joint(j).id]) for j in wheels)
         self._wheel_v = tuple(int(m.jnt_dofadr[m.joint(j).id]) for j in wheels)
         self.x_ref = 0.0
+        delay = physics.delay_steps
+        self._predictor = (
+            delay_predictor(self.model, physics.timestep, delay) if delay > 0 else None
+        )
+        self._sent: deque[float] = deque([0.0] * delay, maxlen=max(delay, 1))
 
     def state(self) -> np.ndarray:
         """(x, theta, x_dot, theta_dot) of the wheeled inverted pendulum."""
@@ -164,9 +197,14 @@ class BalanceController:
         physics step); return the total torque commanded."""
         k = self._gain_row
         x = self._state()
+        if self._predictor is not None:
+            phi, inputs = self._predictor
+            x = tuple(phi @ np.array(x) + inputs @ np.array(self._sent))
         total = -(k[0] * x[0] + k[1] * x[1] + k[2] * x[2] + k[3] * x[3])
         limit = 2 * self.torque_limit
         total = max(-limit, min(limit, total))
+        if self._predictor is not None:
+            self._sent.append(total)
         diff = -YAW_DAMPING * float(self.physics.data.sensordata[self._gyro + 2])
         self.physics.drive_wheels(total / 2 - diff, total / 2 + diff)
         return total
