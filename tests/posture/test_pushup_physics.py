@@ -1,6 +1,5 @@
 import math
 
-import numpy as np
 import pytest
 
 from dexmo.posture.endpoints import PostureFault, raise_endpoints, support_margin_without
@@ -8,7 +7,6 @@ from dexmo.posture.pushup import QUADRUPED_TILT, SET_DOWN_TILT, VERTICAL_TILT
 from dexmo.posture.pushup_physics import (
     CONTROL_PERIOD_STEPS,
     arms_to_pushup,
-    delayed_gain,
     run_pushup,
 )
 from dexmo.ubot.physics import UBotPhysics
@@ -73,17 +71,6 @@ def test_forcing_the_raise_is_detected_as_a_fall():
     result = raise_endpoints(physics, ("left", "right"), check=False)
     assert result.fell
     assert "fell after raising the left endpoint and right endpoint" in result.cause
-
-
-def test_a_delay_lowers_the_pushup_gain_to_keep_its_pole():
-    assert delayed_gain(0.5, 0) == 0.5
-    assert delayed_gain(0.5, CONTROL_PERIOD_STEPS) == pytest.approx(0.25)
-    # e[k+1] = e[k] - g e[k-1]: with the delay, g = 0.25 gives the double pole at 0.5 that the
-    # undelayed loop e[k+1] = (1 - g) e[k] has at g = 0.5; g = 0.5 itself would ring at 0.71
-    assert np.abs(np.roots([1.0, -1.0, 0.25])) == pytest.approx([0.5, 0.5])
-    assert np.abs(np.roots([1.0, -1.0, 0.5])) == pytest.approx([0.5**0.5] * 2)
-    with pytest.raises(ValueError, match="delay_steps"):
-        delayed_gain(0.5, -1)
 
 
 def test_a_late_robot_pushes_up_to_the_quadruped():

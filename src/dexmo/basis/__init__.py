@@ -19,6 +19,7 @@ from dexmo.basis.composition import (
     subject_to,
 )
 from dexmo.basis.controller import Controller, ControllerOutput
+from dexmo.basis.delay import delay_compensated_gain
 from dexmo.basis.exceptions import (
     BasisError,
     CompositionError,
@@ -63,6 +64,7 @@ __all__ = [
     "ShapeError",
     "Task",
     "UnknownResourceError",
+    "delay_compensated_gain",
     "prioritized_update",
     "pseudoinverse",
     "solve_tasks",

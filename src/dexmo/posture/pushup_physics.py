@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from dexmo.basis import delay_compensated_gain
 from dexmo.knuckle.vocabulary import SIDES
 from dexmo.plants.mujoco.phase import KnuckleSlip, PhaseMonitor
 from dexmo.plants.mujoco.wheels import WheelServo
@@ -28,24 +29,10 @@ CONTROL_PERIOD_STEPS = 10
 
 PUSHUP_GAIN = 0.5
 """Descent gain of the push-up stack per control period, with the actuators applying each
-command at once (the nominal robot)."""
+command at once (the nominal robot; a delay scales it, :mod:`dexmo.basis.delay`)."""
 
 MAX_JOINT_RATE = 0.8
 """Largest arm reference rate (rad/s); the update is scaled down uniformly to respect it."""
-
-
-def delayed_gain(gain: float, delay_steps: int) -> float:
-    """The push-up's gain for actuators that apply each command ``delay_steps`` physics steps
-    late (a variation's control delay, issue 31): ``gain / (1 + d)`` for a delay of ``d``
-    control periods. Each period the stack corrects the error it reads, and with one period of
-    delay it reads the error from before its last correction: the loop
-    ``e[k+1] = e[k] - g e[k-1]`` has the poles of ``z^2 - z + g``, which ``g = 0.25`` makes a
-    double pole at 0.5, the pole the undelayed loop has at ``g = 0.5``. At 0.5 with the delay
-    the squaring push-up did not converge within 8 s on 12 of 30 randomized robots at level 1
-    (seeds 7000-7029), and took 0.7-0.8 s at 0.25. No delay: ``gain`` itself."""
-    if delay_steps < 0:
-        raise ValueError(f"delayed_gain: delay_steps must be >= 0, got {delay_steps}")
-    return gain / (1.0 + delay_steps / CONTROL_PERIOD_STEPS)
 
 
 @dataclass
@@ -149,7 +136,10 @@ def run_pushup(
 ) -> PushupRun:
     """Run the push-up stack in physics until theta1 is within ``tolerance`` of the reference and
     both objectives have converged, or ``max_time`` passes."""
-    gain = delayed_gain(PUSHUP_GAIN, physics.delay_steps)
+    # commands that act late need a smaller step (dexmo.basis.delay): at 0.5 with a level-1
+    # robot's 20 ms delay the squaring push-up did not converge within 8 s on 12 of 30
+    # randomized robots (seeds 7000-7029); at 0.25 it took 0.7-0.8 s
+    gain = delay_compensated_gain(PUSHUP_GAIN, physics.delay_steps / CONTROL_PERIOD_STEPS)
     stack = pushup_controller(
         theta1_ref, gain=gain, reversed_priority=reversed_priority, phi_tolerance=1e-5
     )
