@@ -141,6 +141,26 @@ def test_a_reset_restarts_the_delayed_actuation_from_the_command_in_ctrl():
     assert abs(physics.data.actuator_force[k] - before) > 1.0
 
 
+def test_a_switch_of_wheel_mode_reaches_the_wheels_with_its_commands():
+    """Torques, then angles to hold: for ``delay_steps`` steps the wheels still apply the last
+    torque (not that torque read as an angle), then they servo the angles."""
+    physics = _standing(1.0)
+    k = physics.model.actuator("left_wheel").id
+    physics.drive_wheels(0.5, 0.5)
+    physics.step(physics.delay_steps + 1)
+    assert physics.data.actuator_force[k] == pytest.approx(0.5)
+    hold = physics.joint_angle("left_wheel"), physics.joint_angle("right_wheel")
+    physics.hold_wheels(*hold)
+    assert physics.wheels_held
+    for _ in range(physics.delay_steps):
+        physics.step(1)
+        assert physics.data.actuator_force[k] == pytest.approx(0.5)  # torque mode, as sent
+    physics.step(5)
+    assert physics.data.actuator_force[k] != pytest.approx(0.5)  # now the servo's force
+    drift = abs(physics.joint_angle("left_wheel") - hold[0])
+    assert drift < 0.05
+
+
 def test_negative_noise_is_refused_by_name():
     with pytest.raises(ValueError, match="EstimateNoise.zmp_m"):
         EstimateNoise(zmp_m=-0.01)

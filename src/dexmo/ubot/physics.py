@@ -176,13 +176,15 @@ class UBotPhysics:
         self.delay_steps = 0
         """Physics steps between a command written into ``data.ctrl`` and the actuators
         applying it (a variation's control delay; 0: at once)."""
-        self._ctrl_queue: deque[np.ndarray] = deque()
+        self._ctrl_queue: deque[tuple[np.ndarray, bool]] = deque()
+        """With a delay, each command written, with the wheels' mode it was written in."""
         self.on_step: Callable[[UBotPhysics], None] | None = None
         """Called after every physics step when set (a video recorder, a probe); None: steps
         run in batches without Python in between."""
         self._wheel_act = [self._act[w] for w in WHEELS]
         self._wheel_body = {w: m.body(w).id for w in WHEELS}
         self._wheel_servo = False  # as loaded: torque motors
+        self._applied_servo = False  # the mode the actuators apply now (later, with a delay)
         self._force = self.data.actuator_force
         # sensors only report, and none of this model's keeps a history (delay, interval): a
         # batch of steps computes them in its last step alone, where they are read (step())
@@ -260,6 +262,7 @@ class UBotPhysics:
         mujoco.mj_forward(self.model, self.data)
         self._stamp += 1
         self._ctrl_queue.clear()
+        self._apply_wheel_mode(self._wheel_servo)
 
     def state_key(self) -> tuple[float, int]:
         """Changes whenever the physics state does (a step or :meth:`forward`)."""
@@ -349,14 +352,20 @@ class UBotPhysics:
     def _run_delayed(self, n: int, forces: np.ndarray | None) -> None:
         """:meth:`_run` with every step applying the command of :attr:`delay_steps` steps
         before (the oldest one, until that many have been written since :meth:`forward`);
-        ``data.ctrl`` keeps the latest command, as a controller wrote it."""
+        ``data.ctrl`` keeps the latest command, as a controller wrote it. A command reaches the
+        wheels in the mode it was written in (torque or angle): a switch of mode is delayed
+        with its commands, or the wheels would read the last torques as angles (or angles as
+        torques) until the delay has passed."""
         m, d, queue, delay = self.model, self.data, self._ctrl_queue, self.delay_steps
         for k in range(n):
             commanded = d.ctrl.copy()
-            queue.append(commanded)
+            queue.append((commanded, self._wheel_servo))
             while len(queue) > delay + 1:
                 queue.popleft()
-            d.ctrl[:] = queue[0]
+            applied, servo = queue[0]
+            if servo != self._applied_servo:
+                self._apply_wheel_mode(servo)
+            d.ctrl[:] = applied
             mujoco.mj_step(m, d)
             d.ctrl[:] = commanded
             if forces is not None:
@@ -437,12 +446,19 @@ class UBotPhysics:
         return self._wheel_servo
 
     def _set_wheel_mode(self, servo: bool) -> None:
+        """Command the wheels' mode; the actuators take it now, or with a delay
+        (:meth:`_run_delayed`) together with the first command written in it."""
+        self._wheel_servo = servo
+        if self.delay_steps == 0:
+            self._apply_wheel_mode(servo)
+
+    def _apply_wheel_mode(self, servo: bool) -> None:
         kp, kd = WHEEL_SERVO_GAINS if servo else (1.0, 0.0)
         m = self.model
         for act in self._wheel_act:
             m.actuator_gainprm[act, 0] = kp
             m.actuator_biasprm[act, :3] = (0.0, -kp, -kd) if servo else (0.0, 0.0, 0.0)
-        self._wheel_servo = servo
+        self._applied_servo = servo
 
     # --- sensor readings -------------------------------------------------------------------
     def _fresh(self) -> list[float]:
