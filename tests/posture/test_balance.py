@@ -2,9 +2,12 @@ import numpy as np
 import pytest
 
 from dexmo.posture.balance import (
+    DELAY_PHASE_BUDGET,
     DOCUMENTED_PUSH_N,
+    BalanceController,
     balance,
-    delay_predictor,
+    delay_margin_gain,
+    fastest_pole,
     lqr_gain,
     pendulum_from_physics,
 )
@@ -62,27 +65,36 @@ def test_too_big_a_push_is_reported_as_a_fall():
     assert result["fell"]
 
 
-def test_the_delay_predictor_is_the_linear_model_run_through_the_delay():
+def test_a_delay_gets_a_gain_whose_fastest_pole_it_costs_45_degrees_at_most():
     model = pendulum_from_physics(UBotPhysics())
-    dt, delay = 0.002, 10
-    phi_d, inputs = delay_predictor(model, dt, delay)
-    phi, gamma = delay_predictor(model, dt, 1)
-    rng = np.random.default_rng(3)
-    state, sent = rng.normal(size=4) * 0.01, rng.normal(size=delay)
-    rolled = state.copy()
-    for u in sent:  # the commands in flight act one step each, oldest first
-        rolled = phi @ rolled + gamma[:, 0] * u
-    assert phi_d @ state + inputs @ sent == pytest.approx(rolled, abs=1e-12)
-    with pytest.raises(ValueError, match="delay_steps"):
-        delay_predictor(model, dt, 0)
+    assert fastest_pole(model, 10.0) > 250.0  # the full design: the wheels' own pole
+    for delay_s in (0.01, 0.02, 0.04):
+        gain = delay_margin_gain(model, 10.0, delay_s)
+        a, b = model.linear_system()
+        poles = np.linalg.eigvals(a - b @ gain)
+        assert np.max(poles.real) < 0.0
+        assert np.max(np.abs(poles)) * delay_s <= DELAY_PHASE_BUDGET
+    with pytest.raises(ValueError, match="delay_s"):
+        delay_margin_gain(model, 10.0, 0.0)
 
 
-def test_the_predictor_balances_a_late_robot_as_well_as_a_prompt_one():
+@pytest.mark.parametrize("delay_steps", [10, 20])
+def test_a_late_robot_balances_and_takes_the_push_without_chattering(delay_steps):
+    """20 and 40 ms of delay (a level-1 robot has 20): with the full-gain LQR the torques
+    chatter at the drive's limit 84-90 % of the time (measured), with its delay-margin design
+    never, and the push tilts it about as much as the prompt robot."""
     prompt = balance(UBotPhysics(), 4.0, push_newton=DOCUMENTED_PUSH_N)
     late = UBotPhysics()
-    late.delay_steps = 20  # 40 ms, twice a level-1 robot's delay
-    delayed = balance(late, 4.0, push_newton=DOCUMENTED_PUSH_N)
-    assert not delayed["fell"]
-    # without the predictor the same push tilts it 0.21 rad against 0.075 (measured)
-    assert delayed["worst_tilt_rad"] < 1.25 * prompt["worst_tilt_rad"]
-    assert abs(delayed["final_tilt_rad"]) < 0.02
+    late.delay_steps = delay_steps
+    controller = BalanceController(late)
+    pose(late, "upright")
+    trunk = late.model.body("upper_body").id
+    saturated, worst = 0, 0.0
+    for _ in range(2000):
+        late.data.xfrc_applied[trunk, 0] = DOCUMENTED_PUSH_N if 1.0 <= late.time < 1.1 else 0.0
+        saturated += abs(controller.apply()) >= 2 * controller.torque_limit - 1e-9
+        late.step()
+        worst = max(worst, abs(late.body_tilt()))
+    assert saturated == 0
+    assert worst < 1.3 * prompt["worst_tilt_rad"]
+    assert abs(late.body_tilt()) < 0.02

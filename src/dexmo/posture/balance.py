@@ -15,15 +15,17 @@ where :math:`\tau` is the total wheel torque (the motors push the wheels forward
 back). The gain :math:`K` of :math:`\tau = -K s`, :math:`s = (x, \theta, \dot x, \dot\theta)`,
 comes from ``scipy.linalg.solve_continuous_are``. A small differential term damps yaw.
 
-Where the actuators apply each command late (a variation's control delay, issue 31), the gain
-acts on the state predicted at the time the command will act: the measured state rolled forward
-through the delay by the discretized linear model and the commands already sent (a predictor
-for input delay, Smith's principle in state space). Without a delay it is the measured state.
+Where the actuators apply each torque late (a variation's control delay, issue 31), the LQR
+is designed with a heavier torque weight, until the delay costs at most 45 degrees of phase at
+its fastest closed-loop pole (:func:`delay_margin_gain`). Tried and dropped: the full-gain LQR
+acting on the state predicted through the delay (a Smith-style predictor); at the full design
+the wheels' 290 rad/s pole still made the torques chatter at the drive's limit 66 % of the time,
+and with the delay-margin design it only added tilt.
 """
 
 from __future__ import annotations
 
-from collections import deque
+import math
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -119,7 +121,7 @@ def lqr_gain(model: PendulumModel, torque_limit: float) -> np.ndarray:
     return _lqr_gain(model, torque_limit).copy()
 
 
-@lru_cache(maxsize=8)
+@lru_cache(maxsize=64)
 def _lqr_gain(model: PendulumModel, torque_limit: float) -> np.ndarray:
     a, b = model.linear_system()
     q = np.diag(STATE_WEIGHTS)
@@ -129,36 +131,51 @@ def _lqr_gain(model: PendulumModel, torque_limit: float) -> np.ndarray:
     return gain
 
 
-def delay_predictor(
-    model: PendulumModel, timestep: float, delay_steps: int
-) -> tuple[np.ndarray, np.ndarray]:
-    """``(P, G)`` with which the state ``delay_steps`` physics steps ahead is
-    ``P @ s + G @ u``: ``s`` the state now, ``u`` the total wheel torques already sent and
-    still to act, oldest first (zero-order hold over each ``timestep``)."""
-    if delay_steps < 1:
-        raise ValueError(f"delay_predictor: delay_steps must be >= 1, got {delay_steps}")
+DELAY_PHASE_BUDGET = math.pi / 4
+"""The phase (rad) a delay may cost at the closed loop's fastest pole: a 45-degree margin."""
+
+
+def fastest_pole(model: PendulumModel, design_limit: float) -> float:
+    """|lambda| (rad/s) of the fastest closed-loop pole of the LQR designed for
+    ``design_limit`` (its ``R`` is ``1 / (2 design_limit)^2``)."""
     a, b = model.linear_system()
-    block = np.zeros((5, 5))
-    block[:4, :4], block[:4, 4:] = a * timestep, b * timestep
-    step = scipy.linalg.expm(block)
-    phi, gamma = step[:4, :4], step[:4, 4]
-    powers = [np.eye(4)]
-    for _ in range(delay_steps):
-        powers.append(phi @ powers[-1])
-    # s[k+d] = phi^d s[k] + sum_j phi^(d-1-j) gamma u[k+j], u[k+j] sent d steps before it acts
-    inputs = np.column_stack([powers[delay_steps - 1 - j] @ gamma for j in range(delay_steps)])
-    return powers[delay_steps], inputs
+    return float(np.max(np.abs(np.linalg.eigvals(a - b @ _lqr_gain(model, design_limit)))))
+
+
+def delay_margin_gain(model: PendulumModel, torque_limit: float, delay_s: float) -> np.ndarray:
+    """The LQR gain for wheels that apply each torque ``delay_s`` late: designed as for
+    :func:`lqr_gain`, with its torque weight raised (the design limit halved) until the delay
+    costs at most :data:`DELAY_PHASE_BUDGET` at the fastest closed-loop pole. At the full
+    design that pole is the wheels' own at 290 rad/s, which a 20 ms delay turns into a
+    limit cycle of torques saturating 84 % of the time (the nominal robot balancing still);
+    at 38 rad/s none saturates, and the 40 N push tilts it 0.077 rad (0.075 undelayed)."""
+    if not delay_s > 0.0:
+        raise ValueError(f"delay_margin_gain: delay_s must be positive, got {delay_s}")
+    limit, budget = torque_limit, DELAY_PHASE_BUDGET / delay_s
+    for _ in range(20):
+        if fastest_pole(model, limit) <= budget:
+            return lqr_gain(model, limit)
+        limit /= 2.0
+    raise ValueError(
+        f"delay_margin_gain: no LQR design keeps a {delay_s * 1000:.0f} ms delay within "
+        f"{DELAY_PHASE_BUDGET:.2f} rad at its fastest pole"
+    )
 
 
 class BalanceController:
-    """Upright balance: wheel torques from the LQR, arms and trunk held by their servos
-    (through a predictor of the state where the actuators apply commands late)."""
+    """Upright balance: wheel torques from the LQR (its delay-margin design where the wheels
+    apply torques late), arms and trunk held by their servos."""
 
     def __init__(self, physics: UBotPhysics) -> None:
         self.physics = physics
         self.model = pendulum_from_physics(physics)
         self.torque_limit = physics.params.torques.wheel
-        self.gain = lqr_gain(self.model, self.torque_limit)
+        delay_s = physics.delay_steps * physics.timestep
+        self.gain = (
+            delay_margin_gain(self.model, self.torque_limit, delay_s)
+            if delay_s > 0.0
+            else lqr_gain(self.model, self.torque_limit)
+        )
         self._gain_row = tuple(float(k) for k in self.gain[0])
         self._gyro = int(physics.model.sensor("imu_gyro").adr[0])
         m = physics.model
@@ -166,11 +183,6 @@ class BalanceController:
         self._wheel_q = tuple(int(m.jnt_qposadr[m.joint(j).id]) for j in wheels)
         self._wheel_v = tuple(int(m.jnt_dofadr[m.joint(j).id]) for j in wheels)
         self.x_ref = 0.0
-        delay = physics.delay_steps
-        self._predictor = (
-            delay_predictor(self.model, physics.timestep, delay) if delay > 0 else None
-        )
-        self._sent: deque[float] = deque([0.0] * delay, maxlen=max(delay, 1))
 
     def state(self) -> np.ndarray:
         """(x, theta, x_dot, theta_dot) of the wheeled inverted pendulum."""
@@ -197,14 +209,9 @@ class BalanceController:
         physics step); return the total torque commanded."""
         k = self._gain_row
         x = self._state()
-        if self._predictor is not None:
-            phi, inputs = self._predictor
-            x = tuple(phi @ np.array(x) + inputs @ np.array(self._sent))
         total = -(k[0] * x[0] + k[1] * x[1] + k[2] * x[2] + k[3] * x[3])
         limit = 2 * self.torque_limit
         total = max(-limit, min(limit, total))
-        if self._predictor is not None:
-            self._sent.append(total)
         diff = -YAW_DAMPING * float(self.physics.data.sensordata[self._gyro + 2])
         self.physics.drive_wheels(total / 2 - diff, total / 2 + diff)
         return total
