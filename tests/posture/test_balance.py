@@ -1,11 +1,15 @@
+import math
+
 import numpy as np
 import pytest
 
 from dexmo.posture.balance import (
+    BALANCE_POINT_TAU_S,
     DELAY_PHASE_BUDGET,
     DOCUMENTED_PUSH_N,
     BalanceController,
     balance,
+    balance_point_tilt,
     delay_margin_gain,
     fastest_pole,
     lqr_gain,
@@ -98,3 +102,59 @@ def test_a_late_robot_balances_and_takes_the_push_without_chattering(delay_steps
     assert saturated == 0
     assert worst < 1.3 * prompt["worst_tilt_rad"]
     assert abs(late.body_tilt()) < 0.02
+
+
+class _StandingStill:
+    """The few readings :func:`balance_point_tilt` takes, set by hand."""
+
+    def __init__(self, com, axle, heading, tilt):
+        self._com, self._axle, self._heading, self._tilt = com, axle, heading, tilt
+        self.sensors = self
+
+    def com_ground(self):
+        return np.array(self._com[:2])
+
+    def com(self):
+        return np.array(self._com)
+
+    def axle_position(self):
+        return np.array(self._axle)
+
+    def heading(self):
+        return self._heading
+
+    def body_tilt(self):
+        return self._tilt
+
+
+def test_the_balance_point_is_the_tilt_that_puts_the_com_over_the_axle():
+    # COM 3 cm ahead of the axle along the heading, 0.3 m above it: lean back atan(0.1)
+    for heading in (0.0, math.pi / 2, -2.5):
+        ahead = 0.03 * np.array([math.cos(heading), math.sin(heading)])
+        com = (*(np.array([1.0, 2.0]) + ahead), 0.4)
+        robot = _StandingStill(com, (1.0, 2.0, 0.1), heading, 0.05)
+        assert balance_point_tilt(robot) == pytest.approx(0.05 - math.atan(0.1))
+    over = _StandingStill((1.0, 2.0, 0.4), (1.0, 2.0, 0.1), 0.3, -0.02)
+    assert balance_point_tilt(over) == pytest.approx(-0.02)  # already over the axle
+
+
+def test_arms_reaching_forward_move_the_balance_point_back_and_the_lqr_follows_it():
+    physics = UBotPhysics()
+    pose(physics, "upright")
+    controller = BalanceController(physics)
+    assert controller.tilt_ref == 0.0  # balances about the upright until told otherwise
+    upright = balance_point_tilt(physics)
+    assert abs(upright) < 0.005  # the upright posture's COM is over its axle
+    controller.track_balance_point(0.02)
+    assert controller.tilt_ref == upright  # the first call starts at the balance point
+    for side in ("left", "right"):  # the brace's reach: forearms forward, knuckles low
+        physics.set_joint_angle(f"{side}_shoulder_pitch", 0.87)
+        physics.set_joint_angle(f"{side}_elbow", 0.87)
+    physics.forward()
+    forward = balance_point_tilt(physics)
+    assert forward < -0.05  # the body must lean back to carry its arms
+    controller.track_balance_point(0.02)
+    step = 0.02 / BALANCE_POINT_TAU_S
+    assert controller.tilt_ref == pytest.approx(upright + step * (forward - upright))
+    theta = controller.state()[1]
+    assert theta == pytest.approx(physics.body_tilt() - controller.tilt_ref)

@@ -47,6 +47,26 @@ DOCUMENTED_PUSH_N = 40.0
 YAW_DAMPING = 0.5
 """Differential wheel torque per rad/s of yaw rate (N m s)."""
 
+BALANCE_POINT_TAU_S = 0.1
+"""Time constant (s) of the low-pass through which :meth:`BalanceController.track_balance_point`
+follows the balance point: the sensed COM carries 3 mm of noise at a level-1 variation, 0.01 rad
+of tilt at the COM's 0.3 m height."""
+
+BALANCE_POINT_PERIOD_STEPS = 10
+"""Physics steps between two updates of the balance point (one 20 ms control period)."""
+
+
+def balance_point_tilt(physics: UBotPhysics) -> float:
+    """The body tilt (rad) at which the sensed COM would lie over the axle: the tilt now, less
+    the angle the COM makes with the vertical through the axle, along the heading. With the arms
+    reaching forward for a brace it is about -0.09 rad (the body leans back to carry them);
+    balancing about 0 instead, the LQR rolls on towards an equilibrium it never reaches."""
+    com_xy = physics.sensors.com_ground()
+    axle = physics.axle_position()
+    heading = physics.heading()
+    ahead = (com_xy[0] - axle[0]) * math.cos(heading) + (com_xy[1] - axle[1]) * math.sin(heading)
+    return physics.body_tilt() - math.atan2(float(ahead), float(physics.com()[2] - axle[2]))
+
 
 @dataclass(frozen=True)
 class PendulumModel:
@@ -183,12 +203,38 @@ class BalanceController:
         self._wheel_q = tuple(int(m.jnt_qposadr[m.joint(j).id]) for j in wheels)
         self._wheel_v = tuple(int(m.jnt_dofadr[m.joint(j).id]) for j in wheels)
         self.x_ref = 0.0
+        self.tilt_ref = 0.0
+        """The tilt the LQR balances about (rad): 0, upright, unless it tracks the balance point
+        (:meth:`track_balance_point`)."""
+        self._tracking = False
+        self._steps = 0
+
+    def track_balance_point(self, dt: float) -> None:
+        """Move :attr:`tilt_ref` towards :func:`balance_point_tilt` (a first-order low-pass of
+        time constant :data:`BALANCE_POINT_TAU_S`, ``dt`` after the last call; the first call
+        jumps to it). Call once per control period while the arms move the COM."""
+        target = balance_point_tilt(self.physics)
+        if not self._tracking:
+            self.tilt_ref, self._tracking = target, True
+            return
+        self.tilt_ref += min(1.0, dt / BALANCE_POINT_TAU_S) * (target - self.tilt_ref)
+
+    def apply_at_balance_point(self) -> float:
+        """:meth:`apply`, tracking the balance point once every
+        :data:`BALANCE_POINT_PERIOD_STEPS` calls (call it every physics step while the arms
+        move the COM: withdrawing them to balance, reaching forward for the brace)."""
+        if self._steps % BALANCE_POINT_PERIOD_STEPS == 0:
+            self.track_balance_point(BALANCE_POINT_PERIOD_STEPS * self.physics.timestep)
+        self._steps += 1
+        return self.apply()
 
     def state(self) -> np.ndarray:
-        """(x, theta, x_dot, theta_dot) of the wheeled inverted pendulum."""
+        """(x, theta - tilt_ref, x_dot, theta_dot) of the wheeled inverted pendulum."""
         return np.array(self._state())
 
     def _state(self) -> tuple[float, float, float, float]:
+        """The state the gain acts on: the tilt is measured from :attr:`tilt_ref`, the axle
+        travel from :attr:`x_ref`."""
         p, d = self.physics, self.physics.data
         theta = p.body_tilt()
         theta_dot = float(d.sensordata[self._gyro + 1])
@@ -199,7 +245,7 @@ class BalanceController:
         r = self.model.wheel_radius
         return (
             float(r * (wheels + theta) - self.x_ref),
-            theta,
+            theta - self.tilt_ref,
             float(r * (wheel_rate + theta_dot)),
             theta_dot,
         )
