@@ -99,3 +99,36 @@ def test_a_failed_phase_lists_the_phases_that_did_not_run():
 
 def test_same_seed_same_tour():
     assert tour_summary(run_tour(5)) == tour_summary(run_tour(5))
+
+
+BRACE = "four-point brace, LQR off"
+BALANCING = "upright balancing (LQR, 5 s, push)"
+
+
+def _phase(phases, name):
+    return next(p for p in phases if p.name == name)
+
+
+def test_the_brace_sets_a_randomized_robot_down_at_rest_without_sliding():
+    """Tuning robot 7001 at level 1 (noisy estimates, 20 ms of delay): the brace that lowered its
+    arms under the upright LQR touched down rolling at 0.16 m/s and slid a knuckle 2.9 cm. It
+    now hovers, comes to rest about the balance point, and lowers each knuckle until it bears."""
+    phases = run_tour(7001, randomize=1.0)
+    brace = _phase(phases, BRACE)
+    assert brace.success, brace.note
+    speed = float(brace.note.split(" at ")[1].split(" m/s")[0])
+    assert abs(speed) < 0.05
+    assert brace.slip_m < 0.25 * SLIP_LIMIT
+    assert tour_summary(phases)["success"]
+
+
+def test_withdrawing_the_arms_about_the_balance_point_lifts_both_knuckles(monkeypatch):
+    """Tuning robot 7014 at level 1: withdrawing the arms under the upright LQR left the COM
+    ahead of the axle while the arms still reached forward, one knuckle kept the robot's
+    weight, its arm saturated and never lifted; about the balance point both lift."""
+    from dexmo.posture.balance import BalanceController
+
+    assert _phase(run_tour(7014, randomize=1.0), BALANCING).success
+    monkeypatch.setattr(BalanceController, "track_balance_point", lambda self, dt: None)
+    upright = _phase(run_tour(7014, randomize=1.0), BALANCING)
+    assert not upright.success and upright.fell  # a knuckle on the floor

@@ -12,10 +12,10 @@ import numpy as np
 from dexmo.knuckle.vocabulary import SIDES
 from dexmo.plants.mujoco import Phase
 from dexmo.plants.mujoco.checks import slip_failure
-from dexmo.plants.mujoco.phase import KnuckleSlip, PhaseMonitor
+from dexmo.plants.mujoco.phase import PhaseMonitor
 from dexmo.posture.balance import BalanceController
 from dexmo.posture.pushup import VERTICAL_TILT
-from dexmo.posture.pushup_physics import _Servos, run_pushup
+from dexmo.posture.pushup_physics import CONTROL_PERIOD_STEPS, _Servos, run_pushup
 from dexmo.ubot.physics import UBotPhysics, wrap_angle
 from dexmo.ubot.posing import PRONE_ARMS, UPRIGHT_ARMS
 from dexmo.ubot.sagittal import arm_angles_for
@@ -32,8 +32,23 @@ SWEEP_ABDUCTION = 0.25
 endpoints for balancing, bracing): the knuckle passes 3 mm from the wheel's face with the arm in
 its plane (``UBotParameters.wheel_half_width``), so a sweep without it rubs the wheel."""
 
-BRACE_PRESS = 0.01
-"""How far below the floor (m) the brace aims its knuckles, so that both take load."""
+BRACE_HOVER = 0.02
+"""Height (m) above the floor at which the brace's knuckles hover before they are lowered."""
+
+BRACE_DESCENT_MPS = 0.05
+"""Speed (m/s) at which the brace lowers a knuckle from the hover to the floor."""
+
+BRACE_TOUCH_N = 5.0
+"""Sensed normal force (N) at which a lowered knuckle has touched down and its arm stops."""
+
+BRACE_REST = (0.02, 0.05)
+"""Axle speed (m/s) and pitch rate (rad/s) below which the hovering robot is at rest."""
+
+BRACE_SETTLE_MAX_S = 2.0
+"""Longest wait (s) for the hovering robot to come to rest before the knuckles go down."""
+
+BRACE_DESCENT_MAX_S = 2.0
+"""Longest descent (s): five times the hover's 0.4 s at :data:`BRACE_DESCENT_MPS`."""
 
 
 def com_zmp_distance(physics: UBotPhysics) -> float | None:
@@ -140,14 +155,19 @@ def body_lifted_badly(physics: UBotPhysics) -> bool:
 
 
 def balance_phase(physics: UBotPhysics, push_newton: float) -> Phase:
-    """Activate the LQR, withdraw the endpoints, hold, take a push."""
+    """Activate the LQR, withdraw the endpoints, hold, take a push. While the arms withdraw,
+    the LQR balances about the balance point (the COM over the axle), then holds the last one:
+    balancing about the upright, the COM lay ahead of the axle while the arms still reached
+    forward, and on 4 of 100 level-1 robots one knuckle kept the robot's weight and its arm,
+    saturated, never lifted (docs/robustness.md)."""
     t0 = physics.time
     lqr = BalanceController(physics)
     lqr.x_ref = float(lqr.state()[0])
     shoulder = physics.joint_angle("left_shoulder_pitch")
     target = UPRIGHT_ARMS[0] + 2 * math.pi * round((shoulder - UPRIGHT_ARMS[0]) / (2 * math.pi))
     monitor = PhaseMonitor(physics)
-    move_arms(physics, target, UPRIGHT_ARMS[1], 1.0, lqr.apply, SWEEP_ABDUCTION, monitor)
+    withdraw = lqr.apply_at_balance_point
+    move_arms(physics, target, UPRIGHT_ARMS[1], 1.0, withdraw, SWEEP_ABDUCTION, monitor)
     trunk = physics.model.body("upper_body").id
     worst = 0.0
     fell = False
@@ -182,28 +202,50 @@ def balance_phase(physics: UBotPhysics, push_newton: float) -> Phase:
 
 
 def brace_phase(physics: UBotPhysics) -> Phase:
-    """Position the endpoints for a four-point brace under the LQR, then deactivate it."""
+    """Position the endpoints for a four-point brace under the LQR, then deactivate it (Fig. 2).
+
+    The arms come forward to hover :data:`BRACE_HOVER` above the floor under the LQR, which
+    balances about the balance point (:func:`~dexmo.posture.balance.balance_point_tilt`: about
+    the upright, the arms' reach keeps it rolling towards an equilibrium it never reaches); the
+    robot waits there until it is at rest (at most :data:`BRACE_SETTLE_MAX_S`); each knuckle is
+    lowered at :data:`BRACE_DESCENT_MPS` until it takes :data:`BRACE_TOUCH_N` (the sensed force;
+    its arm then holds), and the LQR hands over at once to the push-up, the wheels held. The
+    brace this replaces swung the arms straight to 1 cm below the floor and pressed there under
+    the LQR, then held 0.5 s: a level-1 robot still rolling at 0.07-0.3 m/s when its knuckles
+    touched slid them 2-5 cm (2/100 tours; docs/robustness.md has the variants tried)."""
     t0 = physics.time
     lqr = BalanceController(physics)
     lqr.x_ref = float(lqr.state()[0])
-    # aim the knuckles BRACE_PRESS below the floor, at the body's measured tilt, so that they
-    # take load even where the balancing robot leans back a little or the servos give
-    aim = physics.params.with_changes(knuckle_radius=physics.params.knuckle_radius - BRACE_PRESS)
-    theta2, theta3 = arm_angles_for(physics.body_tilt(), math.pi / 2, aim)
-    shoulder = physics.joint_angle("left_shoulder_pitch")
-    base = wrap_angle(math.pi - theta2)
-    target = base + 2 * math.pi * round((shoulder - base) / (2 * math.pi))
-    peaks = move_arms(physics, target, theta3, 1.5, lqr.apply, SWEEP_ABDUCTION)
-    braced = all(physics.support_forces().get(f"{s}_knuckle", 0.0) > 1.0 for s in SIDES)
-    hold = _Servos(physics)
-    slip = KnuckleSlip(physics)
-    hold.hold_wheels()
-    for _ in range(25):
-        physics.step(10)
-        slip.sample()
+    monitor = PhaseMonitor(physics, SIDES)  # both knuckles' slip, from the start
+    steps = 0
+
+    def step() -> None:  # one physics step's control; the slip once a control period
+        nonlocal steps
+        if steps % CONTROL_PERIOD_STEPS == 0:
+            monitor.sample_slip()
+        steps += 1
+        lqr.apply_at_balance_point()
+
+    def control_period() -> None:
+        for _ in range(CONTROL_PERIOD_STEPS):
+            step()
+            monitor.advance()
+
+    hover = _brace_arm_targets(physics, BRACE_HOVER, physics.body_tilt())
+    move_arms(physics, *hover, 1.5, step, SWEEP_ABDUCTION, monitor)
+    settle_start = physics.time
+    while physics.time - settle_start < BRACE_SETTLE_MAX_S and not _at_rest(lqr):
+        control_period()
+    settled_s = physics.time - settle_start
+    missed = _lower_knuckles(physics, control_period)
+    monitor.sample_slip()
+    speed = float(lqr.state()[2])
+    braced = all(physics.support_force(f"{s}_knuckle") > 1.0 for s in SIDES)
+    _Servos(physics).hold_wheels()  # LQR off: the wheels hold, the push-up takes over
     failures = [] if braced else ["four-point brace: a knuckle does not take load"]
+    failures += [f"four-point brace: the {side} knuckle found no floor" for side in missed]
     failures += ["fell"] if body_down(physics) else []
-    failures += slip_failure(slip.slip)
+    failures += slip_failure(monitor.slip)
     return Phase(
         "four-point brace, LQR off",
         not failures,
@@ -211,9 +253,53 @@ def brace_phase(physics: UBotPhysics) -> Phase:
         abs(physics.body_tilt() - VERTICAL_TILT),
         com_zmp_distance(physics),
         None,
-        peaks,
+        monitor.peak_dict(),
         body_down(physics),
-        "; ".join(failures),
-        slip_m=slip.slip,
+        "; ".join([f"knuckles down at {speed:+.3f} m/s after {settled_s:.2f} s", *failures]),
+        slip_m=monitor.slip,
         failures=failures,
     )
+
+
+def _brace_arm_targets(physics: UBotPhysics, height: float, tilt: float) -> tuple[float, float]:
+    """Shoulder pitch and elbow that put a knuckle ``height`` above the floor, forelimb
+    vertical, with the body at ``tilt`` (the shoulder on the branch nearest its angle now)."""
+    aim = physics.params.with_changes(knuckle_radius=physics.params.knuckle_radius + height)
+    theta2, theta3 = arm_angles_for(tilt, math.pi / 2, aim)
+    shoulder = physics.joint_angle("left_shoulder_pitch")
+    base = wrap_angle(math.pi - theta2)
+    return base + 2 * math.pi * round((shoulder - base) / (2 * math.pi)), theta3
+
+
+def _at_rest(lqr: BalanceController) -> bool:
+    _, _, speed, pitch_rate = (float(v) for v in lqr.state())
+    rest: bool = abs(speed) < BRACE_REST[0] and abs(pitch_rate) < BRACE_REST[1]
+    return rest
+
+
+def _lower_knuckles(physics: UBotPhysics, control_period: Callable[[], None]) -> list[str]:
+    """Lower each knuckle from the hover until its sensed force passes :data:`BRACE_TOUCH_N`,
+    then hold that arm; return the knuckles that found no floor within
+    :data:`BRACE_DESCENT_MAX_S`. The arms are solved for the body tilt at the start (solving at
+    the tilt of the moment fed the body's sway back into the arms)."""
+    m, ctrl = physics.model, physics.data.ctrl
+    actuators = {
+        s: (m.actuator(f"{s}_shoulder_pitch").id, m.actuator(f"{s}_elbow").id) for s in SIDES
+    }
+    tilt = physics.body_tilt()
+    height = dict.fromkeys(SIDES, BRACE_HOVER)
+    down: set[str] = set()
+    step = BRACE_DESCENT_MPS * CONTROL_PERIOD_STEPS * physics.timestep
+    start = physics.time
+    while len(down) < len(SIDES) and physics.time - start < BRACE_DESCENT_MAX_S:
+        for side in SIDES:
+            if side in down:
+                continue
+            if physics.sensors.support_force(f"{side}_knuckle") > BRACE_TOUCH_N:
+                down.add(side)
+                continue
+            height[side] -= step
+            shoulder, elbow = _brace_arm_targets(physics, height[side], tilt)
+            ctrl[actuators[side][0]], ctrl[actuators[side][1]] = shoulder, elbow
+        control_period()
+    return [s for s in SIDES if s not in down]
