@@ -32,6 +32,7 @@ from functools import lru_cache
 import numpy as np
 import scipy.linalg
 
+from dexmo.posture.pushup_physics import CONTROL_PERIOD_STEPS
 from dexmo.ubot.params import UBotParameters
 from dexmo.ubot.physics import UBotPhysics
 from dexmo.ubot.posing import pose
@@ -51,9 +52,6 @@ BALANCE_POINT_TAU_S = 0.1
 """Time constant (s) of the low-pass through which :meth:`BalanceController.track_balance_point`
 follows the balance point: the sensed COM carries 3 mm of noise at a level-1 variation, 0.01 rad
 of tilt at the COM's 0.3 m height."""
-
-BALANCE_POINT_PERIOD_STEPS = 10
-"""Physics steps between two updates of the balance point (one 20 ms control period)."""
 
 
 def balance_point_tilt(physics: UBotPhysics) -> float:
@@ -220,11 +218,12 @@ class BalanceController:
         self.tilt_ref += min(1.0, dt / BALANCE_POINT_TAU_S) * (target - self.tilt_ref)
 
     def apply_at_balance_point(self) -> float:
-        """:meth:`apply`, tracking the balance point once every
-        :data:`BALANCE_POINT_PERIOD_STEPS` calls (call it every physics step while the arms
-        move the COM: withdrawing them to balance, reaching forward for the brace)."""
-        if self._steps % BALANCE_POINT_PERIOD_STEPS == 0:
-            self.track_balance_point(BALANCE_POINT_PERIOD_STEPS * self.physics.timestep)
+        """:meth:`apply`, tracking the balance point once a control period
+        (:data:`~dexmo.posture.pushup_physics.CONTROL_PERIOD_STEPS` calls). Call it every
+        physics step while the arms move the COM: withdrawing them to balance, reaching
+        forward for the brace."""
+        if self._steps % CONTROL_PERIOD_STEPS == 0:
+            self.track_balance_point(CONTROL_PERIOD_STEPS * self.physics.timestep)
         self._steps += 1
         return self.apply()
 

@@ -146,8 +146,7 @@ def arms_to_prone_phase(physics: UBotPhysics) -> Phase:
 def rest_targets(physics: UBotPhysics) -> tuple[float, float]:
     shoulder = physics.joint_angle("left_shoulder_pitch")
     # unwind the shoulder to the prone rest angle through the nearest branch
-    target = PRONE_ARMS[0] + 2 * math.pi * round((shoulder - PRONE_ARMS[0]) / (2 * math.pi))
-    return target, PRONE_ARMS[1]
+    return _nearest_turn(PRONE_ARMS[0], shoulder), PRONE_ARMS[1]
 
 
 def body_lifted_badly(physics: UBotPhysics) -> bool:
@@ -164,7 +163,7 @@ def balance_phase(physics: UBotPhysics, push_newton: float) -> Phase:
     lqr = BalanceController(physics)
     lqr.x_ref = float(lqr.state()[0])
     shoulder = physics.joint_angle("left_shoulder_pitch")
-    target = UPRIGHT_ARMS[0] + 2 * math.pi * round((shoulder - UPRIGHT_ARMS[0]) / (2 * math.pi))
+    target = _nearest_turn(UPRIGHT_ARMS[0], shoulder)
     monitor = PhaseMonitor(physics)
     withdraw = lqr.apply_at_balance_point
     move_arms(physics, target, UPRIGHT_ARMS[1], 1.0, withdraw, SWEEP_ABDUCTION, monitor)
@@ -267,8 +266,13 @@ def _brace_arm_targets(physics: UBotPhysics, height: float, tilt: float) -> tupl
     aim = physics.params.with_changes(knuckle_radius=physics.params.knuckle_radius + height)
     theta2, theta3 = arm_angles_for(tilt, math.pi / 2, aim)
     shoulder = physics.joint_angle("left_shoulder_pitch")
-    base = wrap_angle(math.pi - theta2)
-    return base + 2 * math.pi * round((shoulder - base) / (2 * math.pi)), theta3
+    return _nearest_turn(wrap_angle(math.pi - theta2), shoulder), theta3
+
+
+def _nearest_turn(angle: float, shoulder: float) -> float:
+    """``angle`` plus the whole turns that bring it nearest the ``shoulder`` angle now, so that
+    an arm move unwinds through the nearest branch."""
+    return angle + 2 * math.pi * round((shoulder - angle) / (2 * math.pi))
 
 
 def _at_rest(lqr: BalanceController) -> bool:
