@@ -68,9 +68,12 @@ def missed_places_only(measured, predicted, offsets) -> bool:
 def test_measured_bits_are_the_transition_models_but_for_missed_places(seed):
     """2 x 150 = 300 random valid actions: every next state read from the controllers'
     predicates in physics is the one the transition rules predict, except a place bit whose
-    knuckle lies across ``place_tolerance`` from its place's target from where the model puts it
-    (measured: 298 of 300 equal; seed 0, a stabilizer after which a knuckle placed 2.9 cm off
-    lay beyond 3 cm; seed 1, a place after which one 3.1 cm off lay 2.75 cm off)."""
+    knuckle lies across ``place_tolerance`` from its place's target from where the model puts it.
+    The target is held in the base frame the place ended in (``MuJoCoConfig.place_frame``), so
+    a motion or stabilizer that carries the body more than the tolerance off a planted knuckle
+    unconverges its place, where the rules keep it: measured 13 of 150 on each seed, 10 and 12
+    of them after a motion, the rest after a stabilizer (with the target on the floor: 2 of
+    300)."""
     pairs, falls = random_walk(seed, 150)
     wrong = [(s, a, m, p, x) for s, a, m, p, x in pairs if m != p]
     assert not falls, falls
@@ -86,7 +89,7 @@ def test_measured_bits_are_the_transition_models_but_for_missed_places(seed):
     assert converged and max(converged) <= TOLERANCE
     unexplained = [w for w in wrong if not missed_places_only(w[2], w[3], w[4])]
     assert not unexplained, f"{len(unexplained)} of {len(pairs)} disagree: {unexplained[:3]}"
-    assert len(wrong) <= 3  # a miss is rare: places end 0.6-1.9 cm off, typically
+    assert len(wrong) <= 20  # 13 measured on each seed
 
 
 def test_a_place_that_misses_its_target_leaves_its_bit_unconverged(monkeypatch):
@@ -125,8 +128,33 @@ def test_a_knuckle_carried_off_its_target_unconverges_its_place_later():
     assert after.state[PLACE_LEFT - 1] == 1
     assert after.info[PLACE_OFFSET_KEY + "left"] <= TOLERANCE
     # the predicate is read with every state: a knuckle 4 cm off its target is not converged
-    plant.place_targets["left"] = plant.place_targets["left"] + np.array([0.04, 0.0])
+    plant.place_targets_base["left"] = plant.place_targets_base["left"] + np.array([0.04, 0.0])
     assert plant.state[PLACE_LEFT - 1] == 0
+
+
+@pytest.mark.parametrize("frame", ["base", "world"])
+def test_a_turn_that_swings_the_body_off_a_placed_knuckle_unconverges_it(frame):
+    """Seed 1's stall (issue 27): a place's target is where COM = ZMP for the body, so once a
+    clockwise turn in the left tripod has swung the planted left knuckle out in the body's
+    frame, the place has not converged, though the knuckle has not moved on the floor."""
+    from dexmo.knuckle.actions import Action
+    from dexmo.plants.mujoco import MuJoCoConfig
+
+    plant = MuJoCoFactory(config=MuJoCoConfig(place_frame=frame))(1)
+    for ids in ((2,), (6, 9), (11,), (8,), (10,)):
+        placed = plant.execute(Action(ids))
+    assert placed.state[PLACE_LEFT - 1] == 1
+    on_floor = plant.physics.knuckle_position("left")[:2].copy()
+    turned = plant.execute(Action((6, 9)))
+    assert turned.rotation_cw > 0.15
+    assert np.linalg.norm(plant.physics.knuckle_position("left")[:2] - on_floor) < 0.01
+    offset = turned.info[PLACE_OFFSET_KEY + "left"]
+    if frame == "base":
+        assert offset > 0.05  # about the turn times the knuckle's 0.39 m reach
+        assert turned.state[PLACE_LEFT - 1] == 0
+    else:
+        assert offset < TOLERANCE
+        assert turned.state[PLACE_LEFT - 1] == 1
 
 
 def test_the_quasistatic_forward_gait_walks_in_physics():

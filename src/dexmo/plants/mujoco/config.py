@@ -8,6 +8,9 @@ from dataclasses import dataclass
 
 from dexmo.controllers import DEFAULT_CONTROL, STABILIZERS
 
+PLACE_FRAMES = ("base", "world")
+"""The frames a place's target may be held in (:attr:`MuJoCoConfig.place_frame`)."""
+
 
 @dataclass(frozen=True)
 class MuJoCoConfig:
@@ -79,6 +82,16 @@ class MuJoCoConfig:
     Chosen from 0.08 and 0.10 on seed 0; the knuckles stay 0.16 m apart. The quasi-static plant
     keeps the shoulder line
     (:attr:`dexmo.plants.quasistatic.QuasiStaticConfig.place_lateral` says why)."""
+    place_frame: str = "base"
+    """Where a place's target is held while its predicate is read after later actions:
+    ``base``, fixed in the base frame the place ended in (the target is the place where COM =
+    ZMP for the body, so a base motion or turn that carries the body off the knuckle
+    unconverges the place, issue 27), or ``world``, fixed on the floor (the earlier numbers).
+    Traced on seed 1 (2, 6+9, 11, 8, 10, 6+9, ...: the stall of docs/plants.md): a clockwise
+    turn of 0.19 rad in the left tripod swings its planted knuckle about 7 cm out in the body's
+    frame, to a tripod whose COM lies at the motions' 2.5 cm edge margin and that no longer
+    turns, yet with the target on the floor its place bit still read 1, so the same 11 bits
+    led to 0.19 rad once and to 0.04, then -0.02, the next cycles."""
     place_reach: float = 0.95
     """A place target lies at most this fraction of the arm's length (l2 + l3) from its
     shoulder (:func:`~dexmo.plants.mujoco.endpoints.within_reach`): 0.95 keeps the elbow bent
@@ -136,6 +149,11 @@ class MuJoCoConfig:
         if not self.stance_noise_sigmas >= 0.0:
             raise ValueError(
                 f"MuJoCoConfig.stance_noise_sigmas must be >= 0, got {self.stance_noise_sigmas}"
+            )
+        if self.place_frame not in PLACE_FRAMES:
+            raise ValueError(
+                f"MuJoCoConfig.place_frame {self.place_frame!r}: choose one of "
+                f"{', '.join(PLACE_FRAMES)}"
             )
         if self.control_period_steps < 1:
             raise ValueError("MuJoCoConfig.control_period_steps must be at least 1")
