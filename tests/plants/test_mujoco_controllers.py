@@ -100,3 +100,27 @@ def test_a_converged_stabilizer_holds_until_the_robot_is_at_rest(plants, seed):
     assert back.success, back.note
     assert at_rest(plant.physics, rest) or back.duration_s >= SETTLE_S
     assert back.duration_s > 2 * period
+
+
+GAIT = ("3", "4+8", "10", "5+6+9", "11", "2", "6+9", "11", "3", "7+8", "10")
+"""Motions, raises and places: four places whose carries run 4-9 cm."""
+SIDE_ORDER = ("left", "right", "right", "left")
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_place_sets_its_knuckle_down_on_its_target(plants, seed):
+    """Each place (10, 11) of a walked gait: the carry converges above the COM = ZMP target
+    before the descent (``ALIGN_TOLERANCE``), so the knuckle lands within 7 mm of it (measured
+    1.0-5.8 mm); descending at the end of a timed carry, the arm's servos left it 7.8-14.1 mm
+    short on these seeds."""
+    plant = plant_for(plants, seed)
+    places = []
+    for label in GAIT:
+        plant.execute(Action(tuple(int(c) for c in label.split("+"))))
+        if label in ("10", "11"):
+            places.append(plant.phases[-1])
+    assert [p.name for p in places] == [f"place {s} endpoint" for s in SIDE_ORDER]
+    for place in places:
+        assert place.success, place.note
+        assert place.miss_m < 0.007
+        assert place.slip_m <= SLIP_LIMIT

@@ -7,11 +7,13 @@ from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.learn.experiment import run_policy
 from dexmo.plants.mujoco import MuJoCoFactory
 
-# Seed 102's greedy rotate gait of the structured learner in physics (2026-12-22). Its 33rd
-# action places the left knuckle with about 12 N on it; the 34th, a clockwise rotation subject
-# to the left tripod, unloads that knuckle at once, and the robot stands on both wheels and the
-# right knuckle, with no stability controller converged.
-_GAIT_TEXT = "3 8 10 6+9 11 2 6 3 8 10 6 3 8 10 6 3 8 10 3 8 10 6+9 11 8 10 6 3 8 10 6 3 8 10 6"
+# An episode of the paper's Q-learning, rotate, in physics on seed 1 (2026-12-22, with places
+# that converge their carry): its 18th action raises the left knuckle (8) from the right
+# tripod just after a forward motion (4); the robot then stands on both wheels and the right
+# knuckle with no stability controller converged. (Seed 102's structured-learner
+# gait did this before the places converged; it no longer does.)
+SEED = 1
+_GAIT_TEXT = "3 5+8 10 6+9 11 2 6 1 3 8 10 6 3 8 10 3 4 8"
 GAIT = tuple(_GAIT_TEXT.split())
 
 
@@ -20,7 +22,7 @@ def _action(label: str) -> Action:
 
 
 def test_a_stance_that_goes_light_under_a_standing_robot_is_a_stance_loss():
-    plant = MuJoCoFactory()(102)
+    plant = MuJoCoFactory()(SEED)
     plant.reset()
     for label in GAIT[:-1]:
         plant.execute(_action(label))
@@ -43,5 +45,5 @@ def test_an_evaluation_counts_a_stance_loss_among_its_falls():
     def replay(state, valid):
         return index[next(step)]
 
-    trace = run_policy(MuJoCoFactory()(102), mdp, replay, len(GAIT))
+    trace = run_policy(MuJoCoFactory()(SEED), mdp, replay, len(GAIT))
     assert trace.falls == 1 and trace.stance_losses == 1

@@ -50,6 +50,19 @@ TOUCH_LOAD = 10.0
 stays where it is, so the arm does not lever the body off a wheel (aiming PRESS below the floor
 to the end lifted the opposite wheel 13 mm)."""
 
+ALIGN_TOLERANCE = 0.003
+"""A place's carry has converged once its knuckle lies this close (m, horizontally) above the
+point it was carried to; only then does the descent start."""
+
+ALIGN_GAIN = 0.2
+"""Fraction of the carried knuckle's measured horizontal error added to its target per control
+period while the carry converges (the arm's servos leave it about 1.1 cm short on the nominal
+robot, up to 3.4 cm on a level-1 one, and a descent begun there set it down that far off). At
+0.2 it converges in 3-8 periods on both; at 0.5 a level-1 arm, 20 ms late, oscillated."""
+
+ALIGN_MAX_S = 0.4
+"""Longest the carry may take to converge (s); the descent then starts from where it is."""
+
 MANIPULABILITY_GAIN = 0.02
 """Gradient-ascent gain (rad per unit of manipulability per control period) of the raise
 controller's nullspace objective."""
@@ -85,6 +98,13 @@ class _CarryLoop:
         self.k = 0
         self.until_loaded = False
         self.touched: np.ndarray | None = None
+        self.align = False
+        """Converge the carry (the first segment) before the next starts (a place)."""
+        self.offset = np.zeros(3)
+        """Correction added to the path after the carry: the servos' measured shortfall."""
+        self.align_periods = 0
+        self.max_align_periods = -(-int(ALIGN_MAX_S / physics.timestep) // period)
+        self._aligned = False
 
     def update(self) -> StageEnd | None:
         if self.k >= self.steps:
@@ -98,10 +118,32 @@ class _CarryLoop:
         else:
             path = self.path
             segment = min(k // move, len(path) - 2)
+            if segment >= 1 and self._aligning():
+                return None
             a = min(1.0, (k - segment * move + self.period) / move)
             s = 0.5 - 0.5 * math.cos(math.pi * a)
-            self.tracker.targets[side] = path[segment] + s * (path[segment + 1] - path[segment])
+            target = path[segment] + s * (path[segment + 1] - path[segment])
+            self.tracker.targets[side] = target + self.offset if segment >= 1 else target
         return None
+
+    def _aligning(self) -> bool:
+        """Hold the path at the end of the carry, the target corrected by the knuckle's measured
+        horizontal error (:data:`ALIGN_GAIN`), until the knuckle is within
+        :data:`ALIGN_TOLERANCE` of it or :data:`ALIGN_MAX_S` has passed; True while it does."""
+        if not self.align or self._aligned:
+            return False
+        goal = self.path[1]
+        error = goal[:2] - self.physics.knuckle_position(self.side)[:2]
+        if float(np.hypot(*error)) < ALIGN_TOLERANCE or (
+            self.align_periods >= self.max_align_periods
+        ):
+            self._aligned = True
+            return False
+        self.offset[:2] += ALIGN_GAIN * error
+        self.tracker.targets[self.side] = goal + self.offset
+        self.align_periods += 1
+        self.k -= self.period  # the path waits (apply advances k by a period)
+        return True
 
     def apply(self) -> str | None:
         tracker = self.tracker
@@ -125,10 +167,13 @@ def move_knuckle(
     config: MuJoCoConfig,
     manipulability: bool = False,
     until_loaded: bool = False,
+    align: bool = False,
 ) -> tuple[PhaseMonitor, str | None]:
     """Carry the ``side`` knuckle along the straight segments of ``path`` (world points), each
     over :data:`MOVE_S` with a cosine profile, then hold ``hold_s`` s; the other loaded knuckles
-    stay put. Stops at a near-fall and returns its description."""
+    stay put. With ``align``, the rest of the path waits until the knuckle has converged above
+    the end of the first segment (:meth:`_CarryLoop._aligning`). Stops at a near-fall and
+    returns its description."""
     if len(path) < 2:
         raise ValueError(f"{name}: a knuckle path needs at least two points")
     physics = hold.physics
@@ -141,7 +186,8 @@ def move_knuckle(
     watch = NearFallWatch(physics, config)
     loop = _CarryLoop(tracker, side, path, hold_s, monitor, watch, config.control_period_steps)
     loop.until_loaded = until_loaded
-    end = run_stage(loop, loop.max_periods)
+    loop.align = align and len(path) > 2
+    end = run_stage(loop, loop.max_periods + (loop.max_align_periods if loop.align else 0))
     if end.kind == "fault":
         return monitor, end.why
     monitor.sample_slip()
@@ -232,7 +278,7 @@ def place_endpoint(
     down = np.array([ground[0], ground[1], physics.params.knuckle_radius - PRESS])
     carry = float(np.linalg.norm(above[:2] - start[:2])) > CARRY_MIN
     path = [start, above, down] if carry else [start, down]
-    monitor, fall = move_knuckle(hold, side, path, 0.3, name, config, until_loaded=True)
+    monitor, fall = move_knuckle(hold, side, path, 0.3, name, config, until_loaded=True, align=True)
     failures = [] if fall is None else [fall]
     if side not in loaded_knuckles(physics, config):
         failures.append(f"{name}: the knuckle does not take load")
