@@ -71,9 +71,9 @@ def test_measured_bits_are_the_transition_models_but_for_missed_places(seed):
     knuckle lies across ``place_tolerance`` from its place's target from where the model puts it.
     The target is held in the base frame the place ended in (``MuJoCoConfig.place_frame``), so
     a motion or stabilizer that carries the body more than the tolerance off a planted knuckle
-    unconverges its place, where the rules keep it: measured 13 of 150 on each seed, 10 and 12
-    of them after a motion, the rest after a stabilizer (with the target on the floor: 2 of
-    300)."""
+    unconverges its place, where the rules keep it: measured 10 and 11 of 150 on seeds 0 and 1,
+    8 and 11 of them after a motion that turns (no straight motion), the rest after a stabilizer
+    (with the target on the floor: 2 of 300)."""
     pairs, falls = random_walk(seed, 150)
     wrong = [(s, a, m, p, x) for s, a, m, p, x in pairs if m != p]
     assert not falls, falls
@@ -89,7 +89,7 @@ def test_measured_bits_are_the_transition_models_but_for_missed_places(seed):
     assert converged and max(converged) <= TOLERANCE
     unexplained = [w for w in wrong if not missed_places_only(w[2], w[3], w[4])]
     assert not unexplained, f"{len(unexplained)} of {len(pairs)} disagree: {unexplained[:3]}"
-    assert len(wrong) <= 20  # 13 measured on each seed
+    assert len(wrong) <= 15  # 10 and 11 measured
 
 
 def test_a_place_that_misses_its_target_leaves_its_bit_unconverged(monkeypatch):
