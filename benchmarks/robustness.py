@@ -4,10 +4,11 @@
 at levels 0, 0.5, 1 and 1.5 on seeds no tuning used (default 5000-5099 for the tour, 5000-5049
 for the walks, 2 processes), with the walks' policies learned by the paper's Q-learning on the
 quasi-static plant (seed 0) and, with ``--physics-policies``, also the ones it learned in physics
-on the nominal robot (forward seed 0; rotate seed 2, the first whose rotate policy succeeds
-there). It prints the success rate per behaviour and level and the phases (or faults) that
-failed, with their counts. ``--tour-seeds A:B``, ``--walk-seeds A:B`` and ``--levels 0,1``
-change the sets; ``--figure PATH`` draws the rates against the level.
+on the nominal robot (per task, the first learning seed from 0 whose policy succeeds there:
+forward seed 1 and rotate seed 0 on 2026-12-22, second session). It prints the success rate
+per behaviour and level and the phases (or faults) that failed, with their counts.
+``--tour-seeds A:B``, ``--walk-seeds A:B`` and ``--levels 0,1`` change the sets; ``--figure
+PATH`` draws the rates against the level.
 """
 
 from __future__ import annotations
@@ -28,18 +29,27 @@ from dexmo.learn.experiment import learn  # noqa: E402
 from dexmo.learn.policy_file import PolicyFile  # noqa: E402
 from dexmo.plants.mujoco import MuJoCoFactory  # noqa: E402
 
-PHYSICS_POLICY_SEEDS = {"forward": 0, "rotate": 2}
-"""The physics-learned policies' learning seeds (module docstring)."""
+PHYSICS_POLICY_TRIES = 10
+"""Learning seeds tried, from 0, for a physics-learned policy that succeeds (module docstring)."""
 
 
 def physics_policies() -> dict[str, PolicyFile]:
+    """Per task, the policy of the first learning seed whose greedy policy succeeds in physics
+    on the nominal robot; raises ``RuntimeError`` if none of :data:`PHYSICS_POLICY_TRIES` does."""
     mdp = KnuckleMDP()
     policies = {}
-    for task, seed in PHYSICS_POLICY_SEEDS.items():
-        result = learn(MuJoCoFactory()(seed), task, seed=seed, mdp=mdp)
-        if not result.succeeded:
-            raise RuntimeError(f"the {task} policy learned in physics (seed {seed}) fails")
-        policies[task] = PolicyFile.from_result(result, mdp)
+    for task in ("forward", "rotate"):
+        for seed in range(PHYSICS_POLICY_TRIES):
+            result = learn(MuJoCoFactory()(seed), task, seed=seed, mdp=mdp)
+            if result.succeeded:
+                print(f"the {task} policy learned in physics: seed {seed}", file=sys.stderr)
+                policies[task] = PolicyFile.from_result(result, mdp)
+                break
+        else:
+            raise RuntimeError(
+                f"no {task} policy learned in physics on seeds 0-{PHYSICS_POLICY_TRIES - 1} "
+                "succeeds"
+            )
     return policies
 
 
