@@ -6,7 +6,8 @@ compares the 11 bits it measures after each action (every bit its controller's c
 :mod:`dexmo.plants.mujoco.plant`) with the state the documented transition rules predict
 (:meth:`dexmo.knuckle.transitions.TransitionRules.next_state`). It prints, per Table I
 controller, how often its bit differs and which way (measured 0 where the rules say 1, or 1
-where they say 0), and how many actions fell. The random choices are seeded.
+where they say 0), how many actions fell, and how many distinct states the robot was measured
+in, with those outside the rules' 144 reachable states. The random choices are seeded.
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ def main() -> None:
     missing: Counter[str] = Counter()  # measured 0, rules 1
     extra: Counter[str] = Counter()  # measured 1, rules 0
     differing = falls = total = 0
+    seen: set[tuple[int, ...]] = set()
     for seed in range(a, b):
         plant = MuJoCoFactory()(seed)
         rng = random.Random(seed)
@@ -48,6 +50,7 @@ def main() -> None:
                 falls += 1
                 state = plant.reset()
                 continue
+            seen.add(measured)
             if measured != predicted:
                 differing += 1
             for i, (m, p) in enumerate(zip(measured, predicted, strict=True)):
@@ -59,6 +62,11 @@ def main() -> None:
     print(
         f"{total} random actions on seeds {a}-{b - 1}: {falls} fell, {differing} of the rest "
         f"({differing / max(total - falls, 1):.0%}) ended in a state the rules do not predict"
+    )
+    outside = seen - set(mdp.states)
+    print(
+        f"  {len(seen)} distinct states measured, {len(outside)} of them outside the rules' "
+        f"{len(mdp.states)} reachable states" + (f": {sorted(outside)[:5]}" if outside else "")
     )
     for name in CONTROLLERS:
         if missing[name] or extra[name]:
