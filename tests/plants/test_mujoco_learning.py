@@ -128,7 +128,7 @@ def test_a_knuckle_carried_off_its_target_unconverges_its_place_later():
     assert after.state[PLACE_LEFT - 1] == 1
     assert after.info[PLACE_OFFSET_KEY + "left"] <= TOLERANCE
     # the predicate is read with every state: a knuckle 4 cm off its target is not converged
-    plant.place_targets_base["left"] = plant.place_targets_base["left"] + np.array([0.04, 0.0])
+    plant.place_targets["left"] = plant.place_targets["left"] + np.array([0.04, 0.0])
     assert plant.state[PLACE_LEFT - 1] == 0
 
 

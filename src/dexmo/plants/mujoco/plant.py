@@ -174,9 +174,8 @@ class MuJoCoPlant:
         self.stance = "quadruped"
         self.motions: set[int] = set()
         self.place_targets: dict[str, np.ndarray] = {}
-        """Per side whose place controller ran (and no raise since), its world floor target."""
-        self.place_targets_base: dict[str, np.ndarray] = {}
-        """The same targets in the base frame the place ended in."""
+        """Per side whose place controller ran (and no raise since), its target, held in the
+        frame of ``MuJoCoConfig.place_frame`` (:meth:`_in_place_frame`)."""
         try:
             self.zmp = stance_zmp(p, "quadruped", self.config.zmp_margin, self.config)
         except ValueError as exc:  # fewer than three loaded supports: no polygon, no ZMP
@@ -185,12 +184,9 @@ class MuJoCoPlant:
         if not phase.success:
             raise PlantFault(f"MuJoCoPlant: the initial quadruped does not hold: {phase.note}")
 
-    def _bookkeeping(
-        self,
-    ) -> tuple[str, np.ndarray, frozenset[int], dict[str, np.ndarray], dict[str, np.ndarray]]:
+    def _bookkeeping(self) -> tuple[str, np.ndarray, frozenset[int], dict[str, np.ndarray]]:
         targets = {side: t.copy() for side, t in self.place_targets.items()}
-        based = {side: t.copy() for side, t in self.place_targets_base.items()}
-        return self.stance, self.zmp.copy(), frozenset(self.motions), targets, based
+        return self.stance, self.zmp.copy(), frozenset(self.motions), targets
 
     def _planar_pose(self) -> tuple[float, float, float]:
         p = self.physics
@@ -212,10 +208,9 @@ class MuJoCoPlant:
         )
         self.physics.forward()  # recompute, and invalidate the accessors cached at this time
         self.hold.restore(self._snapshot_references)  # servo references too
-        stance, zmp, motions, targets, based = self._snapshot_bookkeeping
+        stance, zmp, motions, targets = self._snapshot_bookkeeping
         self.stance, self.zmp, self.motions = stance, zmp.copy(), set(motions)
         self.place_targets = {side: t.copy() for side, t in targets.items()}
-        self.place_targets_base = {side: t.copy() for side, t in based.items()}
         self.phases = []
         return self.state
 
@@ -273,7 +268,6 @@ class MuJoCoPlant:
         side = SIDE_OF[stage.controllers[0]]
         self._run(raise_endpoint(self.hold, side, hold_s=0.0, config=self.config))
         self.place_targets.pop(side, None)
-        self.place_targets_base.pop(side, None)
 
     def _move(self, stage: Stage) -> None:
         phase, end = run_motion(
@@ -298,8 +292,7 @@ class MuJoCoPlant:
         if phase.miss_m is not None:
             self._misses[side] = phase.miss_m
         # its predicate, read with the state from now on: loaded, within tolerance of target
-        self.place_targets[side] = target
-        self.place_targets_base[side] = to_base(target[:2], *self.physics.base_frame())
+        self.place_targets[side] = self._in_place_frame(target)
         if self.rules.place_makes_stance and self._knuckle_down(side):
             # the resulting tripod has COM = ZMP: the converged stance, its ZMP afresh
             self.stance = TRIPOD_OF[side]
@@ -345,7 +338,7 @@ class MuJoCoPlant:
         """Under base-relative rules a place target moves with the base: a stabilizer or motion
         leaves both place controllers unconverged."""
         if self.rules.base_motion_clears_placement:
-            self.place_targets, self.place_targets_base = {}, {}
+            self.place_targets = {}
 
     def _run(self, phase: Phase) -> None:
         self.phases.append(phase)
@@ -397,13 +390,16 @@ class MuJoCoPlant:
         return self._place_offset(side) <= self.config.place_tolerance
 
     def _place_offset(self, side: str) -> float:
-        """How far (m) the ``side`` knuckle lies from its place's target now, the target held
-        in the base frame the place ended in or on the floor (``MuJoCoConfig.place_frame``)."""
-        knuckle = self.physics.knuckle_position(side)[:2]
+        """How far (m) the ``side`` knuckle lies from its place's target now."""
+        here = self._in_place_frame(self.physics.knuckle_position(side))
+        return float(np.linalg.norm(here - self.place_targets[side]))
+
+    def _in_place_frame(self, point: np.ndarray) -> np.ndarray:
+        """The world floor point ``point`` in the frame place targets are held in
+        (``MuJoCoConfig.place_frame``): the base frame now, or the floor."""
         if self.config.place_frame == "world":
-            return float(np.linalg.norm(knuckle - self.place_targets[side][:2]))
-        here = to_base(knuckle, *self.physics.base_frame())
-        return float(np.linalg.norm(here - self.place_targets_base[side]))
+            return np.array(point[:2], dtype=float)
+        return to_base(point[:2], *self.physics.base_frame())
 
     def _knuckle_down(self, side: str) -> bool:
         return side in loaded_knuckles(self.physics, self.config)
