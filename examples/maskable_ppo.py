@@ -18,14 +18,14 @@ import gymnasium as gym
 import numpy as np
 from sb3_contrib import MaskablePPO
 
-import dexmo.envs  # noqa: F401  (registers dexmo/KnuckleWalk-v0)
+import dexmo.envs  # noqa: F401  (registers dexmo/KnuckleWalk-v1)
 from dexmo.learn.success import succeeded
 
 
 def evaluate(model: MaskablePPO, task: str, actions: int = 50) -> tuple[float, float, float]:
     """Forward translation (m), clockwise rotation (rad) and axle displacement (m) of the
     deterministic policy over ``actions`` actions from the stable quadruped."""
-    env = gym.make("dexmo/KnuckleWalk-v0", task=task, max_episode_steps=-1)
+    env = gym.make("dexmo/KnuckleWalk-v1", task=task, max_episode_steps=-1)
     obs, info = env.reset(seed=0)
     start = np.array(info["pose"][:2])
     forward = rotation = 0.0
@@ -44,7 +44,7 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=20_000)
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
-    env = gym.make("dexmo/KnuckleWalk-v0", task=args.task)
+    env = gym.make("dexmo/KnuckleWalk-v1", task=args.task)
     model = MaskablePPO("MlpPolicy", env, seed=args.seed, verbose=0)
     model.learn(total_timesteps=args.steps)
     forward, rotation, displacement = evaluate(model, args.task)

@@ -78,7 +78,7 @@ def test_the_environment_and_the_factory_refuse_such_a_reel():
     from dexmo.plants.mujoco import MuJoCoFactory
 
     with pytest.raises(ValueError, match=f"0 to {LIMIT:g} kg"):
-        gym.make("dexmo/KnuckleWalk-v0", plant="mujoco", reel_kg=15.0)
+        gym.make("dexmo/KnuckleWalk-v1", plant="mujoco", reel_kg=15.0)
     with pytest.raises(ValueError, match="reel_kg 11: the robot stands"):
         MuJoCoFactory(reel_kg=11.0)
 
@@ -451,7 +451,7 @@ def test_environment_arguments_are_checked_by_type(kwargs, error, message):
     import dexmo.envs  # noqa: F401
 
     with pytest.raises(error, match=message):
-        gym.make("dexmo/KnuckleWalk-v0", **kwargs)
+        gym.make("dexmo/KnuckleWalk-v1", **kwargs)
 
 
 def test_a_render_mode_that_is_not_a_string_is_named():

@@ -12,7 +12,7 @@ from dexmo.plants.quasistatic import QuasiStaticPlant
 
 
 def test_registered_and_passes_the_env_checker():
-    env = gym.make("dexmo/KnuckleWalk-v0")
+    env = gym.make("dexmo/KnuckleWalk-v1")
     assert env.spec is not None and env.spec.max_episode_steps == EPISODE_LENGTH == 25
     assert env.action_space == gym.spaces.Discrete(25)
     assert env.observation_space == gym.spaces.MultiBinary(11)
@@ -52,7 +52,7 @@ def test_learning_through_the_env_equals_learning_directly():
 
 
 def test_made_environment_truncates_after_an_episode():
-    env = gym.make("dexmo/KnuckleWalk-v0")
+    env = gym.make("dexmo/KnuckleWalk-v1")
     _, info = env.reset(seed=1)
     rng = np.random.default_rng(1)
     for step in range(1, EPISODE_LENGTH + 1):
@@ -63,7 +63,7 @@ def test_made_environment_truncates_after_an_episode():
 
 
 def test_minus_one_gives_one_continuing_episode():
-    env = gym.make("dexmo/KnuckleWalk-v0", max_episode_steps=-1)
+    env = gym.make("dexmo/KnuckleWalk-v1", max_episode_steps=-1)
     _, info = env.reset(seed=2)
     rng = np.random.default_rng(2)
     for _ in range(3 * EPISODE_LENGTH):
@@ -73,7 +73,7 @@ def test_minus_one_gives_one_continuing_episode():
 
 
 def test_action_masks_follow_the_maskable_ppo_convention():
-    env = gym.make("dexmo/KnuckleWalk-v0")
+    env = gym.make("dexmo/KnuckleWalk-v1")
     _, info = env.reset(seed=3)
     rng = np.random.default_rng(3)
     for _ in range(30):
@@ -86,7 +86,7 @@ def test_action_masks_follow_the_maskable_ppo_convention():
 
 
 def test_rgb_array_frames_show_the_configuration():
-    env = gym.make("dexmo/KnuckleWalk-v0", render_mode="rgb_array")
+    env = gym.make("dexmo/KnuckleWalk-v1", render_mode="rgb_array")
     env.reset(seed=0)
     first = env.render()
     assert first.shape == (400, 400, 3) and first.dtype == np.uint8
@@ -95,7 +95,7 @@ def test_rgb_array_frames_show_the_configuration():
     env.step(labels.index("3"))
     env.step(labels.index("4+8"))  # the left endpoint is raised: the picture changes
     assert np.abs(env.render().astype(int) - first).sum() > 0
-    plain = gym.make("dexmo/KnuckleWalk-v0")
+    plain = gym.make("dexmo/KnuckleWalk-v1")
     plain.reset(seed=0)
     assert plain.render() is None
     with pytest.raises(ValueError, match="unknown render_mode 'human'"):
@@ -114,7 +114,7 @@ def test_one_element_arrays_are_actions_and_other_shapes_are_named():
 
 
 def test_vector_env_samples_valid_actions_with_the_mask():
-    envs = gym.make_vec("dexmo/KnuckleWalk-v0", num_envs=2, vectorization_mode="sync")
+    envs = gym.make_vec("dexmo/KnuckleWalk-v1", num_envs=2, vectorization_mode="sync")
     _, info = envs.reset(seed=0)
     for _ in range(10):
         mask = tuple(m.astype(np.int8) for m in info["action_mask"])
@@ -124,7 +124,7 @@ def test_vector_env_samples_valid_actions_with_the_mask():
 
 
 def test_the_mujoco_plant_is_seeded_by_reset_and_walks():
-    env = gym.make("dexmo/KnuckleWalk-v0", plant="mujoco").unwrapped
+    env = gym.make("dexmo/KnuckleWalk-v1", plant="mujoco").unwrapped
     obs, info = env.reset(seed=3)
     assert obs.tolist() == [1] + [0] * 10
     forward = env.action_labels.index("4")

@@ -100,18 +100,18 @@ def test_the_environment_takes_a_terrain_and_refuses_a_bad_one():
 
     import dexmo.envs  # noqa: F401 - registers the environment
 
-    env = gym.make("dexmo/KnuckleWalk-v0", plant="mujoco", terrain="block:0.05")
+    env = gym.make("dexmo/KnuckleWalk-v1", plant="mujoco", terrain="block:0.05")
     assert env.unwrapped.plant.physics.terrain == BLOCK
     env.close()
     with pytest.raises(ValueError, match="the quasi-static plant has no brace"):
-        gym.make("dexmo/KnuckleWalk-v0", terrain="wall:0.35")
-    env = gym.make("dexmo/KnuckleWalk-v0", terrain="ramp:5")
+        gym.make("dexmo/KnuckleWalk-v1", terrain="wall:0.35")
+    env = gym.make("dexmo/KnuckleWalk-v1", terrain="ramp:5")
     assert env.unwrapped.plant.config.terrain == Terrain("ramp", 5.0)
     env.close()
     with pytest.raises(TypeError, match="terrain must be a string"):
-        gym.make("dexmo/KnuckleWalk-v0", terrain=0.05)
+        gym.make("dexmo/KnuckleWalk-v1", terrain=0.05)
     with pytest.raises(ValueError, match="unknown terrain"):
-        gym.make("dexmo/KnuckleWalk-v0", plant="mujoco", terrain="stairs")
+        gym.make("dexmo/KnuckleWalk-v1", plant="mujoco", terrain="stairs")
 
 
 def test_the_platform_gain_counts_from_both_knuckles_up_to_the_first_fall():

@@ -119,16 +119,16 @@ def test_the_environment_takes_a_level_and_refuses_a_bad_one():
 
     import dexmo.envs  # noqa: F401 - registers the environment
 
-    env = gym.make("dexmo/KnuckleWalk-v0", plant="mujoco", randomize=1.0)
+    env = gym.make("dexmo/KnuckleWalk-v1", plant="mujoco", randomize=1.0)
     env.reset(seed=4)
     assert env.unwrapped.plant.physics.variation.level == 1.0
     env.close()
     with pytest.raises(ValueError, match="randomize must be a level"):
-        gym.make("dexmo/KnuckleWalk-v0", plant="mujoco", randomize=5.0)
+        gym.make("dexmo/KnuckleWalk-v1", plant="mujoco", randomize=5.0)
     with pytest.raises(ValueError, match="needs plant='mujoco'"):
-        gym.make("dexmo/KnuckleWalk-v0", randomize=1.0)
+        gym.make("dexmo/KnuckleWalk-v1", randomize=1.0)
     with pytest.raises(TypeError, match="randomize must be a number"):
-        gym.make("dexmo/KnuckleWalk-v0", randomize="high")
+        gym.make("dexmo/KnuckleWalk-v1", randomize="high")
 
 
 def test_a_randomized_walk_reports_the_robot_it_walked_on():

@@ -1,4 +1,4 @@
-"""``dexmo/KnuckleWalk-v0``: the knuckle-walking MDP of Sec. IV as a Gymnasium environment.
+"""``dexmo/KnuckleWalk-v1``: the knuckle-walking MDP of Sec. IV as a Gymnasium environment.
 
 ## Description
 
@@ -41,7 +41,8 @@ from its start), ``action`` (the label run), ``forward`` and ``rotation_cw`` (th
 ## Rewards
 
 The task's (:mod:`dexmo.learn.tasks`): ``-ACTION_COST`` (0.05) per action, plus
-``TRANSLATION_GAIN`` (10) per metre forward (``forward``) or back (``reverse``), or
+``TRANSLATION_GAIN`` (10) per metre forward (``forward``) or back (``reverse``) less
+``TURN_GAIN`` (5) per radian of turn beyond ``TURN_ALLOWANCE`` (0.05 rad) an action, or
 ``ROTATION_GAIN`` (5) per radian clockwise (``rotate``) or counter-clockwise (``ccw``) less
 ``FOOTPRINT_GAIN`` (20) per metre of translation. A fall gives
 :data:`~dexmo.learn.experiment.FALL_REWARD` (-1).
@@ -82,6 +83,9 @@ Each argument is checked by type and value: a wrong one is a :class:`TypeError` 
 ## Version History
 
 * v0: the MDP of Sec. IV-B on both plants, action masks, ``rgb_array`` rendering.
+* v1: the walking tasks (``forward``, ``reverse``) charge turning beyond ``TURN_ALLOWANCE`` an
+  action (:mod:`dexmo.learn.tasks`); rewards of straight steps and of the rotation tasks are
+  unchanged.
 """
 
 from __future__ import annotations
@@ -232,7 +236,7 @@ class KnuckleWalkEnv(gym.Env[np.ndarray, Any]):
 
     def action_masks(self) -> np.ndarray:
         """The valid actions as booleans: sb3-contrib's ``MaskablePPO`` convention, so that
-        ``MaskablePPO("MlpPolicy", gym.make("dexmo/KnuckleWalk-v0"))`` needs no wrapper."""
+        ``MaskablePPO("MlpPolicy", gym.make("dexmo/KnuckleWalk-v1"))`` needs no wrapper."""
         return self.action_mask().astype(bool)
 
     def _observe(self) -> tuple[np.ndarray, dict[str, Any]]:

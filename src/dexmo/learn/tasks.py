@@ -1,7 +1,9 @@
 """Reward functions of the knuckle-walking tasks (Sec. IV-C), in one place.
 
 * forward: a small negative reward per action plus a reward proportional to the net body
-  translation (forward along the heading the action started with);
+  translation (forward along the heading the action started with), minus a reward proportional
+  to the turn beyond a small allowance (a walk that turns is not a forward walk,
+  :data:`dexmo.learn.success.WALK_MAX_TURN_RAD`);
 * rotate: a small negative reward per action plus a reward proportional to the clockwise rotation,
   minus a reward proportional to the absolute body translation (to rotate in place);
 * reverse and ccw: "straightforward modification of the reward function" (Sec. IV-C): the same
@@ -48,6 +50,28 @@ while turning buys about 1.6 rad more rotation per metre of travel on this plant
 metre at :data:`ROTATION_GAIN`; at 5 per metre (dexmo's earlier value) the learned rotations
 drifted 0.2 m, and 20 keeps them in place (Sec. IV-C: "a rotate-in-place behavior")."""
 
+TURN_GAIN = ROTATION_GAIN
+"""Penalty per radian of turn beyond :data:`TURN_ALLOWANCE` in the walking tasks
+(forward/reverse): turning costs a walk what it earns a rotation, the mirror of
+:data:`FOOTPRINT_GAIN`. Without it the return never sees the turn that the success criterion
+judges, and the learners fix gaits that trade a little distance for a lot of turning: on the
+MuJoCo plant the paper's Q-learner fixed forward gaits with a forward + counter-clockwise
+step (4+7, 0.11 rad an action) that turn 0.81-0.84 rad in 50 actions (seeds 0, 5, 104, tuning
+seed 7020), and on the quasi-static plant forward gaits turning 0.58-0.70 rad and reverse gaits
+turning 0.84-1.20 rad.
+Chosen on tuning seeds 7000-7029 (concurrent actions, Q-learning): forward successes 28/30 ->
+29/30 in physics and 24/30 -> 29/30 quasi-static (the remaining failure each time a gait that
+does not walk). docs/learners.md has the held-out sets."""
+
+TURN_ALLOWANCE = 0.05
+"""Turn (rad) a walking action may make free of :data:`TURN_GAIN`: above what a straight
+action turns on the MuJoCo plant (its stance changes and motions turn up to 0.04 rad as the
+contacts give), below the 0.11 rad of a forward + rotate step. So a straight step's reward is
+what it was without the penalty: 21 of the 30 physics runs on the tuning seeds learned step for
+step as before, and the mean steps to a fixed policy moved from 1,000 to 1,007. A flat cost on
+every radian (no allowance) doubled them (2,200 at 2 per radian) by making the contacts' noise
+part of the reward."""
+
 
 @dataclass(frozen=True)
 class Task:
@@ -56,11 +80,15 @@ class Task:
     name: str
     translation_sign: float = 0.0
     rotation_sign: float = 0.0
+    turn_gain: float = 0.0
+    """Penalty per radian of turn beyond :data:`TURN_ALLOWANCE` (the walking tasks:
+    :data:`TURN_GAIN`; 0 gives the reward before issue 27's turn charge)."""
 
     def reward(self, step: StepResult) -> float:
         r = -ACTION_COST
         if self.translation_sign:
             r += TRANSLATION_GAIN * self.translation_sign * step.forward
+            r -= self.turn_gain * max(0.0, abs(step.rotation_cw) - TURN_ALLOWANCE)
         if self.rotation_sign:
             r += ROTATION_GAIN * self.rotation_sign * step.rotation_cw
             r -= FOOTPRINT_GAIN * step.translation
@@ -68,8 +96,8 @@ class Task:
 
 
 TASKS: dict[str, Task] = {
-    "forward": Task("forward", translation_sign=1.0),
-    "reverse": Task("reverse", translation_sign=-1.0),
+    "forward": Task("forward", translation_sign=1.0, turn_gain=TURN_GAIN),
+    "reverse": Task("reverse", translation_sign=-1.0, turn_gain=TURN_GAIN),
     "rotate": Task("rotate", rotation_sign=1.0),
     "ccw": Task("ccw", rotation_sign=-1.0),
 }
