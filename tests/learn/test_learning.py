@@ -5,6 +5,7 @@ from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.knuckle.validity import is_valid
 from dexmo.learn.experiment import learn, learning_loop
 from dexmo.learn.qlearning import QLearner
+from dexmo.learn.runner import run_experiments
 from dexmo.learn.tasks import get_task
 from dexmo.plants.quasistatic import QuasiStaticPlant
 
@@ -119,3 +120,12 @@ def test_one_continuing_episode_is_available():
     session = CountingSession()
     learning_loop(session, QLearner(2, seed=0), steps=120, episode_length=None)
     assert session.resets == 1
+
+
+def test_each_run_says_why_its_policy_fails():
+    # dyna's seed 7 fixes a gait with a forward + counter-clockwise + raise step (docs/learners.md)
+    summary = run_experiments("forward", 2, seed=6, learner="dyna").to_dict()
+    assert summary["succeeded"] == [True, False]
+    assert summary["shortfall"][0] == ""
+    assert summary["shortfall"][1].endswith("rad turned (> 0.3)")
+    assert abs(summary["greedy_rotation_rad"][1]) > 0.3

@@ -8,6 +8,7 @@ from dexmo.learn.success import (
     WALK_MAX_TURN_RAD,
     WALK_MIN_FORWARD_M,
     criterion,
+    shortfall,
     succeeded,
 )
 
@@ -41,3 +42,19 @@ def test_the_criteria_are_stated_in_words_with_their_numbers():
     )
     with pytest.raises(ValueError, match="unknown task 'sideways'"):
         succeeded("sideways", 0.0, 0.0, 0.0)
+
+
+def test_a_shortfall_names_the_part_of_the_criterion_missed_with_its_number():
+    assert shortfall("forward", 0.41, 0.04, 0.41) == ""
+    assert shortfall("forward", 0.281, -0.089, 0.28) == "0.28 m forward (< 0.3)"
+    assert shortfall("forward", 0.281, -0.089, 0.28, numbers=False) == "forward < 0.3 m"
+    assert shortfall("forward", 0.39, -0.813, 0.39) == "0.81 rad turned (> 0.3)"
+    assert shortfall("reverse", 0.1, 0.0, 0.1) == "-0.10 m reverse (< 0.3)"
+    assert shortfall("rotate", -0.19, 2.419, 0.147) == "0.15 m drift (> 0.1)"
+    assert shortfall("ccw", 0.0, 0.4, 0.0) == "-0.40 rad ccw (< 0.5)"
+    both = shortfall("rotate", 0.0, 0.4, 0.2, numbers=False)
+    assert both == "rotate < 0.5 rad; drift > 0.1 m"
+    for args in [("forward", 0.3, 0.3, 0.3), ("rotate", 0.0, 0.5, 0.1), ("ccw", 0.0, -0.9, 0.05)]:
+        assert (shortfall(*args) == "") == succeeded(*args)
+    with pytest.raises(ValueError, match="unknown task 'fly'"):
+        shortfall("fly", 0.0, 0.0, 0.0)

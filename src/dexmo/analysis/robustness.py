@@ -24,7 +24,7 @@ from dexmo.knuckle.exceptions import PlantFault
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.learn.experiment import learn
 from dexmo.learn.policy_file import PolicyFile
-from dexmo.learn.success import succeeded
+from dexmo.learn.success import shortfall, succeeded
 from dexmo.learn.walk import walk
 from dexmo.plants.mujoco import MuJoCoFactory
 from dexmo.plants.quasistatic import QuasiStaticPlant
@@ -55,7 +55,7 @@ def tour_job(job: tuple[float, int]) -> tuple[bool, str]:
 
 def walk_job(job: tuple[PolicyFile, float, int]) -> tuple[bool, str]:
     """A 50-action walk of ``policy`` on seed ``seed``'s robot at ``level``: success, and why
-    not (the first fault, or "task not done")."""
+    not (the first fault, or "task not done: " and the part of the criterion missed)."""
     policy, level, seed = job
     mdp = policy.mdp()
     try:
@@ -70,7 +70,12 @@ def walk_job(job: tuple[PolicyFile, float, int]) -> tuple[bool, str]:
     if ok:
         return True, ""
     faults = [s.fault for s in result.steps if s.fell]
-    return False, (faults[0][:60] if faults else "task not done")
+    if faults:
+        return False, faults[0][:60]
+    missed = shortfall(
+        policy.task, trace.forward[-1], trace.rotation[-1], trace.displacement, numbers=False
+    )
+    return False, f"task not done: {missed}"
 
 
 def success_against_level(

@@ -213,16 +213,17 @@ def _print_learning(data: dict[str, Any], task: str, learner: str, plant: str, r
             f"  optimality: the greedy 50-action return over the quasi-static optimum's "
             f"({data['optimal_return']:.3f}, dexmo optimal)"
         )
-    for s, n, t, r, opt, ok in zip(
+    for s, n, t, r, opt, ok, why in zip(
         data["seeds"],
         data["convergence_steps"],
         data["greedy_translation_m"],
         data["greedy_rotation_rad"],
         data["optimality"],
         data["succeeded"],
+        data["shortfall"],
         strict=True,
     ):
-        verdict = "succeeds" if ok else "FAILS"
+        verdict = "succeeds" if ok else f"FAILS ({why})"
         quality = "" if opt is None else f", optimality {opt:.2f}"
         typer.echo(
             f"  seed {s}: {n:5d} steps, greedy policy: {t:+.3f} m, {r:+.3f} rad{quality}, {verdict}"

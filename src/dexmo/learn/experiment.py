@@ -37,7 +37,7 @@ from dexmo.knuckle.plant import FALLEN, PLACE_MISS_KEY, Plant, StepResult, plant
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.learn.learners import make_learner
 from dexmo.learn.qlearning import ALPHA, GAMMA, TabularLearner
-from dexmo.learn.success import succeeded
+from dexmo.learn.success import shortfall, succeeded
 from dexmo.learn.tasks import get_task
 
 STABLE_STEPS = 50
@@ -132,6 +132,15 @@ class ExperimentResult:
         a fall?"""
         t = self.greedy_trace
         return t.falls == 0 and succeeded(self.task, t.forward[-1], t.rotation[-1], t.displacement)
+
+    @property
+    def shortfall(self) -> str:
+        """Why the greedy policy fails its task: the part of the criterion it missed, with its
+        number (:func:`~dexmo.learn.success.shortfall`), and its falls; ``""`` on success."""
+        t = self.greedy_trace
+        missed = shortfall(self.task, t.forward[-1], t.rotation[-1], t.displacement)
+        falls = f"{t.falls} greedy fall{'s' * (t.falls != 1)}" if t.falls else ""
+        return "; ".join(part for part in (falls, missed) if part)
 
 
 def run_policy(

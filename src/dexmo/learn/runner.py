@@ -96,6 +96,7 @@ class Summary:
             "greedy_displacement_m": [r.greedy_trace.displacement for r in self.results],
             "succeeded": [r.succeeded for r in self.results],
             "success_criterion": criterion(self.task) + ", without a fall",
+            "shortfall": [r.shortfall for r in self.results],
             "falls": [r.falls for r in self.results],
             "greedy_falls": [r.greedy_trace.falls for r in self.results],
             # of those falls, how many left the robot standing with no stance converged

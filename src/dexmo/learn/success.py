@@ -54,3 +54,40 @@ def criterion(task: str) -> str:
         f"at least {TURN_MIN_RAD} rad {direction} ending within {TURN_MAX_DISPLACEMENT_M} m "
         "of the start in 50 greedy actions"
     )
+
+
+def shortfall(
+    task: str,
+    forward_m: float,
+    rotation_cw_rad: float,
+    displacement_m: float,
+    *,
+    numbers: bool = True,
+) -> str:
+    """Which part of ``task``'s criterion a trace missed, or ``""`` if it met it
+    (:func:`succeeded`): with the trace's number (``"0.28 m forward (< 0.3)"``), or without
+    (``"forward < 0.3 m"``, for counting failures by cause)."""
+    missed: list[tuple[float, str, str]] = []
+    if task in ("forward", "reverse"):
+        progress = (1.0 if task == "forward" else -1.0) * forward_m
+        if progress < WALK_MIN_FORWARD_M:
+            missed.append(
+                (progress, f"m {task} (< {WALK_MIN_FORWARD_M})", f"{task} < {WALK_MIN_FORWARD_M} m")
+            )
+        if abs(rotation_cw_rad) > WALK_MAX_TURN_RAD:
+            turn = abs(rotation_cw_rad)
+            missed.append(
+                (turn, f"rad turned (> {WALK_MAX_TURN_RAD})", f"turn > {WALK_MAX_TURN_RAD} rad")
+            )
+    elif task in ("rotate", "ccw"):
+        turn = (1.0 if task == "rotate" else -1.0) * rotation_cw_rad
+        if turn < TURN_MIN_RAD:
+            missed.append((turn, f"rad {task} (< {TURN_MIN_RAD})", f"{task} < {TURN_MIN_RAD} rad"))
+        if displacement_m > TURN_MAX_DISPLACEMENT_M:
+            limit = TURN_MAX_DISPLACEMENT_M
+            missed.append((displacement_m, f"m drift (> {limit})", f"drift > {limit} m"))
+    else:
+        raise ValueError(f"shortfall: unknown task {task!r}")
+    if numbers:
+        return "; ".join(f"{value:.2f} {what}" for value, what, _ in missed)
+    return "; ".join(cause for _, _, cause in missed)
