@@ -58,3 +58,12 @@ def test_a_shortfall_names_the_part_of_the_criterion_missed_with_its_number():
         assert (shortfall(*args) == "") == succeeded(*args)
     with pytest.raises(ValueError, match="unknown task 'fly'"):
         shortfall("fly", 0.0, 0.0, 0.0)
+
+
+def test_a_non_finite_trace_never_succeeds():
+    nan = float("nan")
+    assert not succeeded("forward", nan, 0.0, 0.4)
+    assert not succeeded("forward", 0.4, nan, 0.4)
+    assert not succeeded("rotate", 0.0, nan, 0.0)
+    assert not succeeded("ccw", 0.0, -1.0, nan)
+    assert shortfall("rotate", 0.0, 1.0, nan, numbers=False) == "drift > 0.1 m"

@@ -24,7 +24,7 @@ from dexmo.knuckle.exceptions import PlantFault
 from dexmo.knuckle.reachability import KnuckleMDP
 from dexmo.learn.experiment import learn
 from dexmo.learn.policy_file import PolicyFile
-from dexmo.learn.success import shortfall, succeeded
+from dexmo.learn.success import shortfall
 from dexmo.learn.walk import walk
 from dexmo.plants.mujoco import MuJoCoFactory
 from dexmo.plants.quasistatic import QuasiStaticPlant
@@ -64,17 +64,14 @@ def walk_job(job: tuple[PolicyFile, float, int]) -> tuple[bool, str]:
         return False, f"start: {str(exc)[:60]}"
     result = walk(robot, mdp, policy.chooser(mdp), WALK_ACTIONS, task=policy.task, seed=seed)
     trace = result.trace
-    ok = trace.falls == 0 and succeeded(
-        policy.task, trace.forward[-1], trace.rotation[-1], trace.displacement
+    missed = shortfall(
+        policy.task, trace.forward[-1], trace.rotation[-1], trace.displacement, numbers=False
     )
-    if ok:
+    if trace.falls == 0 and not missed:
         return True, ""
     faults = [s.fault for s in result.steps if s.fell]
     if faults:
         return False, faults[0][:60]
-    missed = shortfall(
-        policy.task, trace.forward[-1], trace.rotation[-1], trace.displacement, numbers=False
-    )
     return False, f"task not done: {missed}"
 
 

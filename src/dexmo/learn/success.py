@@ -32,14 +32,9 @@ TURN_MAX_DISPLACEMENT_M = 0.1
 
 def succeeded(task: str, forward_m: float, rotation_cw_rad: float, displacement_m: float) -> bool:
     """Did a greedy trace (net forward translation, net clockwise rotation and net displacement
-    of the axle after 50 actions) do what ``task`` asks?"""
-    if task in ("forward", "reverse"):
-        sign = 1.0 if task == "forward" else -1.0
-        return sign * forward_m >= WALK_MIN_FORWARD_M and abs(rotation_cw_rad) <= WALK_MAX_TURN_RAD
-    if task in ("rotate", "ccw"):
-        sign = 1.0 if task == "rotate" else -1.0
-        return sign * rotation_cw_rad >= TURN_MIN_RAD and displacement_m <= TURN_MAX_DISPLACEMENT_M
-    raise ValueError(f"succeeded: unknown task {task!r}")
+    of the axle after 50 actions) do what ``task`` asks? (It missed no part of the criterion:
+    :func:`shortfall`.)"""
+    return shortfall(task, forward_m, rotation_cw_rad, displacement_m, numbers=False) == ""
 
 
 def criterion(task: str) -> str:
@@ -66,28 +61,29 @@ def shortfall(
 ) -> str:
     """Which part of ``task``'s criterion a trace missed, or ``""`` if it met it
     (:func:`succeeded`): with the trace's number (``"0.28 m forward (< 0.3)"``), or without
-    (``"forward < 0.3 m"``, for counting failures by cause)."""
+    (``"forward < 0.3 m"``, for counting failures by cause). The one statement of each task's
+    criterion: each bound is written so that a NaN misses it."""
     missed: list[tuple[float, str, str]] = []
     if task in ("forward", "reverse"):
         progress = (1.0 if task == "forward" else -1.0) * forward_m
-        if progress < WALK_MIN_FORWARD_M:
+        if not progress >= WALK_MIN_FORWARD_M:
             missed.append(
                 (progress, f"m {task} (< {WALK_MIN_FORWARD_M})", f"{task} < {WALK_MIN_FORWARD_M} m")
             )
-        if abs(rotation_cw_rad) > WALK_MAX_TURN_RAD:
+        if not abs(rotation_cw_rad) <= WALK_MAX_TURN_RAD:
             turn = abs(rotation_cw_rad)
             missed.append(
                 (turn, f"rad turned (> {WALK_MAX_TURN_RAD})", f"turn > {WALK_MAX_TURN_RAD} rad")
             )
     elif task in ("rotate", "ccw"):
         turn = (1.0 if task == "rotate" else -1.0) * rotation_cw_rad
-        if turn < TURN_MIN_RAD:
+        if not turn >= TURN_MIN_RAD:
             missed.append((turn, f"rad {task} (< {TURN_MIN_RAD})", f"{task} < {TURN_MIN_RAD} rad"))
-        if displacement_m > TURN_MAX_DISPLACEMENT_M:
+        if not displacement_m <= TURN_MAX_DISPLACEMENT_M:
             limit = TURN_MAX_DISPLACEMENT_M
             missed.append((displacement_m, f"m drift (> {limit})", f"drift > {limit} m"))
     else:
-        raise ValueError(f"shortfall: unknown task {task!r}")
+        raise ValueError(f"unknown task {task!r}: expected forward, reverse, rotate or ccw")
     if numbers:
         return "; ".join(f"{value:.2f} {what}" for value, what, _ in missed)
     return "; ".join(cause for _, _, cause in missed)
